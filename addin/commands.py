@@ -5,7 +5,7 @@
 ``vertical_command``           Input -> engine.vertical -> new run sheet
 ``steering_command``           Input -> engine.steering -> new run sheet
 ``plot_command``               flagged (or named) runs -> figure sheets
-``export_command``             Input hardpoints -> template (lossless, addin.export)
+``export_command``             Input hardpoints -> template (lossless, addin.templateio.export)
 ``run_command``                read + vertical + steering + plot into a new file
 =============================  =================================================
 
@@ -30,13 +30,13 @@ from openpyxl.workbook import Workbook
 
 import engine
 
-from addin import tool_actions
+from addin import actions
 from addin.errors import WorkbookError
-from addin.export import ExportResult, export_hardpoints
-from addin.figures import FIGURE_SHEETS, Figure, figure_spec, read_figure
-from addin.render_openpyxl import render_sheet, restore_charts, write_blocks
-from addin.template import HardpointTable, read_template, sheet_grid
-from addin.toolbook import (BODY_COL, HARDPOINTS_COL, HARDPOINTS_ROW, INPUT, cover_spec, input_spec, raw_settings, read_input)
+from addin.templateio.export import ExportResult, export_hardpoints
+from addin.sheets.figures import FIGURE_SHEETS, Figure, figure_spec, read_figure
+from addin.sheets.render_openpyxl import render_sheet, restore_charts, write_blocks
+from addin.templateio.template import HardpointTable, read_template, sheet_grid
+from addin.sheets.toolbook import (BODY_COL, HARDPOINTS_COL, HARDPOINTS_ROW, INPUT, cover_spec, input_spec, raw_settings, read_input)
 
 EXAMPLE_TEMPLATE = Path(__file__).resolve().parent.parent / "templates" / "example_template.xlsx"
 STEER_MODES = tuple(engine.STEER_MODES)   # "ground", "thesis"
@@ -134,16 +134,16 @@ def apply_template(wb: Workbook, table: HardpointTable, source: str) -> None:
     write_blocks(ws, input_spec(kept, table.rows, source=source).blocks)
 
 
-def snapshot(wb: Workbook) -> tool_actions.Cells:
+def snapshot(wb: Workbook) -> actions.Cells:
     """The values of every sheet of ``wb`` (what the button logic reads)."""
-    return tool_actions.Cells({ws.title: sheet_grid(ws) for ws in wb.worksheets})
+    return actions.Cells({ws.title: sheet_grid(ws) for ws in wb.worksheets})
 
 
 def add_run(wb: Workbook, kind: str, comment: str = "", mode: str = "ground",
             clock: Callable[[], datetime] = datetime.now) -> RunResult:
     """Solve Input's design (``kind`` vertical or steering), add its run sheet and list it
     on its figure sheet - the same layouts as the Vertical/Steering buttons draw."""
-    outcome = tool_actions.run_outcome(kind, comment, snapshot(wb), clock(), mode)
+    outcome = actions.run_outcome(kind, comment, snapshot(wb), clock(), mode)
     for spec in outcome.specs:
         render_sheet(wb, spec)
     return RunResult(outcome.name, kind, outcome.seconds, outcome.steps, outcome.stopped)
@@ -165,7 +165,7 @@ def plot_runs(wb: Workbook, names: list[str] | None = None) -> dict[str, list[st
     cells = snapshot(wb)
     plotted = {}
     for kind in kinds:
-        ws = render_sheet(wb, tool_actions.plot_spec(kind, cells, names))
+        ws = render_sheet(wb, actions.plot_spec(kind, cells, names))
         plotted[kind] = [r.name for r in read_figure(kind, sheet_grid(ws)).runs if r.plot]
     return plotted
 
@@ -212,7 +212,7 @@ def export_command(tool: Path, template: Path, comment: str = "",
     """``suskin export``: Input's hardpoints into the template's next free columns."""
     wb = load_tool_workbook(tool)
     data = read_input(sheet_grid(wb[INPUT]))
-    return export_hardpoints(Path(template), tool_actions.cevt_points(data), comment, clock())
+    return export_hardpoints(Path(template), actions.cevt_points(data), comment, clock())
 
 
 def run_command(template: Path | None, output: Path, comment: str = "",

@@ -19,9 +19,10 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-from addin import commands, udf  # noqa: E402
-from addin.template import read_template, sheet_grid  # noqa: E402
-from addin.toolbook import HARDPOINTS_COL, HARDPOINTS_ROW, INPUT, SETTINGS, SETTINGS_ROW  # noqa: E402
+from addin import commands
+from addin.excel import udf  # noqa: E402
+from addin.templateio.template import read_template, sheet_grid  # noqa: E402
+from addin.sheets.toolbook import HARDPOINTS_COL, HARDPOINTS_ROW, INPUT, SETTINGS, SETTINGS_ROW  # noqa: E402
 
 
 def excel_ranges():

@@ -13,7 +13,7 @@ from pathlib import Path
 import openpyxl
 
 from addin.commands import EXAMPLE_TEMPLATE, plot_command, read_command, vertical_command
-from addin.libreoffice import render_sheet_png
+from addin.sheets.libreoffice import render_sheet_png
 
 OUT = Path(__file__).resolve().parent / "figure_vertical.png"
 

@@ -18,11 +18,12 @@ import pytest
 import xlwings
 from oletools.olevba import VBA_Parser
 
-from addin import build, commands
+from addin.build import workbook as build
+from addin import commands
 
 XLWINGS_DIR = Path(xlwings.__file__).parent
 REPO = Path(__file__).resolve().parent.parent
-VBA_DIR = REPO / "addin" / "vba"
+VBA_DIR = REPO / "addin" / "build" / "vba"
 MAIN_NS = "{http://schemas.openxmlformats.org/spreadsheetml/2006/main}"
 REL_NS = "{http://schemas.openxmlformats.org/package/2006/relationships}"
 R_ID = "{http://schemas.openxmlformats.org/officeDocument/2006/relationships}id"
@@ -111,7 +112,7 @@ def test_tool_workbook_has_the_tool_sheets_and_the_xlwings_config(built):
         keys = [(row.get("A"), row.get("B")) for row in cell_texts(built[kind], build.CONFIG_SHEET)]
         # xlwings reads column A down to the first blank key; a key there wins over the
         # user's own xlwings.conf file, so the interpreter is deliberately not one of them
-        assert [k for k in keys if k[0]] == [("UDF Modules", "addin.udf")]
+        assert [k for k in keys if k[0]] == [("UDF Modules", "addin.excel.udf")]
 
 
 def cell_texts(path, sheet: str) -> list[dict[str, str]]:
@@ -347,7 +348,7 @@ MINIMAL_XLSX = {  # a workbook as another writer might make it: no <sheetPr>, a 
 
 
 def test_packaging_works_on_an_xlsx_from_another_writer(tmp_path):
-    from addin import vbaproject, xlsm
+    from addin.build import vbaproject, xlsm
 
     data = io.BytesIO()
     with zipfile.ZipFile(data, "w") as z:
@@ -374,7 +375,7 @@ def test_packaging_works_on_an_xlsx_from_another_writer(tmp_path):
 
 
 def test_packaging_refuses_what_it_cannot_do():
-    from addin import xlsm
+    from addin.build import xlsm
 
     wb = commands.new_tool_workbook()
     data = io.BytesIO()

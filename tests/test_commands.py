@@ -13,8 +13,8 @@ import pytest
 
 from addin import commands
 from addin.cli import main
-from addin.template import TEMPLATE_SHEET, read_template
-from addin.toolbook import INPUT, SETTINGS
+from addin.templateio.template import TEMPLATE_SHEET, read_template
+from addin.sheets.toolbook import INPUT, SETTINGS
 from test_template import TEMPLATE
 from xlsx_inspect import charts_by_sheet
 

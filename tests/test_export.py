@@ -12,8 +12,8 @@ import openpyxl
 import pytest
 
 from addin.errors import WorkbookError
-from addin.export import add_cells, export_hardpoints
-from addin.template import TEMPLATE_SHEET, read_template
+from addin.templateio.export import add_cells, export_hardpoints
+from addin.templateio.template import TEMPLATE_SHEET, read_template
 
 TEMPLATE = Path(__file__).resolve().parent.parent / "templates" / "example_template.xlsx"
 SHEET_PART = "xl/worksheets/sheet1.xml"

@@ -12,9 +12,9 @@ from datetime import datetime
 import pytest
 
 from addin.commands import run_command
-from addin.export import export_hardpoints
-from addin.libreoffice import convert, soffice
-from addin.template import read_template
+from addin.templateio.export import export_hardpoints
+from addin.sheets.libreoffice import convert, soffice
+from addin.templateio.template import read_template
 from test_template import TEMPLATE
 from xlsx_inspect import charts_by_sheet
 

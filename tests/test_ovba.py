@@ -14,7 +14,9 @@ import pytest
 import xlwings
 from oletools.olevba import VBA_Parser, decompress_stream
 
-from addin import cfb, ovba, vbaproject
+from addin.build import cfb
+from addin.build import ovba
+from addin.build import vbaproject
 
 XLWINGS_DIR = Path(xlwings.__file__).parent
 XLWINGS_BAS = (XLWINGS_DIR / "xlwings.bas").read_text(encoding="cp1252")

@@ -6,15 +6,15 @@ import openpyxl
 import pytest
 
 import engine
-from addin.charts import GRAPHS, charts_for_grid
+from addin.sheets.charts import GRAPHS, charts_for_grid
 from addin.commands import add_run, apply_template, new_tool_workbook, plot_runs, save_workbook
-from addin.figures import FIGURE_SHEETS, read_figure
-from addin.render_openpyxl import render_sheet, restore_charts
-from addin.runsheet import run_sheet_name
-from addin.sheetspec import (Block, SheetSpec, absolute_ref, column_index, column_letter,
+from addin.sheets.figures import FIGURE_SHEETS, read_figure
+from addin.sheets.render_openpyxl import render_sheet, restore_charts
+from addin.sheets.runsheet import run_sheet_name
+from addin.sheets.spec import (Block, SheetSpec, absolute_ref, column_index, column_letter,
                              parse_cell)
-from addin.tables import read_data_tables, read_gains_table
-from addin.template import read_template, sheet_grid
+from addin.sheets.tables import read_data_tables, read_gains_table
+from addin.templateio.template import read_template, sheet_grid
 from test_template import TEMPLATE
 from xlsx_inspect import charts_by_sheet
 

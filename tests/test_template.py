@@ -13,7 +13,7 @@ import openpyxl
 import pytest
 
 from addin.errors import WorkbookError
-from addin.template import TEMPLATE_SHEET, hardpoints_from_grid, read_template
+from addin.templateio.template import TEMPLATE_SHEET, hardpoints_from_grid, read_template
 
 ROOT = Path(__file__).resolve().parent.parent
 TEMPLATE = ROOT / "templates" / "example_template.xlsx"

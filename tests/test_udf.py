@@ -1,15 +1,16 @@
 """The worksheet functions called as Excel calls them: 2-D lists of cell values (numbers
 as floats, blanks as None) cut from the Input sheet of a real tool workbook, compared with
-the engine run on the design the headless reader (addin.toolbook.read_input) finds there.
+the engine run on the design the headless reader (addin.sheets.toolbook.read_input) finds there.
 """
 
 import numpy as np
 import pytest
 
 import engine
-from addin import commands, udf
-from addin.template import read_template, sheet_grid
-from addin.toolbook import HARDPOINTS_COL, HARDPOINTS_ROW, INPUT, SETTINGS, SETTINGS_COL, SETTINGS_ROW, read_input
+from addin import commands
+from addin.excel import udf
+from addin.templateio.template import read_template, sheet_grid
+from addin.sheets.toolbook import HARDPOINTS_COL, HARDPOINTS_ROW, INPUT, SETTINGS, SETTINGS_COL, SETTINGS_ROW, read_input
 
 
 def as_excel(rows):

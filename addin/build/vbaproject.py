@@ -19,8 +19,8 @@ import struct
 import uuid
 from dataclasses import dataclass
 
-from addin.cfb import write_compound_file
-from addin.ovba import compress
+from addin.build.cfb import write_compound_file
+from addin.build.ovba import compress
 
 CODE_PAGE = 1252
 ENCODING = "cp1252"

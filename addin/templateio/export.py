@@ -33,8 +33,8 @@ from pathlib import Path
 from xml.sax.saxutils import escape
 
 from addin.errors import WorkbookError
-from addin.sheetspec import cell, column_index, column_letter
-from addin.template import TEMPLATE_SHEET, HardpointTable, find_sheet_name, read_template
+from addin.sheets.spec import cell, column_index, column_letter
+from addin.templateio.template import TEMPLATE_SHEET, HardpointTable, find_sheet_name, read_template
 
 _NS_REL = "http://schemas.openxmlformats.org/officeDocument/2006/relationships"
 

@@ -18,8 +18,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from addin.errors import WorkbookError
-from addin.sheetspec import Value, cell, column_letter
-from addin.tables import Grid
+from addin.sheets.spec import Value, cell, column_letter
+from addin.sheets.tables import Grid
 
 TEMPLATE_SHEET = "HP list Front MacP Current"
 

@@ -4,10 +4,10 @@ Attribute VB_Name = "xlwings_udfs"
 Function SK_CHAR(hardpoints, settings, key, travel_mm)
     #If App = "Microsoft Excel" Then
         If TypeOf Application.Caller Is Range Then On Error GoTo failed
-        SK_CHAR = XLPy.CallUDF("addin.udf", "SK_CHAR", Array(hardpoints, settings, key, travel_mm), ThisWorkbook, Application.Caller)
+        SK_CHAR = XLPy.CallUDF("addin.excel.udf", "SK_CHAR", Array(hardpoints, settings, key, travel_mm), ThisWorkbook, Application.Caller)
         Exit Function
     #Else
-        SK_CHAR = XLPy.CallUDF("addin.udf", "SK_CHAR", Array(hardpoints, settings, key, travel_mm))
+        SK_CHAR = XLPy.CallUDF("addin.excel.udf", "SK_CHAR", Array(hardpoints, settings, key, travel_mm))
         Exit Function
     #End If
 failed:
@@ -17,10 +17,10 @@ End Function
 Function SK_GAIN(hardpoints, settings, key)
     #If App = "Microsoft Excel" Then
         If TypeOf Application.Caller Is Range Then On Error GoTo failed
-        SK_GAIN = XLPy.CallUDF("addin.udf", "SK_GAIN", Array(hardpoints, settings, key), ThisWorkbook, Application.Caller)
+        SK_GAIN = XLPy.CallUDF("addin.excel.udf", "SK_GAIN", Array(hardpoints, settings, key), ThisWorkbook, Application.Caller)
         Exit Function
     #Else
-        SK_GAIN = XLPy.CallUDF("addin.udf", "SK_GAIN", Array(hardpoints, settings, key))
+        SK_GAIN = XLPy.CallUDF("addin.excel.udf", "SK_GAIN", Array(hardpoints, settings, key))
         Exit Function
     #End If
 failed:
@@ -30,10 +30,10 @@ End Function
 Function SK_SWEEP(hardpoints, settings, Optional keys, Optional analysis)
     #If App = "Microsoft Excel" Then
         If TypeOf Application.Caller Is Range Then On Error GoTo failed
-        SK_SWEEP = XLPy.CallUDF("addin.udf", "SK_SWEEP", Array(hardpoints, settings, keys, analysis), ThisWorkbook, Application.Caller)
+        SK_SWEEP = XLPy.CallUDF("addin.excel.udf", "SK_SWEEP", Array(hardpoints, settings, keys, analysis), ThisWorkbook, Application.Caller)
         Exit Function
     #Else
-        SK_SWEEP = XLPy.CallUDF("addin.udf", "SK_SWEEP", Array(hardpoints, settings, keys, analysis))
+        SK_SWEEP = XLPy.CallUDF("addin.excel.udf", "SK_SWEEP", Array(hardpoints, settings, keys, analysis))
         Exit Function
     #End If
 failed:

@@ -2,11 +2,11 @@
 
 Used by the LibreOffice import test and to make docs/figure_vertical.png::
 
-    python -m addin.libreoffice RESULTS.xlsx "Vertical figure" docs/figure_vertical.png
+    python -m addin.sheets.libreoffice RESULTS.xlsx "Vertical figure" docs/figure_vertical.png
 
 Needs ``soffice`` (Debian: libreoffice-calc-nogui) and, for PNG, ``pdftoppm``
 (Debian: poppler-utils). The sheet is rendered through its print area (one landscape
-page, see ``addin.figures``).
+page, see ``addin.sheets.figures``).
 """
 
 from __future__ import annotations
@@ -52,7 +52,7 @@ def render_sheet_png(workbook: Path, sheet: str, png: Path, dpi: int = 150) -> P
     its content."""
     import openpyxl
 
-    from addin.render_openpyxl import restore_charts
+    from addin.sheets.render_openpyxl import restore_charts
 
     if shutil.which("pdftoppm") is None:
         raise WorkbookError("pdftoppm (poppler-utils) is not installed")
@@ -99,5 +99,5 @@ def _content_box(pdf: Path, tmp: Path, dpi: int, margin: int = 12) -> tuple[int,
 
 if __name__ == "__main__":
     if len(sys.argv) != 4:
-        sys.exit("usage: python -m addin.libreoffice RESULTS.xlsx SHEET OUT.png")
+        sys.exit("usage: python -m addin.sheets.libreoffice RESULTS.xlsx SHEET OUT.png")
     print(render_sheet_png(Path(sys.argv[1]), sys.argv[2], Path(sys.argv[3])))

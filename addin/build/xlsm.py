@@ -24,7 +24,7 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from xml.sax.saxutils import escape
 
-from addin.sheetspec import parse_cell
+from addin.sheets.spec import parse_cell
 
 WORKBOOK_CODE_NAME = "ThisWorkbook"
 KINDS = {

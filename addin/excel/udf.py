@@ -29,8 +29,8 @@ import numpy as np
 import xlwings as xw
 
 import engine
-from addin.tables import X_KEYS
-from addin.toolbook import FRAMES, SETTINGS
+from addin.sheets.tables import X_KEYS
+from addin.sheets.toolbook import FRAMES, SETTINGS
 
 CACHE_SIZE = 64
 ANALYSES = ("vertical", "steering")

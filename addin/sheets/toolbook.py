@@ -17,9 +17,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from addin.errors import WorkbookError
-from addin.sheetspec import Block, ButtonSpec, SheetSpec, Value, cell
-from addin.template import HardpointRow, HardpointTable, hardpoints_from_grid, number
-from addin.tables import Grid
+from addin.sheets.spec import Block, ButtonSpec, SheetSpec, Value, cell
+from addin.templateio.template import HardpointRow, HardpointTable, hardpoints_from_grid, number
+from addin.sheets.tables import Grid
 
 COVER = "Cover"
 INPUT = "Input"

@@ -1,10 +1,10 @@
 """Renderer-neutral sheet layouts: the one description of every sheet and chart.
 
 Every sheet the tool writes (Cover, Input, run sheets, the two figure sheets) is first
-built as a :class:`SheetSpec` by a pure function (``addin.toolbook``, ``addin.runsheet``,
-``addin.figures``), then drawn by a renderer:
+built as a :class:`SheetSpec` by a pure function (``addin.sheets.toolbook``, ``addin.sheets.runsheet``,
+``addin.sheets.figures``), then drawn by a renderer:
 
-* ``addin.render_openpyxl`` writes a spec into an openpyxl workbook (headless, CI);
+* ``addin.sheets.render_openpyxl`` writes a spec into an openpyxl workbook (headless, CI);
 * the Excel side (xlwings, another module) draws the same spec into live Excel.
 
 A spec holds only plain data, so any renderer can draw it without knowing the domain:

@@ -1,9 +1,9 @@
 """The Python ends of the tool's buttons: what ``RunPython`` calls from the VBA macros in
 ``addin/vba/SuspensionButtons.bas`` (form buttons of the .xlsm, ribbon of the .xlam).
 
-Each entry point reads the workbook's cells once, lets ``addin.tool_actions`` decide
+Each entry point reads the workbook's cells once, lets ``addin.actions`` decide
 everything (where every check happens), then draws the resulting sheet specs with
-``addin.xl_render``. A user's mistake (``WorkbookError``, ``engine.DesignError``) is
+``addin.excel.render``. A user's mistake (``WorkbookError``, ``engine.DesignError``) is
 shown in a message box before anything is written; progress goes to the status bar.
 
 Called from the add-in (``.xlam``), the entry points work on the active workbook, not on
@@ -19,12 +19,12 @@ from pathlib import Path
 import xlwings as xw
 
 import engine
-from addin import tool_actions
+from addin import actions
 from addin.errors import WorkbookError
-from addin.tables import Grid
-from addin.template import TEMPLATE_SHEET, find_sheet_name, read_template
-from addin.toolbook import INPUT
-from addin.xl_render import render_all
+from addin.sheets.tables import Grid
+from addin.templateio.template import TEMPLATE_SHEET, find_sheet_name, read_template
+from addin.sheets.toolbook import INPUT
+from addin.excel.render import render_all
 
 TITLE = "Suspension Kinematics"
 _MSO_COMMENT = 4  # Shape.Type of a cell note: its box is not part of the sheet's used area
@@ -34,7 +34,7 @@ def read(path: str) -> None:
     """Read: the hardpoints of the template at ``path`` into Input."""
     def work(book: xw.Book) -> str:
         table = read_template(Path(path))
-        render_all(book, tool_actions.read_specs(table, _cells(book), Path(path).name))
+        render_all(book, actions.read_specs(table, _cells(book), Path(path).name))
         book.sheets[INPUT].activate()
         return f"read {len(table.rows)} hardpoints from {Path(path).name}"
     _button("Read", work)
@@ -53,8 +53,8 @@ def steering(comment: str = "") -> None:
 def plot() -> None:
     """Plot: redraw the active figure sheet for its flagged runs."""
     def work(book: xw.Book) -> str:
-        kind = tool_actions.figure_kind(book.sheets.active.name)
-        render_all(book, [tool_actions.plot_spec(kind, _cells(book))])
+        kind = actions.figure_kind(book.sheets.active.name)
+        render_all(book, [actions.plot_spec(kind, _cells(book))])
         return f"plotted the flagged {kind} runs"
     _button("Plot", work)
 
@@ -62,8 +62,8 @@ def plot() -> None:
 def delete() -> None:
     """Delete: remove the figures of the active figure sheet."""
     def work(book: xw.Book) -> str:
-        kind = tool_actions.figure_kind(book.sheets.active.name)
-        render_all(book, [tool_actions.delete_spec(kind, _cells(book))])
+        kind = actions.figure_kind(book.sheets.active.name)
+        render_all(book, [actions.delete_spec(kind, _cells(book))])
         return f"deleted the {kind} figures"
     _button("Delete", work)
 
@@ -79,7 +79,7 @@ def export(path: str, comment: str = "") -> None:
             used = max([sheet.used_range.last_cell.column]
                        + [shape.api.BottomRightCell.Column for shape in sheet.shapes
                           if shape.api.Type != _MSO_COMMENT])
-            new = tool_actions.export_cells(cells, name, _grid(sheet), used, comment, datetime.now())
+            new = actions.export_cells(cells, name, _grid(sheet), used, comment, datetime.now())
             for (row, col), value in new.items():
                 sheet.range((row, col)).value = value
             template.save()
@@ -94,7 +94,7 @@ def export(path: str, comment: str = "") -> None:
 
 def _run(book: xw.Book, kind: str, comment: str) -> str:
     book.app.status_bar = f"{TITLE}: solving the {kind} run ..."
-    outcome = tool_actions.run_outcome(kind, comment, _cells(book), datetime.now())
+    outcome = actions.run_outcome(kind, comment, _cells(book), datetime.now())
     book.app.status_bar = f"{TITLE}: writing {outcome.name} ..."
     render_all(book, outcome.specs)
     book.sheets[outcome.name].activate()
@@ -115,8 +115,8 @@ def _grid(sheet: xw.Sheet) -> Grid:
     return sheet.range((1, 1), (last.row, last.column)).options(ndim=2).value
 
 
-def _cells(book: xw.Book) -> tool_actions.Cells:
-    return tool_actions.Cells({sheet.name: _grid(sheet) for sheet in book.sheets})
+def _cells(book: xw.Book) -> actions.Cells:
+    return actions.Cells({sheet.name: _grid(sheet) for sheet in book.sheets})
 
 
 def _open(app: xw.App, path: Path) -> tuple[xw.Book, bool]:

@@ -1,4 +1,4 @@
-"""The headless renderer: draw a :class:`addin.sheetspec.SheetSpec` with openpyxl.
+"""The headless renderer: draw a :class:`addin.sheets.spec.SheetSpec` with openpyxl.
 
 Charts become native Excel XY scatter charts (``openpyxl.chart.ScatterChart``), lines
 without markers, axes titled with units and crossing at the lower-left corner of the
@@ -8,7 +8,7 @@ numbers in the General format (not the cells' fixed decimals).
 openpyxl does not keep charts faithfully when it loads a file (depending on the version
 it drops them or reads back an approximation), so ``restore_charts`` replaces every chart
 of the tool's run and figure sheets with charts rebuilt from the sheets' own tables
-(``addin.charts``). Sheets without a "Charts" heading keep whatever openpyxl read.
+(``addin.sheets.charts``). Sheets without a "Charts" heading keep whatever openpyxl read.
 """
 
 from __future__ import annotations
@@ -20,10 +20,10 @@ from openpyxl.styles import Border, Font, PatternFill, Side
 from openpyxl.workbook import Workbook
 from openpyxl.worksheet.worksheet import Worksheet
 
-from addin.charts import charts_for_grid
-from addin.sheetspec import Block, ChartSpec, SheetSpec, parse_cell
-from addin.tables import CHARTS_MARKER, find_marker
-from addin.template import sheet_grid
+from addin.sheets.charts import charts_for_grid
+from addin.sheets.spec import Block, ChartSpec, SheetSpec, parse_cell
+from addin.sheets.tables import CHARTS_MARKER, find_marker
+from addin.templateio.template import sheet_grid
 
 _FONTS = {
     "title": Font(bold=True, size=14),

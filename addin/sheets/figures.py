@@ -17,11 +17,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from addin.charts import (CHART_COLUMNS, CHARTS_PER_ROW, chart_area_rows, chart_area_widths,
+from addin.sheets.charts import (CHART_COLUMNS, CHARTS_PER_ROW, chart_area_rows, chart_area_widths,
                           chart_specs, graph_keys)
 from addin.errors import WorkbookError
-from addin.sheetspec import Block, ButtonSpec, SheetSpec, Value, cell, column_letter
-from addin.tables import (CHARTS_MARKER, DataTable, GainsTable, Grid, find_marker,
+from addin.sheets.spec import Block, ButtonSpec, SheetSpec, Value, cell, column_letter
+from addin.sheets.tables import (CHARTS_MARKER, DataTable, GainsTable, Grid, find_marker,
                           read_data_tables, read_gains_table)
 
 FIGURE_SHEETS = {"vertical": "Vertical figure", "steering": "Steering figure"}

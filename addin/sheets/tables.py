@@ -19,14 +19,14 @@ Gains table (:class:`GainsTable`), anchored at its marker cell::
     r+1   | "Gain" | "Unit" | "Key" | <run 1> | <run 2> ...
     r+2.. | label | unit | key | value | value ...   (ends at the first blank label)
 
-The marker ``"Charts"`` is the heading above a sheet's chart grid (see ``addin.charts``).
+The marker ``"Charts"`` is the heading above a sheet's chart grid (see ``addin.sheets.charts``).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from addin.sheetspec import Block, Value, cell
+from addin.sheets.spec import Block, Value, cell
 
 RESULTS_MARKER = "Per-step results"
 GAINS_MARKER = "Gains"

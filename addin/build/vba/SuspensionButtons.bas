@@ -1,7 +1,7 @@
 Attribute VB_Name = "SuspensionButtons"
 ' Suspension Kinematics: the macros behind the tool workbook's buttons and the
 ' add-in's ribbon. Each one asks Excel for what its command needs (a file, a comment)
-' and runs the Python function of the same name in addin.xl_entry through xlwings's
+' and runs the Python function of the same name in addin.excel.entry through xlwings's
 ' RunPython. Every check and every change to a workbook happens in Python; this module
 ' only collects input, so it stays small.
 Option Explicit
@@ -9,34 +9,34 @@ Option Explicit
 Sub SK_Read()
     Dim path As String
     If Not SK_AskWorkbook("Read hardpoints: choose the CEVT template", path) Then Exit Sub
-    RunPython "import addin.xl_entry; addin.xl_entry.read(" & SK_PyText(path) & ")"
+    RunPython "import addin.excel.entry; addin.excel.entry.read(" & SK_PyText(path) & ")"
 End Sub
 
 Sub SK_Vertical()
     Dim comment As String
     If Not SK_AskComment("Vertical", comment) Then Exit Sub
-    RunPython "import addin.xl_entry; addin.xl_entry.vertical(" & SK_PyText(comment) & ")"
+    RunPython "import addin.excel.entry; addin.excel.entry.vertical(" & SK_PyText(comment) & ")"
 End Sub
 
 Sub SK_Steering()
     Dim comment As String
     If Not SK_AskComment("Steering", comment) Then Exit Sub
-    RunPython "import addin.xl_entry; addin.xl_entry.steering(" & SK_PyText(comment) & ")"
+    RunPython "import addin.excel.entry; addin.excel.entry.steering(" & SK_PyText(comment) & ")"
 End Sub
 
 Sub SK_Export()
     Dim path As String, comment As String
     If Not SK_AskWorkbook("Export hardpoints: choose the CEVT template to write into", path) Then Exit Sub
     If Not SK_AskComment("Export", comment) Then Exit Sub
-    RunPython "import addin.xl_entry; addin.xl_entry.export(" & SK_PyText(path) & ", " & SK_PyText(comment) & ")"
+    RunPython "import addin.excel.entry; addin.excel.entry.export(" & SK_PyText(path) & ", " & SK_PyText(comment) & ")"
 End Sub
 
 Sub SK_Plot()
-    RunPython "import addin.xl_entry; addin.xl_entry.plot()"
+    RunPython "import addin.excel.entry; addin.excel.entry.plot()"
 End Sub
 
 Sub SK_Delete()
-    RunPython "import addin.xl_entry; addin.xl_entry.delete()"
+    RunPython "import addin.excel.entry; addin.excel.entry.delete()"
 End Sub
 
 Private Function SK_AskWorkbook(ByVal title As String, ByRef path As String) As Boolean

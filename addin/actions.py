@@ -1,6 +1,6 @@
 """What the tool workbook's buttons do in Excel, as pure functions: cell values in, sheet
-specs out. ``addin.xl_entry`` reads the cells from live Excel, calls these, and draws
-the specs with ``addin.xl_render``; nothing here touches Excel, so all of it is tested
+specs out. ``addin.excel.entry`` reads the cells from live Excel, calls these, and draws
+the specs with ``addin.excel.render``; nothing here touches Excel, so all of it is tested
 on workbooks built headless.
 
 A workbook is seen through a :class:`Cells` snapshot: sheet name -> grid of values
@@ -8,8 +8,8 @@ A workbook is seen through a :class:`Cells` snapshot: sheet name -> grid of valu
 while the specs are built, so a bad input raises :class:`addin.errors.WorkbookError`
 before Excel is changed at all.
 
-The layouts are the headless ones (``addin.toolbook``, ``addin.runsheet``,
-``addin.figures``), so a run made in Excel and one made by ``suskin`` look the same.
+The layouts are the headless ones (``addin.sheets.toolbook``, ``addin.sheets.runsheet``,
+``addin.sheets.figures``), so a run made in Excel and one made by ``suskin`` look the same.
 """
 
 from __future__ import annotations
@@ -21,13 +21,13 @@ from datetime import datetime
 import engine
 from engine.frames import from_iso, to_iso
 from addin.errors import WorkbookError
-from addin.export import check_complete, hardpoint_columns
-from addin.figures import FIGURE_SHEETS, RUNS_ROW, Figure, RunEntry, figure_spec, plotted_copy, read_figure
-from addin.runsheet import DERIVED_NAMES, Run, run_sheet_name, run_sheet_spec
-from addin.sheetspec import SheetSpec
-from addin.tables import GainsTable, Grid, read_data_tables, read_gains_table
-from addin.template import HardpointTable, hardpoints_from_grid
-from addin.toolbook import INPUT, SETTINGS, cover_spec, input_spec, raw_settings, read_input
+from addin.templateio.export import check_complete, hardpoint_columns
+from addin.sheets.figures import FIGURE_SHEETS, RUNS_ROW, Figure, RunEntry, figure_spec, plotted_copy, read_figure
+from addin.sheets.runsheet import DERIVED_NAMES, Run, run_sheet_name, run_sheet_spec
+from addin.sheets.spec import SheetSpec
+from addin.sheets.tables import GainsTable, Grid, read_data_tables, read_gains_table
+from addin.templateio.template import HardpointTable, hardpoints_from_grid
+from addin.sheets.toolbook import INPUT, SETTINGS, cover_spec, input_spec, raw_settings, read_input
 
 
 @dataclass

@@ -1,7 +1,7 @@
-"""The Excel renderer: draw a :class:`addin.sheetspec.SheetSpec` into live Excel with xlwings.
+"""The Excel renderer: draw a :class:`addin.sheets.spec.SheetSpec` into live Excel with xlwings.
 
-The counterpart of ``addin.render_openpyxl`` for the open workbook, following the
-conventions in ``addin.sheetspec``: values written as they are (a text starting with
+The counterpart of ``addin.sheets.render_openpyxl`` for the open workbook, following the
+conventions in ``addin.sheets.spec``: values written as they are (a text starting with
 "=" gets a leading apostrophe, so it stays text), the six cell styles, number formats,
 cell notes, column widths, print area, and native XY scatter charts with straight lines,
 no markers, axis titles and axes crossing at the lower left. Series ranges and axis
@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import xlwings as xw
 
-from addin.sheetspec import Block, ChartSpec, SheetSpec
+from addin.sheets.spec import Block, ChartSpec, SheetSpec
 
 _POINTS_PER_CM = 72 / 2.54
 _XL_EDGE_BOTTOM, _XL_CONTINUOUS = 9, 1

@@ -3,13 +3,13 @@
 Name: finish time and kind, ``"13 05 01 v"`` (vertical) / ``"13 05 01 s"`` (steering),
 ``"13 05 01 v2"``, ``"... v3"`` when that name is taken (two runs in the same second).
 
-Layout (rows grow with the content, the markers of ``addin.tables`` find it again)::
+Layout (rows grow with the content, the markers of ``addin.sheets.tables`` find it again)::
 
     A1   title
     A3   run summary: run, kind, finished, comment, frame, side, result, largest residual
     A12  "Settings" (setting, value, unit, key)    F12 "Input hardpoints" (name, code,
          X, Y, Z in the input frame, incl. the derived hp20/hp21/hp46)   L12 "Gains"
-    Q1   "Charts": the thesis's graphs of this run (``addin.charts``), right of the above
+    Q1   "Charts": the thesis's graphs of this run (``addin.sheets.charts``), right of the above
     ...  below both, "Per-step results": travel, every characteristic, residual, every
          solved hardpoint (x, y, z per code, input frame, mm); one row per step
 
@@ -22,9 +22,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from datetime import datetime
 
-from addin.charts import chart_area_rows, chart_area_widths, chart_specs
-from addin.sheetspec import Block, SheetSpec, Value, cell, column_letter
-from addin.tables import CHARTS_MARKER, X_KEYS, DataTable, GainsTable
+from addin.sheets.charts import chart_area_rows, chart_area_widths, chart_specs
+from addin.sheets.spec import Block, SheetSpec, Value, cell, column_letter
+from addin.sheets.tables import CHARTS_MARKER, X_KEYS, DataTable, GainsTable
 
 KIND_LETTER = {"vertical": "v", "steering": "s"}
 X_LABELS = {"travel_mm": "Wheel travel [mm]", "rack_mm": "Rack travel [mm]"}

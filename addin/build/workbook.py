@@ -22,19 +22,20 @@ from __future__ import annotations
 import argparse
 import io
 import re
-import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import xlwings
 from openpyxl import Workbook
 
-from addin import commands, vbaproject, xlsm
-from addin.figures import FIGURE_SHEETS, Figure, figure_spec
-from addin.toolbook import input_spec
+from addin import commands
+from addin.build import vbaproject
+from addin.build import xlsm
+from addin.sheets.figures import FIGURE_SHEETS, Figure, figure_spec
+from addin.sheets.toolbook import input_spec
 
 VBA_DIR = Path(__file__).resolve().parent / "vba"
-TEMPLATES = Path(__file__).resolve().parent.parent / "templates"
+TEMPLATES = Path(__file__).resolve().parents[2] / "templates"
 PROJECT_NAME = "SuspensionKinematics"
 XLSM_NAME = f"{PROJECT_NAME}.xlsm"
 XLAM_NAME = f"{PROJECT_NAME}.xlam"
@@ -49,7 +50,7 @@ CONFIG_SHEET = "xlwings.conf"
 #: xlwings reads key/value pairs from A1 down to the first blank key; a key present here
 #: wins over the user's %USERPROFILE%\.xlwings\xlwings.conf, so the interpreter is not set
 #: here but added by the user when needed (see docs/windows_install.md).
-CONFIG = (("UDF Modules", "addin.udf"),)
+CONFIG = (("UDF Modules", "addin.excel.udf"),)
 CONFIG_NOTES = (
     "xlwings settings of this workbook: one key in column A, its value in column B, no blank rows.",
     "UDF Modules: the Python module of the worksheet functions SK_CHAR, SK_GAIN, SK_SWEEP.",
@@ -174,6 +175,3 @@ def main(argv: list[str] | None = None) -> int:
         print(f"wrote {path} ({path.stat().st_size:,} bytes)")
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -1,6 +1,6 @@
 """Which graphs a run or figure sheet shows (the thesis's graphs) and where they sit.
 
-Charts are built only from :class:`addin.tables.DataTable` s located on the same sheet,
+Charts are built only from :class:`addin.sheets.tables.DataTable` s located on the same sheet,
 so a sheet's charts can always be rebuilt from its cells (``charts_for_grid``).
 
 Layout: a grid of charts, :data:`CHARTS_PER_ROW` across, below the ``"Charts"`` heading
@@ -14,8 +14,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from addin.sheetspec import ChartSpec, SeriesSpec, cell, column_letter, column_range
-from addin.tables import CHARTS_MARKER, DataTable, Grid, find_marker, read_data_tables
+from addin.sheets.spec import ChartSpec, SeriesSpec, cell, column_letter, column_range
+from addin.sheets.tables import CHARTS_MARKER, DataTable, Grid, find_marker, read_data_tables
 
 CHARTS_PER_ROW = 3
 CHART_COLUMNS = 6
