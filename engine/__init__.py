@@ -1,4 +1,4 @@
-"""Exact MacPherson-strut kinematics (numpy + scipy; no Excel, no files but design JSON).
+"""Exact suspension kinematics (numpy; no Excel, no files but design JSON).
 
     import engine
     design = engine.load_design("design.json")     # or a dict; CEVT or ISO frame
@@ -8,7 +8,9 @@
 
 ISO 8855 axes inside (X forward, Y left, Z up), mm and degrees; results give points in the
 design's own frame. Where things are: design.py (hardpoints, derived hp20/hp21),
-knuckle.py (equations and Jacobian), continuation.py (the solver), characteristics.py
+mechanisms/ (one module per suspension type: its hardpoints, link equations and
+Jacobian; base.py the rigid knuckle and driver they share), continuation.py (the
+solver, for any type), characteristics.py
 (camber, toe, KPI, caster, scrub, trail, roll centre, anti-dive, Ackermann ...),
 sweeps.py (vertical, steering, batch), results.py (keys, units, JSON).
 """

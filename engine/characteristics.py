@@ -26,13 +26,15 @@ class Wheels:
 
     side: +1 left wheel / -1 right (n,); radius: tyre loaded radius, mm (n,);
     wc0: design wheel centre, ISO (n, 3); spin0: design outboard spin axis (n, 3);
-    wheelbase: mm (n,).
+    wheelbase: mm (n,); roles: the suspension type's role -> hardpoint code
+    (engine.mechanisms, e.g. "kingpin_upper" -> "hp7"), one type per call.
     """
     side: np.ndarray
     radius: np.ndarray
     wc0: np.ndarray
     spin0: np.ndarray
     wheelbase: np.ndarray
+    roles: dict
 
     @classmethod
     def of(cls, designs, counts):
@@ -43,7 +45,11 @@ class Wheels:
         spin = np.array([q["hp9"] - q["hp20"] for q in p])
         return cls(rows([d.side for d in designs]), rows([d.settings.tyre_loaded_radius_mm for d in designs]),
                    rows([q["hp9"] for q in p]), rows(spin / np.linalg.norm(spin, axis=1, keepdims=True)),
-                   rows([d.settings.wheelbase_mm for d in designs]))
+                   rows([d.settings.wheelbase_mm for d in designs]), designs[0].mechanism.ROLES)
+
+    def at(self, points, role):
+        """The points (n, 3) of the hardpoint playing ``role``."""
+        return points[self.roles[role]]
 
 
 def wheel_angles(side, axis):
@@ -63,13 +69,14 @@ def contact_point(radius, wc, axis):
     return wc + np.asarray(radius)[..., None] * lowest_direction(axis)
 
 
-def kingpin(side, hp6, hp7, ground):
+def kingpin(side, lower, upper, ground):
     """KPI (+ top inward), caster (+ top rearward), scrub (+ ground point inboard of the
-    contact centre) and trail (+ ground point ahead of it); ground = contact centres."""
-    u = hp7 - hp6
+    contact centre) and trail (+ ground point ahead of it) of the kingpin axis through
+    points lower -> upper (MacPherson hp6 -> hp7); ground = contact centres."""
+    u = upper - lower
     kpi = np.degrees(np.arctan2(-side * u[:, 1], u[:, 2]))
     caster = np.degrees(np.arctan2(-u[:, 0], u[:, 2]))
-    foot = hp6 + u * ((ground[:, 2] - hp6[:, 2]) / u[:, 2])[:, None]
+    foot = lower + u * ((ground[:, 2] - lower[:, 2]) / u[:, 2])[:, None]
     scrub = side * (ground[:, 1] - foot[:, 1])
     trail = foot[:, 0] - ground[:, 0]
     return kpi, caster, scrub, trail
@@ -78,7 +85,8 @@ def kingpin(side, hp6, hp7, ground):
 def _pose(wheels, points, axis):
     """Pose characteristics plus scrub and trail (one kingpin construction for both)."""
     camber, toe = wheel_angles(wheels.side, axis)
-    kpi, caster, scrub, trail = kingpin(wheels.side, points["hp6"], points["hp7"], points["hp21"])
+    kpi, caster, scrub, trail = kingpin(wheels.side, wheels.at(points, "kingpin_lower"),
+                                        wheels.at(points, "kingpin_upper"), points["hp21"])
     wc = points["hp9"]
     pose = {"camber_deg": camber, "toe_deg": toe, "track_mm": 2 * wheels.side * wc[:, 1],
             "wc_x_mm": wc[:, 0] - wheels.wc0[:, 0], "kpi_deg": kpi, "caster_deg": caster}
@@ -90,17 +98,18 @@ def pose_characteristics(wheels, points, axis):
     return _pose(wheels, points, axis)[0]
 
 
-def instant_screw_characteristics(t, tau, points):
+def instant_screw_characteristics(wheels, t, tau, points):
     """Roll-centre height, anti-dive/anti-lift tangents and installation ratio.
 
     tau: (n, 6) rates of (w, t) per mm of wheel travel. points: dict with the contact
-    centre "hp21", wheel centre "hp9", damper bottom "hp44" and top mount "hp7" (n, 3).
+    centre "hp21", the wheel centre "hp9" and the damper's points (roles damper_lower
+    on the knuckle, damper_upper on the chassis), (n, 3) each.
     * rch_mm: the front-view instant-centre line is perpendicular to the contact
       centre's velocity; its height at the centre plane y = 0 above the ground.
     * anti_dive_tan / anti_lift_tan: side-view slope of the line from the contact
       centre / wheel centre to the side-view instant centre, = v_x / v_z of that point
       (+ when the instant centre is behind and above: anti-dive for a front axle).
-    * ir: wheel travel / damper compression (hp7-hp44), instantaneous.
+    * ir: wheel travel / damper compression, instantaneous (MacPherson: hp7-hp44).
     """
     w, tdot = tau[:, :3], tau[:, 3:]
 
@@ -111,8 +120,9 @@ def instant_screw_characteristics(t, tau, points):
     vc = velocity(c)
     vw = velocity(points["hp9"])
     rch = c[:, 1] * vc[:, 1] / vc[:, 2]
-    strut = points["hp44"] - points["hp7"]
-    dlen = (strut * velocity(points["hp44"])).sum(1) / np.linalg.norm(strut, axis=1)
+    lower = wheels.at(points, "damper_lower")
+    strut = lower - wheels.at(points, "damper_upper")
+    dlen = (strut * velocity(lower)).sum(1) / np.linalg.norm(strut, axis=1)
     return {"rch_mm": rch, "ir": -1.0 / dlen,
             "anti_dive_tan": vc[:, 0] / vc[:, 2], "anti_lift_tan": vw[:, 0] / vw[:, 2]}
 
@@ -121,15 +131,16 @@ def vertical_characteristics(wheels, points, axis, t, tau):
     """All vertical-sweep characteristics (dict key -> (n,)), keys as in DESIGN.md."""
     out, scrub, trail = _pose(wheels, points, axis)
     out.update(scrub_mm=scrub, trail_mm=trail)
-    out.update(instant_screw_characteristics(t, tau, points))
+    out.update(instant_screw_characteristics(wheels, t, tau, points))
     return out
 
 
-def arm_angle(hp6, hp7, hp12, hp14):
-    """Track rod (hp14->hp12) to steering arm (kingpin-axis foot of hp12 -> hp12), deg."""
-    u = (hp7 - hp6) / np.linalg.norm(hp7 - hp6, axis=1, keepdims=True)
-    foot = hp6 + ((hp12 - hp6) * u).sum(1)[:, None] * u
-    v1, v2 = hp12 - hp14, hp12 - foot
+def arm_angle(lower, upper, outer, inner):
+    """Track rod (inner -> outer tie-rod point, hp14 -> hp12) to steering arm (foot of
+    the outer point on the kingpin axis lower -> upper -> outer point), deg."""
+    u = (upper - lower) / np.linalg.norm(upper - lower, axis=1, keepdims=True)
+    foot = lower + ((outer - lower) * u).sum(1)[:, None] * u
+    v1, v2 = outer - inner, outer - foot
     cos = (v1 * v2).sum(1) / (np.linalg.norm(v1, axis=1) * np.linalg.norm(v2, axis=1))
     return np.degrees(np.arccos(np.clip(cos, -1, 1)))
 
@@ -165,6 +176,7 @@ def steering_characteristics(wheels, points, axis):
     out = {"steer_left_deg": left, "steer_right_deg": right,
            "steer_inner_deg": inner, "steer_outer_deg": outer,
            "ackermann_pct": ackermann_pct(inner, outer, track0, wheels.wheelbase),
-           "arm_angle_deg": arm_angle(points["hp6"], points["hp7"], points["hp12"], points["hp14"])}
+           "arm_angle_deg": arm_angle(*(wheels.at(points, role) for role in
+                                        ("kingpin_lower", "kingpin_upper", "tierod_outer", "tierod_inner")))}
     out.update(pose_characteristics(wheels, points, axis))
     return out

@@ -11,11 +11,9 @@ import numpy as np
 from . import characteristics as ch
 from .continuation import LaneLimits, solve_targets, tangent
 from .errors import DesignError
-from .knuckle import Mechanism
 from .results import GAIN_KEYS, GAIN_TRAVEL_MM, SweepResult
 
 STEER_MODES = {"ground": "ground", "thesis": "ball_joint"}
-MECHANISM_CODES = ("hp3", "hp4", "hp6", "hp7", "hp9", "hp12", "hp14", "hp20", "hp21", "hp44", "hp46")
 
 
 def _limits(design):
@@ -78,8 +76,8 @@ def _solve(designs, hold, swept, values, fixed=None, starts=None):
     for d, v in zip(designs, values):
         lanes += [d, d]
         targets += [np.unique(v[v > 0]), np.unique(v[v < 0])[::-1]]
-    mech = Mechanism(lanes, hold, swept, np.repeat([f[0] for f in fixed], 2),
-                     np.repeat([f[1] for f in fixed], 2))
+    mech = mechanism_type(designs).Mechanism(lanes, hold, swept, np.repeat([f[0] for f in fixed], 2),
+                                             np.repeat([f[1] for f in fixed], 2))
     start = None
     if starts is not None:
         start = (np.repeat(np.array([s[0] for s in starts]), 2, axis=0),
@@ -88,19 +86,33 @@ def _solve(designs, hold, swept, values, fixed=None, starts=None):
     return Solved(mech, values, paths, starts)
 
 
+def mechanism_type(designs):
+    """The one mechanism module of ``designs`` (engine.mechanisms); they must share it."""
+    kinds = {d.suspension for d in designs}
+    if len(kinds) > 1:
+        raise DesignError(f"designs of different suspension types ({', '.join(sorted(kinds))}) "
+                          "cannot be solved in one batch")
+    return designs[0].mechanism
+
+
+def _own_codes(mech):
+    return {*mech.KNUCKLE_CODES, *mech.CHASSIS_CODES, mech.RACK_CODE, "hp21"}
+
+
 def mechanism_points(designs, counts, R, t, rack):
     """The mechanism's hardpoints (ISO, (m, 3) each) at stacked poses and rack travel (m,).
 
-    Knuckle points move with the knuckle, hp14 with the rack in y, chassis points stay;
-    hp21 is the tyre contact centre: the lowest point of the wheel disc.
+    Knuckle points move with the knuckle, the rack point with the rack in y, chassis
+    points stay; hp21 is the tyre contact centre: the lowest point of the wheel disc.
     """
+    mech = mechanism_type(designs)
     rows = lambda c: np.repeat(np.array([d.points_iso[c] for d in designs]), counts, 0)  # noqa: E731
     out = {}
-    for code in ("hp6", "hp9", "hp12", "hp20", "hp44", "hp46"):
+    for code in mech.KNUCKLE_CODES:
         out[code] = np.einsum("nij,nj->ni", R, rows(code)) + t
-    for code in ("hp3", "hp4", "hp7"):
+    for code in mech.CHASSIS_CODES:
         out[code] = rows(code)
-    out["hp14"] = rows("hp14") + np.outer(rack, [0.0, 1.0, 0.0])
+    out[mech.RACK_CODE] = rows(mech.RACK_CODE) + np.outer(rack, [0.0, 1.0, 0.0])
     wheels = ch.Wheels.of(designs, counts)
     axis = np.einsum("nij,nj->ni", R, wheels.spin0)
     out["hp21"] = ch.contact_point(wheels.radius, out["hp9"], axis)
@@ -109,23 +121,24 @@ def mechanism_points(designs, counts, R, t, rack):
 
 def other_points(design, R, t, rack):
     """The design's other hardpoints (ISO) by body: knuckle points move with the knuckle,
-    hp36 ("strut") stays on the strut axis at its distance from hp7, "rack" points shift
-    in y, chassis points and points of unknown body stay where they are."""
-    p0 = design.points_iso
-    u0 = (p0["hp7"] - p0["hp44"]) / np.linalg.norm(p0["hp7"] - p0["hp44"])
+    "rack" points shift in y, points of the type's other bodies move as its mechanism
+    module says (MacPherson: hp36 on the strut axis), chassis points and points of
+    unknown body stay where they are."""
+    mech = design.mechanism
+    own = _own_codes(mech)
     out = {}
-    for code, p in p0.items():
-        if code in MECHANISM_CODES:
+    for code, p in design.points_iso.items():
+        if code in own:
             continue
         body = design.bodies.get(code)
         if body == "knuckle":
             out[code] = R @ p + t
-        elif body == "strut":
-            out[code] = p0["hp7"] + ((p - p0["hp7"]) @ u0) * (R @ u0)
         elif body == "rack":
             out[code] = p + np.outer(rack, [0.0, 1.0, 0.0])
-        else:
+        elif body in (None, "chassis"):
             out[code] = np.repeat(p[None], len(t), 0)
+        else:
+            out[code] = mech.move_body_point(design, body, p, R, t)
     return out
 
 

@@ -137,3 +137,31 @@ def test_bad_frame_and_files(standin_raw, tmp_path):
 def test_bad_steer_mode(standin_raw):
     with pytest.raises(engine.DesignError, match="steering mode"):
         engine.steering(engine.load_design(standin_raw), mode="sideways")
+
+
+def test_suspension_type(standin_raw):
+    """The type is named in the design; MacPherson is the default; an unknown one is refused."""
+    assert engine.load_design(standin_raw).suspension == "macpherson"
+    standin_raw["suspension"] = "macpherson"
+    assert engine.load_design(standin_raw).mechanism.NAME == "macpherson"
+    standin_raw["suspension"] = "trailing_arm"
+    with pytest.raises(engine.DesignError, match="suspension 'trailing_arm' is not one of macpherson"):
+        engine.load_design(standin_raw)
+
+
+def test_every_mechanism_module_has_the_whole_contract():
+    """What sweeps, characteristics and design.py take from a suspension type's module."""
+    from engine.mechanisms import MECHANISMS, base
+    roles = {"kingpin_lower", "kingpin_upper", "damper_lower", "damper_upper", "tierod_outer",
+             "tierod_inner", "wheel_centre"}
+    for name, module in MECHANISMS.items():
+        assert module.NAME == name
+        assert set(module.ROLES) == roles
+        assert issubclass(module.Mechanism, base.RigidKnuckle)
+        assert {"hp9", "hp20", "hp21"} <= set(module.HARDPOINT_NAMES)
+        assert set(module.REQUIRED_CODES) <= set(module.HARDPOINT_NAMES)
+        assert set(module.ROLES.values()) <= set(module.HARDPOINT_NAMES)
+        assert set(module.KNUCKLE_CODES) | set(module.CHASSIS_CODES) | {module.RACK_CODE} \
+            <= set(module.HARDPOINT_NAMES)
+        for fn in ("check_geometry", "derive", "move_body_point"):
+            assert callable(getattr(module, fn))

@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 import engine
-from engine.knuckle import HOLDS, Mechanism
+from engine.mechanisms.base import HOLDS
+from engine.mechanisms.macpherson import Mechanism
 from engine.rotation import expmap
 
 KNUCKLE = ("hp6", "hp9", "hp12", "hp20", "hp44", "hp46")

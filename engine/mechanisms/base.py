@@ -1,0 +1,99 @@
+"""What every suspension type shares: the rigid knuckle, its driver and its wheel.
+
+A mechanism module (one per suspension type, e.g. ``macpherson``) describes its
+hardpoints (codes, names, bodies, which are required), checks a design's geometry,
+derives its extra points, and provides a :class:`RigidKnuckle` subclass with the five
+constraint equations of its links. This base class holds what does not depend on the
+type:
+
+* the unknowns: the knuckle pose (R, t), world point = R @ p_design + t, so R = I,
+  t = 0 at design; Newton updates are a small rotation vector dw and a translation dt
+  (R <- exp([dw]x) R, t <- t + dt) and the Jacobian rows are with respect to (dw, dt);
+* equation 5, the driver ("hold"): wheel-centre z (vertical travel), tyre-contact z at
+  ground (steering, "ground") or the lower ball joint's z (steering, "thesis");
+* the sweep parameter s: the driver offset in mm (swept="travel") or the rack
+  displacement in +Y ISO, mm (swept="rack"); the other one is fixed per lane.
+
+Everything is vectorised over a leading axis of lanes (designs x directions). The
+continuation (engine.continuation) only uses ``n``, ``evaluate`` and ``residual_mm``.
+"""
+import numpy as np
+
+HOLDS = ("wheel_centre", "ground", "ball_joint")
+EZ = np.array([0.0, 0.0, 1.0])
+
+
+class RigidKnuckle:
+    """Constant data of n lanes of a rigid-knuckle mechanism (one design may fill several).
+
+    designs: list of engine.Design (one per lane, all of this suspension type). hold:
+    driver kind (HOLDS). swept: "travel" or "rack". hold_mm / rack_mm: the fixed value
+    of the other one, per lane. Subclasses set ``ball_joint`` (the code whose z the
+    "ball_joint" hold keeps) and fill their own constants in ``_setup``.
+    """
+
+    ball_joint = "hp6"
+
+    def __init__(self, designs, hold, swept, hold_mm=0.0, rack_mm=0.0):
+        if hold not in HOLDS:
+            raise ValueError(f"hold must be one of {HOLDS}")
+        self.hold, self.swept = hold, swept
+        pts = [d.points_iso for d in designs]
+        g = lambda c: np.array([p[c] for p in pts])  # noqa: E731 (n, 3)
+        self.n = len(designs)
+        spin = g("hp9") - g("hp20")
+        self.spin_axis = spin / np.linalg.norm(spin, axis=1, keepdims=True)  # outboard
+        self.radius = np.array([d.settings.tyre_loaded_radius_mm for d in designs])
+        self.ground_z = g("hp21")[:, 2]
+        held = self.ball_joint if hold == "ball_joint" else "hp9"
+        self.held_point = g(held)  # knuckle point whose height the driver sets
+        self.hold_ref = {"wheel_centre": g("hp9")[:, 2], "ground": self.ground_z,
+                         "ball_joint": g(self.ball_joint)[:, 2]}[hold]
+        self.hold_mm = np.broadcast_to(np.asarray(hold_mm, float), (self.n,)).copy()
+        self.rack_mm = np.broadcast_to(np.asarray(rack_mm, float), (self.n,)).copy()
+        self._setup(g)
+
+    def _setup(self, g):
+        """Type-specific constants from g(code) -> (n, 3) design points (ISO)."""
+        raise NotImplementedError
+
+    def spin(self, R, lanes=slice(None)):
+        """Outboard unit spin axis (m, 3) at poses R."""
+        return np.einsum("nij,nj->ni", R, self.spin_axis[lanes])
+
+    def drivers(self, s, lanes):
+        """(driver offset, rack) per lane for sweep parameter values s."""
+        if self.swept == "travel":
+            return s, self.rack_mm[lanes]
+        return self.hold_mm[lanes], s
+
+    def drive(self, R, t, held, hold_off, lanes, F, J):
+        """Fill row 5 (the driver) of F (m, 6) and J (m, 6, 6) in place.
+
+        held: world position (m, 3) of the held knuckle point (wheel centre or ball joint).
+        Row 5 is z(held) - (reference + offset); for the "ground" hold the contact centre
+        (lowest point of the wheel disc) is held instead of the wheel centre.
+        """
+        J[:, 5, :3] = np.cross(held - t, EZ)
+        J[:, 5, 3:] = EZ
+        F[:, 5] = held[:, 2] - (self.hold_ref[lanes] + hold_off)
+        if self.hold == "ground":
+            axis = self.spin(R, lanes)
+            sin_tilt = np.sqrt(1.0 - axis[:, 2] ** 2)
+            F[:, 5] -= self.radius[lanes] * sin_tilt
+            # d(-radius * sqrt(1 - a_z^2)) = radius * a_z / sqrt(1 - a_z^2) * (a x ez) . dw
+            k = self.radius[lanes] * axis[:, 2] / sin_tilt
+            J[:, 5, 0] += k * axis[:, 1]
+            J[:, 5, 1] -= k * axis[:, 0]
+
+    def hold_z(self, R, t, lanes=slice(None)):
+        """Height (mm) of the held point: wheel centre, tyre contact or ball joint."""
+        z = (self.held_point[lanes, None] @ R.transpose(0, 2, 1))[:, 0, 2] + t[:, 2]
+        if self.hold == "ground":
+            z = z - self.radius[lanes] * np.sqrt(1.0 - self.spin(R, lanes)[:, 2] ** 2)
+        return z
+
+    def driver_error(self, R, t, s, lanes=slice(None)):
+        """Error of the driver equation per lane, mm."""
+        hold_off, _ = self.drivers(s, lanes)
+        return self.hold_z(R, t, lanes) - self.hold_ref[lanes] - hold_off

@@ -1,0 +1,184 @@
+"""MacPherson strut (DESIGN.md, "Mechanism"; thesis ch. 2.3-2.7): hardpoints and equations.
+
+Bodies: the lower arm (chassis bushes hp3, hp4; ball joint hp6), the knuckle with the
+strut's lower part (hp6, hp9, hp12, hp44, derived hp20, hp46), the strut's upper part
+turning in the top mount hp7 (chassis), the tie rod hp12-hp14 with hp14 on the rack.
+
+Rigid-knuckle formulation (engine.mechanisms.base): six equations per lane, all in mm so
+the residual reads as a length error:
+  0, 1  lower ball joint hp6 on the lower-arm circle: |hp6-hp3| and |hp6-hp4| fixed
+  2, 3  the knuckle's strut axis passes through the top mount hp7 (two normals)
+  4     tie-rod length |hp12 - hp14| fixed, hp14 moved by the rack in y
+  5     the driver (base class): wheel-centre z, tyre-contact z at ground, or hp6 z
+Roles for the characteristics: kingpin axis hp6 -> hp7, damper hp44 -> hp7.
+"""
+import numpy as np
+
+from ..errors import DesignError
+from ..rotation import cross
+from .base import RigidKnuckle
+
+NAME = "macpherson"
+HARDPOINT_NAMES = {
+    "hp3": "lower arm front bush",
+    "hp4": "lower arm rear bush",
+    "hp6": "lower ball joint",
+    "hp7": "strut top mount",
+    "hp9": "wheel centre",
+    "hp12": "tie rod outer",
+    "hp14": "tie rod inner",
+    "hp36": "strut aligning point",
+    "hp44": "damper bottom",
+    "hp20": "spindle axis point",
+    "hp21": "tyre contact point",
+    "hp46": "auxiliary point",
+}
+REQUIRED_CODES = ("hp3", "hp4", "hp6", "hp7", "hp9", "hp12", "hp14", "hp44")
+DERIVED_CODES = ("hp20", "hp21", "hp46")
+#: bodies a point of this type may be given (design JSON "bodies", Input's Body column)
+BODIES = ("knuckle", "chassis", "rack", "strut")
+DEFAULT_BODIES = {
+    "hp3": "chassis", "hp4": "chassis", "hp7": "chassis",
+    "hp6": "knuckle", "hp9": "knuckle", "hp12": "knuckle", "hp44": "knuckle",
+    "hp20": "knuckle", "hp46": "knuckle", "hp14": "rack", "hp36": "strut",
+}
+#: what the characteristics need, by role
+ROLES = {"kingpin_lower": "hp6", "kingpin_upper": "hp7", "damper_lower": "hp44",
+         "damper_upper": "hp7", "tierod_outer": "hp12", "tierod_inner": "hp14",
+         "wheel_centre": "hp9"}
+#: points the solver moves with the knuckle / keeps on the chassis; the rack point
+KNUCKLE_CODES = ("hp6", "hp9", "hp12", "hp20", "hp44", "hp46")
+CHASSIS_CODES = ("hp3", "hp4", "hp7")
+RACK_CODE = "hp14"
+_MIN_LENGTH_MM = 0.1
+_STRUT_LINE_TOLERANCE_MM = 0.5
+
+
+def _length(p, a, b, what):
+    d = float(np.linalg.norm(p[a] - p[b]))
+    if d < _MIN_LENGTH_MM:
+        raise DesignError(f"{a} and {b} coincide ({d:.3g} mm apart): zero-length {what}")
+    return d
+
+
+def check_geometry(p):
+    """Refuse a design whose links are degenerate (p: code -> ISO point, mm)."""
+    _length(p, "hp3", "hp4", "lower arm pivot axis (coincident lower-arm bushes)")
+    _length(p, "hp6", "hp3", "lower arm front link")
+    _length(p, "hp6", "hp4", "lower arm rear link")
+    _length(p, "hp12", "hp14", "tie rod")
+    _length(p, "hp7", "hp44", "strut (damper)")
+    axis = (p["hp4"] - p["hp3"]) / np.linalg.norm(p["hp4"] - p["hp3"])
+    off = p["hp6"] - p["hp3"]
+    if np.linalg.norm(off - (off @ axis) * axis) < _MIN_LENGTH_MM:
+        raise DesignError("hp6 lies on the lower-arm pivot axis hp3-hp4: the lower arm has no lever")
+    if "hp36" in p:
+        u = p["hp7"] - p["hp36"]
+        if np.linalg.norm(u) < _MIN_LENGTH_MM:
+            raise DesignError("hp36 and hp7 coincide: the strut axis is undefined")
+        u = u / np.linalg.norm(u)
+        r = p["hp44"] - p["hp7"]
+        miss = float(np.linalg.norm(r - (r @ u) * u))
+        if miss > _STRUT_LINE_TOLERANCE_MM:
+            raise DesignError(
+                f"hp44 is {miss:.2f} mm off the strut axis hp36-hp7: the knuckle's strut axis "
+                "cannot pass through the top mount hp7")
+
+
+def derive(p):
+    """The type's own derived points: hp46, 10 % of the way from hp44 towards hp7."""
+    p["hp46"] = p["hp44"] + 0.1 * (p["hp7"] - p["hp44"])
+
+
+def move_body_point(design, body, p, R, t):
+    """Positions (m, 3) over poses R (m, 3, 3), t (m, 3) of a point p (ISO) on a body
+    of this type that is not the knuckle, chassis or rack: "strut" points (hp36) stay on
+    the strut axis at their design distance from the top mount hp7."""
+    p0 = design.points_iso
+    u0 = (p0["hp7"] - p0["hp44"]) / np.linalg.norm(p0["hp7"] - p0["hp44"])
+    return p0["hp7"] + ((p - p0["hp7"]) @ u0) * (R @ u0)
+
+
+# knuckle body points carried in the formulation, in this order
+BODY_CODES = ("hp6", "hp44", "hp12", "hp9")
+_HP6, _HP44, _HP12, _HP9 = range(4)
+
+
+def _perpendiculars(u):
+    """Two unit vectors (n, 2, 3) perpendicular to unit vectors u (n, 3) and to each other."""
+    helper = np.where(np.abs(u[:, :1]) < 0.9, np.array([[1.0, 0, 0]]), np.array([[0, 1.0, 0]]))
+    e1 = cross(u, helper)
+    e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
+    return np.stack([e1, cross(u, e1)], axis=1)
+
+
+class Mechanism(RigidKnuckle):
+    """n lanes of the MacPherson mechanism (see the module doc for the equations)."""
+
+    ball_joint = "hp6"
+
+    def _setup(self, g):
+        self.body = np.stack([g(c) for c in BODY_CODES], axis=1)  # (n, 4, 3)
+        self.hp7 = g("hp7")
+        # the three distance constraints: hp6-hp3, hp6-hp4, hp12-hp14 (hp14 before rack)
+        self.anchor = np.stack([g("hp3"), g("hp4"), g("hp14")], axis=1)  # (n, 3, 3)
+        self.length = np.linalg.norm(self.body[:, [_HP6, _HP6, _HP12]] - self.anchor, axis=2)
+        strut = self.hp7 - self.body[:, _HP44]
+        self.strut_dir = strut / np.linalg.norm(strut, axis=1, keepdims=True)
+        self.strut_normals = _perpendiculars(self.strut_dir)  # (n, 2, 3), knuckle-fixed
+        self._held = _HP6 if self.hold == "ball_joint" else _HP9
+
+    def world(self, R, t, lanes=slice(None)):
+        """World coordinates (m, 4, 3) of the body points hp6, hp44, hp12, hp9."""
+        return self.body[lanes] @ R.transpose(0, 2, 1) + t[:, None, :]
+
+    def _anchors(self, rack, lanes):
+        Q = self.anchor[lanes].copy()
+        Q[:, 2, 1] += rack
+        return Q
+
+    def evaluate(self, R, t, s, lanes=slice(None)):
+        """Residuals F (m, 6), Jacobian J (m, 6, 6) wrt (dw, dt), and dF/ds (m, 6).
+
+        s: sweep parameter per lane (mm): driver offset for swept="travel", rack for "rack".
+        Row k of J is [a_k x b_k, b_k]: b_k is the constraint's gradient with respect to
+        the moving point and a_k that point's lever arm from the pose origin t.
+        """
+        m = R.shape[0]
+        hold_off, rack = self.drivers(s, lanes)
+        P = self.world(R, t, lanes)
+        L = self.length[lanes]
+        D = P[:, [_HP6, _HP6, _HP12]] - self._anchors(rack, lanes)
+        grad = D / L[:, :, None]
+        E = self.strut_normals[lanes] @ R.transpose(0, 2, 1)  # (m, 2, 3)
+        gap = self.hp7[lanes] - P[:, _HP44]
+        F = np.empty((m, 6))
+        F[:, [0, 1, 4]] = 0.5 * ((D * grad).sum(2) - L)
+        F[:, 2:4] = (E * gap[:, None, :]).sum(2)
+        arms = np.concatenate([P[:, [_HP6, _HP6, _HP12]], self.hp7[lanes, None]], 1)
+        arms -= t[:, None, :]
+        A = arms[:, [0, 1, 3, 3, 2]]
+        B = np.empty((m, 5, 3))
+        B[:, [0, 1, 4]] = grad
+        B[:, 2:4] = -E
+        J = np.empty((m, 6, 6))
+        J[:, :5, :3] = cross(A, B)
+        J[:, :5, 3:] = B
+        self.drive(R, t, P[:, self._held], hold_off, lanes, F, J)
+        dFds = np.zeros((m, 6))
+        if self.swept == "rack":
+            dFds[:, 4] = -grad[:, 2, 1]
+        else:
+            dFds[:, 5] = -1.0
+        return F, J, dFds
+
+    def residual_mm(self, R, t, s, lanes=slice(None)):
+        """Largest constraint error per lane, mm, from exact distances (not the Newton form)."""
+        _, rack = self.drivers(s, lanes)
+        P = self.world(R, t, lanes)
+        D = P[:, [_HP6, _HP6, _HP12]] - self._anchors(rack, lanes)
+        errs = np.linalg.norm(D, axis=2) - self.length[lanes]
+        u = np.einsum("nij,nj->ni", R, self.strut_dir[lanes])
+        off_strut = np.linalg.norm(cross(u, self.hp7[lanes] - P[:, _HP44]), axis=1)
+        held = self.driver_error(R, t, s, lanes)
+        return np.max(np.abs(np.column_stack([errs, off_strut, held])), axis=1)
