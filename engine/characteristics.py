@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .design import lowest_direction
+from .mechanisms.base import arm_velocity
 from .rotation import cross
 
 
@@ -27,7 +28,10 @@ class Wheels:
     side: +1 left wheel / -1 right (n,); radius: tyre loaded radius, mm (n,);
     wc0: design wheel centre, ISO (n, 3); spin0: design outboard spin axis (n, 3);
     wheelbase: mm (n,); roles: the suspension type's role -> hardpoint code
-    (engine.mechanisms, e.g. "kingpin_upper" -> "hp7"), one type per call.
+    (engine.mechanisms, e.g. "kingpin_upper" -> "hp7"), one type per call; arms: the
+    type's arms, body -> (front pivot, rear pivot, ball joint) codes; carriers: role ->
+    body per row (n,) for the roles whose body each design chooses (the type's
+    CARRIED_CODES; the others are on the knuckle or the chassis); rear: rear axle (n,).
     """
     side: np.ndarray
     radius: np.ndarray
@@ -35,6 +39,9 @@ class Wheels:
     spin0: np.ndarray
     wheelbase: np.ndarray
     roles: dict
+    arms: dict
+    carriers: dict
+    rear: np.ndarray
 
     @classmethod
     def of(cls, designs, counts):
@@ -43,13 +50,34 @@ class Wheels:
             return np.repeat(np.asarray(values, float), counts, axis=0)
         p = [d.points_iso for d in designs]
         spin = np.array([q["hp9"] - q["hp20"] for q in p])
+        mech = designs[0].mechanism
+        carriers = {role: np.repeat([d.bodies[code] for d in designs], counts)
+                    for role, code in mech.ROLES.items() if code in mech.CARRIED_CODES}
         return cls(rows([d.side for d in designs]), rows([d.settings.tyre_loaded_radius_mm for d in designs]),
                    rows([q["hp9"] for q in p]), rows(spin / np.linalg.norm(spin, axis=1, keepdims=True)),
-                   rows([d.settings.wheelbase_mm for d in designs]), designs[0].mechanism.ROLES)
+                   rows([d.settings.wheelbase_mm for d in designs]), mech.ROLES, mech.ARMS, carriers,
+                   np.repeat([d.axle == "rear" for d in designs], counts))
 
     def at(self, points, role):
         """The points (n, 3) of the hardpoint playing ``role``."""
         return points[self.roles[role]]
+
+    def velocity(self, points, role, knuckle_velocity):
+        """Velocity (n, 3) of the point playing ``role``, a point on the knuckle or, in the
+        rows whose carrier is an arm, on that arm (it follows the arm's ball joint:
+        mechanisms.base.arm_velocity).
+
+        knuckle_velocity: x (n, 3) -> velocity of the knuckle-fixed point at x.
+        """
+        v = knuckle_velocity(self.at(points, role))
+        carrier = self.carriers.get(role)
+        if carrier is not None:
+            for arm, (front, rear, ball) in self.arms.items():
+                on = carrier == arm
+                if on.any():
+                    v[on] = arm_velocity(points[front][on], points[rear][on], points[ball][on],
+                                         knuckle_velocity(points[ball])[on], self.at(points, role)[on])
+        return v
 
 
 def wheel_angles(side, axis):
@@ -99,17 +127,22 @@ def pose_characteristics(wheels, points, axis):
 
 
 def instant_screw_characteristics(wheels, t, tau, points):
-    """Roll-centre height, anti-dive/anti-lift tangents and installation ratio.
+    """Roll-centre height, anti-dive/anti-lift tangents and installation ratios.
 
     tau: (n, 6) rates of (w, t) per mm of wheel travel. points: dict with the contact
-    centre "hp21", the wheel centre "hp9" and the damper's points (roles damper_lower
-    on the knuckle, damper_upper on the chassis), (n, 3) each.
+    centre "hp21", the wheel centre "hp9" and the damper's (and spring's) points:
+    roles damper_lower (the knuckle or an arm, see Wheels.velocity), damper_upper (the
+    chassis), (n, 3) each.
     * rch_mm: the front-view instant-centre line is perpendicular to the contact
       centre's velocity; its height at the centre plane y = 0 above the ground.
     * anti_dive_tan / anti_lift_tan: side-view slope of the line from the contact
       centre / wheel centre to the side-view instant centre, = v_x / v_z of that point
       (+ when the instant centre is behind and above: anti-dive for a front axle).
-    * ir: wheel travel / damper compression, instantaneous (MacPherson: hp7-hp44).
+    * anti_squat_tan (when a row is a rear axle): slope of the line from the wheel
+      centre to the side-view instant centre, + when the instant centre is ahead and
+      above (= -anti_lift_tan: the wheel centre moves rearward in bump).
+    * ir: wheel travel / damper compression, instantaneous (MacPherson: hp7-hp44);
+      ir_spring the same for the spring, where the type has spring roles.
     """
     w, tdot = tau[:, :3], tau[:, 3:]
 
@@ -120,11 +153,17 @@ def instant_screw_characteristics(wheels, t, tau, points):
     vc = velocity(c)
     vw = velocity(points["hp9"])
     rch = c[:, 1] * vc[:, 1] / vc[:, 2]
-    lower = wheels.at(points, "damper_lower")
-    strut = lower - wheels.at(points, "damper_upper")
-    dlen = (strut * velocity(lower)).sum(1) / np.linalg.norm(strut, axis=1)
-    return {"rch_mm": rch, "ir": -1.0 / dlen,
-            "anti_dive_tan": vc[:, 0] / vc[:, 2], "anti_lift_tan": vw[:, 0] / vw[:, 2]}
+    out = {"rch_mm": rch}
+    for key, role in (("ir", "damper"), ("ir_spring", "spring")):
+        if f"{role}_lower" in wheels.roles:
+            lower = wheels.at(points, f"{role}_lower")
+            strut = lower - wheels.at(points, f"{role}_upper")
+            dlen = (strut * wheels.velocity(points, f"{role}_lower", velocity)).sum(1) / np.linalg.norm(strut, axis=1)
+            out[key] = -1.0 / dlen
+    out.update(anti_dive_tan=vc[:, 0] / vc[:, 2], anti_lift_tan=vw[:, 0] / vw[:, 2])
+    if wheels.rear.any():
+        out["anti_squat_tan"] = -out["anti_lift_tan"]
+    return out
 
 
 def vertical_characteristics(wheels, points, axis, t, tau):

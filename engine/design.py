@@ -6,8 +6,11 @@ Y left, Z up), mm, any origin; y = 0 is the vehicle centre plane. The side (left
 right wheel) is found from the sign of the wheel centre's y; the engine handles both.
 
 The suspension type (design JSON "suspension", default "macpherson") names the
-mechanism module (engine.mechanisms) whose hardpoint codes, bodies and geometry checks
-apply. Derived points (thesis appendix C, done exactly for either side), for every type:
+mechanism module (engine.mechanisms) whose hardpoint codes (or their descriptive role
+names, e.g. "upper_ball"), bodies, options (double wishbone: "damper_on", "spring_on")
+and geometry checks apply. For every type: "steered" (default true; false: the tie rod
+is a toe link whose inner point is fixed to the body, and there is no rack travel) and
+"axle" ("front" | "rear"; default "front", "rear" for an unsteered design). Derived points (thesis appendix C, done exactly for either side), for every type:
 * hp20 spindle-axis point: 100 mm inboard of hp9 along the spin axis set by the static
   camber (+ top outward) and static toe (+ toe-in).
 * hp21 tyre contact point: hp9 + loaded radius along the wheel plane's lowest direction.
@@ -15,7 +18,7 @@ and the type's own (MacPherson: hp46, 10 % of the way from hp44 towards hp7).
 """
 import json
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -27,6 +30,7 @@ from .mechanisms import MECHANISMS
 from .settings import Settings, settings_from_dict
 
 SPINDLE_OFFSET_MM = 100.0
+AXLES = ("front", "rear")
 _MIN_LENGTH_MM = 0.1
 
 
@@ -37,7 +41,9 @@ class Design:
     points_iso: code -> (3,) ISO coordinates, including the derived points.
     bodies: code -> a body of the suspension type ("knuckle", "chassis", "rack", ...) or
     None (unknown: carried through unchanged). side: +1 for the left wheel (y > 0 in
-    ISO), -1 for the right. suspension: the type's name (engine.mechanisms).
+    ISO), -1 for the right. suspension: the type's name (engine.mechanisms). axle:
+    "front" | "rear". steered: False when hp14 is fixed to the body (a toe link).
+    options: the type's own options, resolved (double wishbone: damper_on, spring_on).
     """
     frame: str
     points_iso: dict
@@ -45,6 +51,9 @@ class Design:
     bodies: dict
     side: int
     suspension: str = DEFAULT_SUSPENSION
+    axle: str = "front"
+    steered: bool = True
+    options: dict = field(default_factory=dict)
 
     @property
     def mechanism(self):
@@ -68,7 +77,8 @@ class Design:
         """The same suspension on the other side of the car (mirror in y = 0)."""
         flip = np.array([1.0, -1.0, 1.0])
         return Design(self.frame, {c: p * flip for c, p in self.points_iso.items()},
-                      self.settings, dict(self.bodies), -self.side, self.suspension)
+                      self.settings, dict(self.bodies), -self.side, self.suspension, self.axle,
+                      self.steered, dict(self.options))
 
 
 def spin_axis_outboard(camber_deg, toe_deg, side):
@@ -100,9 +110,10 @@ def _derive(p, s, side, mech):
 def load_design(source):
     """Build a Design from a design-JSON path, a JSON string's parsed dict, or a dict.
 
-    dict form: {"frame": "cevt"|"iso", "suspension": "macpherson" (default),
-    "hardpoints": {code: [x, y, z]}, "settings": {...},
-    "bodies": {code: body} (optional, for extra points)}.
+    dict form: {"frame": "cevt"|"iso", "suspension": "macpherson" (default) |
+    "double_wishbone", "hardpoints": {code or role name: [x, y, z]}, "settings": {...},
+    "bodies": {code: body} (optional, for extra points), "steered": true|false,
+    "axle": "front"|"rear", and the type's options (e.g. "damper_on")}.
     Raises DesignError naming the hardpoint or setting at fault.
     """
     if isinstance(source, (str, Path)):
@@ -128,9 +139,11 @@ def load_design(source):
         raise DesignError(f"suspension {suspension!r} is not one of {', '.join(MECHANISMS)}")
     mech = MECHANISMS[suspension]
     settings = settings_from_dict(raw.get("settings", {}))
+    hps = _codes(hps, mech)
     for code in mech.REQUIRED_CODES:
         if code not in hps or hps[code] is None:
             raise DesignError(f"hardpoint {code} ({mech.HARDPOINT_NAMES[code]}) is missing")
+    steered, axle, opts = _options(raw, mech)
     p = {str(c): to_iso(_point(c, v), frame) for c, v in hps.items()
          if c not in mech.DERIVED_CODES and v is not None}
     wc_y = p["hp9"][1]
@@ -139,14 +152,42 @@ def load_design(source):
     side = 1 if wc_y > 0 else -1
     mech.check_geometry(p)
     _derive(p, settings, side, mech)
-    bodies = dict(mech.DEFAULT_BODIES)
+    fixed = mech.default_bodies(opts)
+    if not steered:
+        fixed[mech.RACK_CODE] = "chassis"
+    bodies = dict(fixed)
     for code, body in (raw.get("bodies") or {}).items():
         if body not in mech.BODIES:
             raise DesignError(f"hardpoint {code}: body {body!r} is not one of {', '.join(mech.BODIES)}")
-        if code in mech.DEFAULT_BODIES:
-            raise DesignError(f"hardpoint {code}: its body is fixed by the mechanism "
-                              f"({mech.DEFAULT_BODIES[code]})")
+        if code in fixed:
+            raise DesignError(f"hardpoint {code}: its body is fixed by the mechanism ({fixed[code]})")
         bodies[code] = body
     for code in p:
         bodies.setdefault(code, None)
-    return Design(frame, p, settings, bodies, side, suspension)
+    return Design(frame, p, settings, bodies, side, suspension, axle, steered, opts)
+
+
+def _codes(hps, mech):
+    """The hardpoints table with the type's descriptive role names replaced by codes."""
+    out = {}
+    for key, value in hps.items():
+        code = mech.ALIASES.get(key, key)
+        if code in out:
+            raise DesignError(f"hardpoint {code} is given twice (as {code} and as {key})")
+        out[code] = value
+    return out
+
+
+def _options(raw, mech):
+    """(steered, axle, the type's options) from the design JSON, validated."""
+    for other in MECHANISMS.values():
+        for name in other.OPTION_NAMES:
+            if name in raw and name not in mech.OPTION_NAMES:
+                raise DesignError(f"{name} applies to suspension {other.NAME!r}, not {mech.NAME!r}")
+    steered = raw.get("steered", True)
+    if not isinstance(steered, bool):
+        raise DesignError(f"steered: {steered!r} is not true or false")
+    axle = raw.get("axle", "front" if steered else "rear")
+    if axle not in AXLES:
+        raise DesignError(f"axle: {axle!r} is not one of {', '.join(AXLES)}")
+    return steered, axle, mech.options(raw)

@@ -23,8 +23,12 @@ CHARACTERISTICS = {
     "scrub_mm": Characteristic("Scrub radius", "mm", "kingpin ground point to contact centre, front view; + ground point inboard"),
     "trail_mm": Characteristic("Caster trail", "mm", "kingpin ground point to contact centre, side view; + ground point ahead"),
     "ir": Characteristic("Installation ratio", "-", "wheel travel / damper compression (hp7-hp44)"),
+    "ir_spring": Characteristic("Spring installation ratio", "-",
+                                "wheel travel / spring compression (double wishbone hp61-hp60)"),
     "anti_dive_tan": Characteristic("Anti-dive (tan)", "-", "side-view slope contact centre -> instant centre"),
     "anti_lift_tan": Characteristic("Anti-lift (tan)", "-", "side-view slope wheel centre -> instant centre"),
+    "anti_squat_tan": Characteristic("Anti-squat (tan)", "-",
+                                     "rear axle: side-view slope wheel centre -> instant centre; + ahead and above"),
     "steer_left_deg": Characteristic("Steer angle, left wheel", "deg", "+ to the left (ISO yaw)"),
     "steer_right_deg": Characteristic("Steer angle, right wheel", "deg", "+ to the left (ISO yaw)"),
     "steer_inner_deg": Characteristic("Steer angle, inner wheel", "deg", "magnitude, wheel on the inside of the turn"),
@@ -38,10 +42,17 @@ VERTICAL_KEYS = ("camber_deg", "toe_deg", "track_mm", "wc_x_mm", "rch_mm", "kpi_
 STEERING_KEYS = ("steer_left_deg", "steer_right_deg", "steer_inner_deg", "steer_outer_deg",
                  "ackermann_pct", "arm_angle_deg", "camber_deg", "toe_deg", "track_mm", "wc_x_mm",
                  "kpi_deg", "caster_deg")
+#: vertical keys of some designs only: a spring off the damper's axis (double wishbone),
+#: a rear axle
+SPRING_KEYS = ("ir_spring",)
+REAR_AXLE_KEYS = ("anti_squat_tan",)
 GAIN_KEYS = ("camber_deg", "toe_deg", "track_mm", "wc_x_mm", "rch_mm", "kpi_deg", "caster_deg",
-             "scrub_mm", "trail_mm", "ir")
+             "scrub_mm", "trail_mm", "ir", "ir_spring")
+#: anti characteristics whose value at design is a gain (tan), with a % where set up
+ANTI_KEYS = ("anti_dive_tan", "anti_lift_tan", "anti_squat_tan")
 GAIN_UNITS = {**{k: f"{CHARACTERISTICS[k].unit}/m" for k in GAIN_KEYS},
-              "anti_dive_tan": "-", "anti_lift_tan": "-", "anti_dive_pct": "%", "anti_lift_pct": "%"}
+              "anti_dive_tan": "-", "anti_lift_tan": "-", "anti_dive_pct": "%", "anti_lift_pct": "%",
+              "anti_squat_tan": "-", "anti_squat_pct": "%"}
 GAIN_TRAVEL_MM = 10.0
 
 

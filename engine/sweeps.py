@@ -11,7 +11,8 @@ import numpy as np
 from . import characteristics as ch
 from .continuation import LaneLimits, solve_targets, tangent
 from .errors import DesignError
-from .results import GAIN_KEYS, GAIN_TRAVEL_MM, SweepResult
+from .mechanisms.base import arm_point
+from .results import ANTI_KEYS, GAIN_KEYS, GAIN_TRAVEL_MM, SweepResult
 
 STEER_MODES = {"ground": "ground", "thesis": "ball_joint"}
 
@@ -73,7 +74,8 @@ def _solve(designs, hold, swept, values, fixed=None, starts=None):
     n = len(designs)
     fixed = fixed or [(0.0, 0.0)] * n
     lanes, targets = [], []
-    for d, v in zip(designs, values):
+    for d, v, f in zip(designs, values, fixed):
+        _refuse_rack(d, v if swept == "rack" else f[1])
         lanes += [d, d]
         targets += [np.unique(v[v > 0]), np.unique(v[v < 0])[::-1]]
     mech = mechanism_type(designs).Mechanism(lanes, hold, swept, np.repeat([f[0] for f in fixed], 2),
@@ -96,14 +98,24 @@ def mechanism_type(designs):
 
 
 def _own_codes(mech):
-    return {*mech.KNUCKLE_CODES, *mech.CHASSIS_CODES, mech.RACK_CODE, "hp21"}
+    return {*mech.KNUCKLE_CODES, *mech.CHASSIS_CODES, *mech.CARRIED_CODES, mech.RACK_CODE, "hp21"}
+
+
+def _refuse_rack(design, rack=None):
+    """A design that is not steered (toe link fixed to the body) has no rack travel
+    (rack: the travel asked for; None: any)."""
+    if not design.steered and (rack is None or np.any(np.asarray(rack, float) != 0)):
+        raise DesignError(f"the design is not steered (\"steered\": false: {design.mechanism.RACK_CODE} "
+                          "is a toe link fixed to the body): it has no rack travel")
 
 
 def mechanism_points(designs, counts, R, t, rack):
     """The mechanism's hardpoints (ISO, (m, 3) each) at stacked poses and rack travel (m,).
 
     Knuckle points move with the knuckle, the rack point with the rack in y, chassis
-    points stay; hp21 is the tyre contact centre: the lowest point of the wheel disc.
+    points stay; the type's carried points (e.g. a damper's lower end) move with the
+    body each design puts them on (the knuckle, or an arm turning about its pivot axis);
+    hp21 is the tyre contact centre: the lowest point of the wheel disc.
     """
     mech = mechanism_type(designs)
     rows = lambda c: np.repeat(np.array([d.points_iso[c] for d in designs]), counts, 0)  # noqa: E731
@@ -113,6 +125,14 @@ def mechanism_points(designs, counts, R, t, rack):
     for code in mech.CHASSIS_CODES:
         out[code] = rows(code)
     out[mech.RACK_CODE] = rows(mech.RACK_CODE) + np.outer(rack, [0.0, 1.0, 0.0])
+    for code in mech.CARRIED_CODES:
+        body = np.repeat([d.bodies[code] for d in designs], counts)
+        out[code] = np.einsum("nij,nj->ni", R, rows(code)) + t
+        for arm, (front, rear, ball) in mech.ARMS.items():
+            on = body == arm
+            if on.any():
+                out[code][on] = arm_point(rows(front)[on], rows(rear)[on], rows(ball)[on], out[ball][on],
+                                          rows(code)[on])
     wheels = ch.Wheels.of(designs, counts)
     axis = np.einsum("nij,nj->ni", R, wheels.spin0)
     out["hp21"] = ch.contact_point(wheels.radius, out["hp9"], axis)
@@ -162,10 +182,30 @@ def _grid(lo, hi, steps):
 
 
 def _anti_pct(tan, fraction, s):
-    """% anti-dive / anti-lift = tan * front share * wheelbase / CoG height; None if not set."""
+    """% anti = tan * the axle's share of the force * wheelbase / CoG height; None if not set."""
     if fraction is None or s.cog_height_mm is None:
         return None
     return tan * fraction * s.wheelbase_mm / s.cog_height_mm * 100.0
+
+
+def _anti_gains(design, tan):
+    """Anti-dive / anti-lift (front axle) and anti-squat (rear axle) at design: tan (the
+    characteristics at design: anti_dive_tan, anti_lift_tan, anti_squat_tan) and %.
+
+    Front: % anti-dive on the front braking share, % anti-lift on the front driving share.
+    Rear: % anti-squat on the rear driving share 1 - drive_front_fraction; the front-axle
+    percentages are None there.
+    """
+    s = design.settings
+    out = {"anti_dive_tan": tan["anti_dive_tan"], "anti_lift_tan": tan["anti_lift_tan"]}
+    if design.axle == "rear":
+        rear = None if s.drive_front_fraction is None else 1.0 - s.drive_front_fraction
+        out.update(anti_dive_pct=None, anti_lift_pct=None, anti_squat_tan=tan["anti_squat_tan"],
+                   anti_squat_pct=_anti_pct(tan["anti_squat_tan"], rear, s))
+    else:
+        out["anti_dive_pct"] = _anti_pct(tan["anti_dive_tan"], s.brake_front_fraction, s)
+        out["anti_lift_pct"] = _anti_pct(tan["anti_lift_tan"], s.drive_front_fraction, s)
+    return out
 
 
 def batch_vertical(designs, rack_mm=0.0, travel_mm=None):
@@ -207,12 +247,11 @@ def batch_vertical(designs, rack_mm=0.0, travel_mm=None):
         keep = np.flatnonzero(ok[:m])
         c = {k: v[i] for k, v in char_parts.items()}
         lo, mid, hi = m, m + 1, m + 2
+        if d.axle != "rear":
+            c.pop("anti_squat_tan", None)  # a front design batched with rear ones
         gains = {k: (c[k][hi] - c[k][lo]) / (2 * GAIN_TRAVEL_MM) * 1000.0 if ok[lo] and ok[hi] else None
-                 for k in GAIN_KEYS}
-        gains["anti_dive_tan"] = float(c["anti_dive_tan"][mid])
-        gains["anti_lift_tan"] = float(c["anti_lift_tan"][mid])
-        gains["anti_dive_pct"] = _anti_pct(gains["anti_dive_tan"], d.settings.brake_front_fraction, d.settings)
-        gains["anti_lift_pct"] = _anti_pct(gains["anti_lift_tan"], d.settings.drive_front_fraction, d.settings)
+                 for k in GAIN_KEYS if k in c}
+        gains.update(_anti_gains(d, {k: float(c[k][mid]) for k in ANTI_KEYS if k in c}))
         points = _points_in_input_frame(d, {k: v[i] for k, v in core_parts.items()}, parts["R"][i],
                                         parts["t"][i], parts["rack"][i], keep)
         results.append(SweepResult("vertical", g[keep], {k: v[keep] for k, v in c.items()}, gains, points,
@@ -234,6 +273,7 @@ def steering(design, mode="ground"):
     ground height) or "thesis" (ball-joint z held, as the thesis did)."""
     if mode not in STEER_MODES:
         raise DesignError(f"steering mode {mode!r} is not one of {', '.join(STEER_MODES)}")
+    _refuse_rack(design)
     s = design.settings
     rack = _grid(-s.rack_travel_mm, s.rack_travel_mm, s.steps)
     sol = _solve([design], STEER_MODES[mode], "rack", [rack])

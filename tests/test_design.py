@@ -154,14 +154,21 @@ def test_every_mechanism_module_has_the_whole_contract():
     from engine.mechanisms import MECHANISMS, base
     roles = {"kingpin_lower", "kingpin_upper", "damper_lower", "damper_upper", "tierod_outer",
              "tierod_inner", "wheel_centre"}
+    assert set(MECHANISMS) == {"macpherson", "double_wishbone"}
     for name, module in MECHANISMS.items():
         assert module.NAME == name
-        assert set(module.ROLES) == roles
+        assert set(module.ROLES) in (roles, roles | {"spring_lower", "spring_upper"})
         assert issubclass(module.Mechanism, base.RigidKnuckle)
         assert {"hp9", "hp20", "hp21"} <= set(module.HARDPOINT_NAMES)
         assert set(module.REQUIRED_CODES) <= set(module.HARDPOINT_NAMES)
         assert set(module.ROLES.values()) <= set(module.HARDPOINT_NAMES)
-        assert set(module.KNUCKLE_CODES) | set(module.CHASSIS_CODES) | {module.RACK_CODE} \
-            <= set(module.HARDPOINT_NAMES)
+        own = set(module.KNUCKLE_CODES) | set(module.CHASSIS_CODES) | {module.RACK_CODE}
+        assert own | set(module.CARRIED_CODES) <= set(module.HARDPOINT_NAMES)
+        assert set(module.ALIASES.values()) <= set(module.HARDPOINT_NAMES)
+        for body, (front, rear, ball) in module.ARMS.items():
+            assert body in module.BODIES and {front, rear} <= set(module.CHASSIS_CODES)
+            assert ball in module.KNUCKLE_CODES
+        bodies = module.default_bodies(module.options({}))
+        assert set(bodies.values()) <= set(module.BODIES) and own <= set(bodies)
         for fn in ("check_geometry", "derive", "move_body_point"):
             assert callable(getattr(module, fn))

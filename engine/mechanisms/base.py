@@ -16,8 +16,15 @@ type:
 
 Everything is vectorised over a leading axis of lanes (designs x directions). The
 continuation (engine.continuation) only uses ``n``, ``evaluate`` and ``residual_mm``.
+
+Arms (``arm_point``, ``arm_velocity``): a body that turns about a chassis-fixed pivot axis
+(front pivot -> rear pivot) and is driven by a knuckle point on it (its ball joint), e.g.
+a wishbone. A point on it has no unknowns of its own: the ball joint's position gives the
+arm's angle and the ball joint's velocity its angular rate.
 """
 import numpy as np
+
+from ..rotation import cross
 
 HOLDS = ("wheel_centre", "ground", "ball_joint")
 EZ = np.array([0.0, 0.0, 1.0])
@@ -97,3 +104,38 @@ class RigidKnuckle:
         """Error of the driver equation per lane, mm."""
         hold_off, _ = self.drivers(s, lanes)
         return self.hold_z(R, t, lanes) - self.hold_ref[lanes] - hold_off
+
+
+def _pivot_frame(front, rear, ball):
+    """Unit pivot axes a (m, 3) and the ball joints' lever r (m, 3) perpendicular to a."""
+    a = rear - front
+    a = a / np.linalg.norm(a, axis=-1, keepdims=True)
+    d = ball - front
+    return a, d - (d * a).sum(-1, keepdims=True) * a
+
+
+def arm_point(front, rear, ball0, ball, x0):
+    """Positions (m, 3) of points x0 (design, (m, 3)) on arms turning about the chassis
+    axes front -> rear whose ball joints moved from ball0 to ball (all (m, 3), mm).
+
+    The arm's rotation angle theta about a = unit(rear - front) takes the ball joint's
+    lever r0 (design, perpendicular to a) to r: cos = r0.r / |r0|^2, sin = a.(r0 x r) /
+    |r0|^2; x0 turns by the same angle (Rodrigues' formula about the axis through front).
+    """
+    a, r0 = _pivot_frame(front, rear, ball0)
+    _, r = _pivot_frame(front, rear, ball)
+    rr = (r0 * r0).sum(-1, keepdims=True)
+    cos = (r0 * r).sum(-1, keepdims=True) / rr
+    sin = (a * cross(r0, r)).sum(-1, keepdims=True) / rr
+    d = x0 - front
+    return front + d * cos + cross(a, d) * sin + a * (a * d).sum(-1, keepdims=True) * (1.0 - cos)
+
+
+def arm_velocity(front, rear, ball, v_ball, x):
+    """Velocities (m, 3) of points x on arms turning about the axes front -> rear, driven by
+    their ball joints at ``ball`` moving at v_ball (all (m, 3)): the arm's angular rate
+    about a is omega = (a x r) . v_ball / |r|^2 (r: the ball joint's lever) and a point x
+    moves at omega a x (x - front). Rates are per unit of whatever v_ball is per."""
+    a, r = _pivot_frame(front, rear, ball)
+    omega = (cross(a, r) * v_ball).sum(-1, keepdims=True) / (r * r).sum(-1, keepdims=True)
+    return omega * cross(a, x - front)

@@ -33,6 +33,10 @@ HARDPOINT_NAMES = {
     "hp21": "tyre contact point",
     "hp46": "auxiliary point",
 }
+#: descriptive role names the design JSON accepts instead of the codes
+ALIASES = {"lower_front": "hp3", "lower_rear": "hp4", "lower_ball": "hp6", "top_mount": "hp7",
+           "wheel_centre": "hp9", "tierod_outer": "hp12", "tierod_inner": "hp14",
+           "damper_lower": "hp44", "strut_aligning": "hp36"}
 REQUIRED_CODES = ("hp3", "hp4", "hp6", "hp7", "hp9", "hp12", "hp14", "hp44")
 DERIVED_CODES = ("hp20", "hp21", "hp46")
 #: bodies a point of this type may be given (design JSON "bodies", Input's Body column)
@@ -42,6 +46,9 @@ DEFAULT_BODIES = {
     "hp6": "knuckle", "hp9": "knuckle", "hp12": "knuckle", "hp44": "knuckle",
     "hp20": "knuckle", "hp46": "knuckle", "hp14": "rack", "hp36": "strut",
 }
+OPTION_NAMES = ()
+#: arms (bodies turning about a chassis axis, see base.arm_point): none modelled here
+ARMS = {}
 #: what the characteristics need, by role
 ROLES = {"kingpin_lower": "hp6", "kingpin_upper": "hp7", "damper_lower": "hp44",
          "damper_upper": "hp7", "tierod_outer": "hp12", "tierod_inner": "hp14",
@@ -50,8 +57,20 @@ ROLES = {"kingpin_lower": "hp6", "kingpin_upper": "hp7", "damper_lower": "hp44",
 KNUCKLE_CODES = ("hp6", "hp9", "hp12", "hp20", "hp44", "hp46")
 CHASSIS_CODES = ("hp3", "hp4", "hp7")
 RACK_CODE = "hp14"
+#: the type's points whose body each design chooses: none
+CARRIED_CODES = ()
 _MIN_LENGTH_MM = 0.1
 _STRUT_LINE_TOLERANCE_MM = 0.5
+
+
+def options(raw):
+    """The type's options from the design JSON: none."""
+    return {}
+
+
+def default_bodies(opts):
+    """code -> body fixed by the mechanism (the same for every MacPherson design)."""
+    return dict(DEFAULT_BODIES)
 
 
 def _length(p, a, b, what):
