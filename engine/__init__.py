@@ -16,10 +16,11 @@ sweeps.py (vertical, steering, batch), results.py (keys, units, JSON).
 """
 from .design import Design, load_design
 from .errors import DesignError
-from .results import CHARACTERISTICS, GAIN_UNITS, STEERING_KEYS, VERTICAL_KEYS, Characteristic, SweepResult
+from .results import (CHARACTERISTICS, GAIN_UNITS, STEERING_KEYS, VERTICAL_KEYS, Characteristic, SweepResult,
+                      vertical_keys)
 from .settings import Settings
 from .sweeps import STEER_MODES, batch_vertical, steering, sweep, vertical
 
 __all__ = ["CHARACTERISTICS", "Characteristic", "Design", "DesignError", "GAIN_UNITS", "STEERING_KEYS",
            "STEER_MODES", "Settings", "SweepResult", "VERTICAL_KEYS", "batch_vertical", "load_design",
-           "steering", "sweep", "vertical"]
+           "steering", "sweep", "vertical", "vertical_keys"]

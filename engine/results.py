@@ -46,6 +46,16 @@ STEERING_KEYS = ("steer_left_deg", "steer_right_deg", "steer_inner_deg", "steer_
 #: a rear axle
 SPRING_KEYS = ("ir_spring",)
 REAR_AXLE_KEYS = ("anti_squat_tan",)
+
+
+def vertical_keys(design):
+    """The vertical characteristic keys of ``design`` (engine.Design): VERTICAL_KEYS, plus
+    SPRING_KEYS where its type has spring points of its own, plus REAR_AXLE_KEYS for a rear
+    axle."""
+    return (VERTICAL_KEYS + (SPRING_KEYS if "spring_lower" in design.mechanism.ROLES else ())
+            + (REAR_AXLE_KEYS if design.axle == "rear" else ()))
+
+
 GAIN_KEYS = ("camber_deg", "toe_deg", "track_mm", "wc_x_mm", "rch_mm", "kpi_deg", "caster_deg",
              "scrub_mm", "trail_mm", "ir", "ir_spring")
 #: anti characteristics whose value at design is a gain (tan), with a % where set up

@@ -12,7 +12,7 @@ from . import characteristics as ch
 from .continuation import LaneLimits, solve_targets, tangent
 from .errors import DesignError
 from .mechanisms.base import arm_point
-from .results import ANTI_KEYS, GAIN_KEYS, GAIN_TRAVEL_MM, SweepResult
+from .results import ANTI_KEYS, GAIN_KEYS, GAIN_TRAVEL_MM, SweepResult, vertical_keys
 
 STEER_MODES = {"ground": "ground", "thesis": "ball_joint"}
 
@@ -245,10 +245,9 @@ def batch_vertical(designs, rack_mm=0.0, travel_mm=None):
         m = len(g)
         ok = parts["ok"][i]
         keep = np.flatnonzero(ok[:m])
-        c = {k: v[i] for k, v in char_parts.items()}
+        keys = vertical_keys(d)  # a front design batched with rear ones has no anti-squat
+        c = {k: v[i] for k, v in char_parts.items() if k in keys}
         lo, mid, hi = m, m + 1, m + 2
-        if d.axle != "rear":
-            c.pop("anti_squat_tan", None)  # a front design batched with rear ones
         gains = {k: (c[k][hi] - c[k][lo]) / (2 * GAIN_TRAVEL_MM) * 1000.0 if ok[lo] and ok[hi] else None
                  for k in GAIN_KEYS if k in c}
         gains.update(_anti_gains(d, {k: float(c[k][mid]) for k in ANTI_KEYS if k in c}))

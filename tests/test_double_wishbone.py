@@ -16,7 +16,6 @@ from dw_designs import (BODY_POINTS, CHASSIS, FRONT, KNUCKLE, LINKS, REAR, ROOT,
 from engine.frames import to_iso
 from engine.mechanisms import double_wishbone as dw
 from engine.mechanisms.base import HOLDS
-from engine.rotation import expmap
 
 HMMWV = chrono("hmmwv_front")
 GENERIC = chrono("generic")
@@ -63,7 +62,8 @@ def test_vertical_sweep_keeps_every_link(name):
     np.testing.assert_allclose(res.points["hp9"][:, 2] - d.input_points["hp9"][2], res.travel, atol=1e-9)
     # the toe link / tie rod inner point does not move in a vertical sweep
     np.testing.assert_allclose(res.points["hp14"], np.repeat([d.input_points["hp14"]], len(res.travel), 0))
-    assert set(engine.VERTICAL_KEYS) | {"ir_spring"} <= set(res.characteristics)
+    assert set(res.characteristics) == set(engine.vertical_keys(d))
+    assert "ir_spring" in res.characteristics
     assert ("anti_squat_tan" in res.characteristics) == (d.axle == "rear")
 
 
@@ -84,30 +84,14 @@ def test_steering_sweep_keeps_every_link(mode):
     assert res.characteristics["steer_left_deg"][-1] < -10
 
 
-@pytest.mark.parametrize("hold,swept", list(itertools.product(HOLDS, ["travel", "rack"])))
-def test_analytic_jacobian_matches_finite_differences(hold, swept):
+def test_newton_and_exact_residuals_vanish_at_design():
+    """(The analytic Jacobian is checked for every mechanism in test_solver.py.)"""
     d = engine.load_design(example("front"))
-    mech = dw.Mechanism([d], hold, swept, hold_mm=3.0, rack_mm=-4.0)
-    R = expmap(np.array([[0.04, -0.03, 0.05]]))
-    t = np.array([[2.0, -1.5, 8.0]])
-    s = np.array([7.0])
-    F, J, dFds = mech.evaluate(R, t, s)
-    eps = 1e-6
-    num = np.zeros((6, 6))
-    for k in range(6):
-        x = np.zeros(6)
-        x[k] = eps
-        Fp = mech.evaluate(expmap(x[None, :3]) @ R, t + x[None, 3:], s)[0]
-        Fm = mech.evaluate(expmap(-x[None, :3]) @ R, t - x[None, 3:], s)[0]
-        num[:, k] = ((Fp - Fm) / (2 * eps))[0]
-    np.testing.assert_allclose(J[0], num, rtol=1e-6, atol=1e-6)
-    dnum = (mech.evaluate(R, t, s + eps)[0] - mech.evaluate(R, t, s - eps)[0]) / (2 * eps)
-    np.testing.assert_allclose(dFds, dnum, rtol=1e-6, atol=1e-7)
-    # the Newton residual vanishes where the exact one does (design pose, s = 0)
-    mech0 = dw.Mechanism([d], hold, swept)
     z = np.zeros(1)
-    assert np.abs(mech0.evaluate(np.eye(3)[None], np.zeros((1, 3)), z)[0]).max() < 1e-12
-    assert mech0.residual_mm(np.eye(3)[None], np.zeros((1, 3)), z)[0] < 1e-12
+    for hold, swept in itertools.product(HOLDS, ["travel", "rack"]):
+        mech0 = dw.Mechanism([d], hold, swept)
+        assert np.abs(mech0.evaluate(np.eye(3)[None], np.zeros((1, 3)), z)[0]).max() < 1e-12
+        assert mech0.residual_mm(np.eye(3)[None], np.zeros((1, 3)), z)[0] < 1e-12
 
 
 @pytest.mark.parametrize("which", ["front", "rear"])
@@ -274,6 +258,16 @@ def test_role_names_and_codes_are_the_same_design():
         np.testing.assert_array_equal(a.points_iso[c], b.points_iso[c])
     assert a.bodies == b.bodies and a.axle == "rear" and not a.steered
     assert a.bodies["hp14"] == "chassis" and a.bodies["hp94"] == "knuckle" and a.bodies["hp60"] == "lower_wishbone"
+
+
+def test_macpherson_accepts_its_role_names_too(standin_raw):
+    from engine.mechanisms import macpherson
+    named = copy.deepcopy(standin_raw)
+    codes = {v: k for k, v in macpherson.ALIASES.items()}
+    named["hardpoints"] = {codes.get(c, c): v for c, v in standin_raw["hardpoints"].items()}
+    assert "top_mount" in named["hardpoints"] and "hp7" not in named["hardpoints"]
+    a, b = (engine.vertical(engine.load_design(r)) for r in (standin_raw, named))
+    assert a.to_dict() == b.to_dict()
 
 
 def test_unsteered_design_has_no_rack_travel():

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 import engine
+from dw_designs import example
 from engine.mechanisms.base import HOLDS
-from engine.mechanisms.macpherson import Mechanism
 from engine.rotation import expmap
 
 KNUCKLE = ("hp6", "hp9", "hp12", "hp20", "hp44", "hp46")
@@ -63,10 +63,13 @@ def test_steering_sweep_keeps_every_constraint(standin_raw, mode):
         np.testing.assert_allclose(res.points["hp6"][:, 2], d.input_points["hp6"][2], atol=1e-9)
 
 
+@pytest.mark.parametrize("suspension", ["macpherson", "double_wishbone"])
 @pytest.mark.parametrize("hold,swept", list(itertools.product(HOLDS, ["travel", "rack"])))
-def test_analytic_jacobian_matches_finite_differences(standin_raw, hold, swept):
-    d = engine.load_design(standin_raw)
-    mech = Mechanism([d], hold, swept)
+def test_analytic_jacobian_matches_finite_differences(standin_raw, suspension, hold, swept):
+    """Every mechanism's analytic Jacobian (MacPherson: the stand-in; double wishbone: the
+    front example) at a pose off the solution, with the other driver off zero too."""
+    d = engine.load_design(standin_raw if suspension == "macpherson" else example("front"))
+    mech = d.mechanism.Mechanism([d], hold, swept, hold_mm=3.0, rack_mm=-4.0)
     R = expmap(np.array([[0.04, -0.03, 0.05]]))
     t = np.array([[2.0, -1.5, 8.0]])
     s = np.array([7.0])
