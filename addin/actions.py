@@ -26,8 +26,8 @@ from addin.sheets.figures import FIGURE_SHEETS, RUNS_ROW, Figure, RunEntry, figu
 from addin.sheets.runsheet import DERIVED_NAMES, Run, run_sheet_name, run_sheet_spec
 from addin.sheets.spec import SheetSpec
 from addin.sheets.tables import GainsTable, Grid, read_data_tables, read_gains_table
-from addin.templateio.template import HardpointTable, hardpoints_from_grid
-from addin.sheets.toolbook import INPUT, SETTINGS, cover_spec, input_spec, raw_settings, read_input
+from addin.templateio.template import HardpointTable, cell_text, hardpoints_from_grid
+from addin.sheets.toolbook import INPUT, SETTINGS, InputData, cover_spec, input_spec, raw_settings, read_input
 
 
 @dataclass
@@ -82,12 +82,28 @@ def read_specs(table: HardpointTable, cells: Cells, source: str) -> list[SheetSp
                     if sheet not in cells.grids]
 
 
+def input_design(cells: Cells) -> tuple[InputData, engine.Design]:
+    """Input's data and the engine's design built from it; errors name Input's cells."""
+    data = read_input(cells.grid(INPUT))
+    try:
+        return data, engine.load_design(data.design_dict())
+    except engine.DesignError as exc:
+        raise WorkbookError(f"{INPUT}: {exc}") from None
+
+
+def check_run_input(comment: str, cells: Cells) -> None:
+    """Everything a run checks before solving (the comment, Input's settings and
+    hardpoints, the design), so a command can refuse before it shows any progress."""
+    cell_text(comment, "comment")
+    input_design(cells)
+
+
 def run_outcome(kind: str, comment: str, cells: Cells, finished: datetime, mode: str = "ground") -> RunOutcome:
     """Vertical or Steering: solve Input's design; its run sheet and the updated figure sheet."""
-    data = read_input(cells.grid(INPUT))
+    cell_text(comment, "comment")
+    data, design = input_design(cells)
     figure = read_figure(kind, cells.grids.get(FIGURE_SHEETS[kind], []))  # a deleted one comes back
     try:
-        design = engine.load_design(data.design_dict())
         start = time.perf_counter()
         res = engine.vertical(design) if kind == "vertical" else engine.steering(design, mode=mode)
         seconds = time.perf_counter() - start

@@ -17,7 +17,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -154,12 +156,23 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     """Run one ``suskin`` command; returns the exit status."""
     args = build_parser().parse_args(argv)
+    main_thread = threading.current_thread() is threading.main_thread()
+    if main_thread:
+        # a terminated command unwinds (its temporary file is removed) instead of vanishing
+        previous = signal.signal(signal.SIGTERM, _terminated)
     try:
         args.func(args)
     except WorkbookError as exc:
-        _say(f"suskin {args.command}: error: {exc}")
+        _say(f"suskin {args.command}: error: {' '.join(str(exc).splitlines())}")
         return EXIT_BAD_INPUT
+    finally:
+        if main_thread:
+            signal.signal(signal.SIGTERM, previous)
     return 0
+
+
+def _terminated(signum, _frame) -> None:
+    raise SystemExit(128 + signum)
 
 
 if __name__ == "__main__":

@@ -16,10 +16,6 @@ file, then replace). A bad input raises ``WorkbookError`` before anything is wri
 
 from __future__ import annotations
 
-import os
-import shutil
-import tempfile
-import zipfile
 from collections.abc import Callable
 from dataclasses import dataclass
 from datetime import datetime
@@ -30,15 +26,18 @@ from openpyxl.workbook import Workbook
 
 import engine
 
-from addin import actions
+from addin import actions, safe_write
 from addin.errors import WorkbookError
 from addin.templateio.export import ExportResult, export_hardpoints
 from addin.sheets.figures import FIGURE_SHEETS, Figure, figure_spec, read_figure
 from addin.sheets.render_openpyxl import render_sheet, restore_charts, write_blocks
-from addin.templateio.template import HardpointTable, read_template, sheet_grid
+from addin.templateio.template import HardpointTable, not_readable, read_template, sheet_grid
 from addin.sheets.toolbook import (BODY_COL, HARDPOINTS_COL, HARDPOINTS_ROW, INPUT, cover_spec, input_spec, raw_settings, read_input)
 
-EXAMPLE_TEMPLATE = Path(__file__).resolve().parent.parent / "templates" / "example_template.xlsx"
+TEMPLATES = Path(__file__).resolve().parent.parent / "templates"
+EXAMPLE_TEMPLATE = TEMPLATES / "example_template.xlsx"
+TOOL_XLSM = TEMPLATES / "SuspensionKinematics.xlsm"   # built by python -m addin.build
+TOOL_SUFFIXES = (".xlsx", ".xlsm")
 STEER_MODES = tuple(engine.STEER_MODES)   # "ground", "thesis"
 
 Progress = Callable[[str], None]
@@ -79,10 +78,10 @@ def load_tool_workbook(path: Path) -> Workbook:
         raise WorkbookError(f"{path}: file not found")
     try:
         wb = openpyxl.load_workbook(path, keep_vba=path.suffix.lower() == ".xlsm")
-    except (zipfile.BadZipFile, KeyError, ValueError, OSError) as exc:
-        raise WorkbookError(f"{path}: not an Excel workbook (.xlsx/.xlsm) ({exc})") from None
-    except Exception as exc:  # openpyxl's InvalidFileException and friends
-        raise WorkbookError(f"{path}: cannot be read as an Excel workbook ({exc})") from None
+    except OSError as exc:
+        raise WorkbookError(f"{path}: cannot open the file ({exc.strerror or exc})") from None
+    except Exception as exc:  # openpyxl raises whatever the damaged part makes it raise
+        raise not_readable(path, exc) from None
     if INPUT not in wb.sheetnames:
         raise WorkbookError(f"{path}: sheet '{INPUT}' not found - not a tool workbook "
                             f"(make one with: suskin read TEMPLATE {path.name})")
@@ -90,35 +89,30 @@ def load_tool_workbook(path: Path) -> Workbook:
     return wb
 
 
-def save_workbook(wb: Workbook, path: Path) -> None:
-    """Save ``wb`` to ``path`` safely: temporary file in the same folder, then replace.
+def tool_suffix(path: Path) -> str:
+    """The suffix of a tool workbook file, ``.xlsx`` or ``.xlsm``; anything else is refused."""
+    suffix = Path(path).suffix.lower()
+    if suffix not in TOOL_SUFFIXES:
+        raise WorkbookError(f"{path}: a tool workbook is an .xlsx or .xlsm file")
+    return suffix
 
-    The one place a tool workbook is written (an .xlsm keeps the VBA project loaded with
-    ``keep_vba``). Refuses a file Excel has open (``~$`` lock file beside it).
-    """
-    path = Path(path)
-    lock = path.with_name("~$" + path.name)
-    if lock.exists():
-        raise WorkbookError(f"{path}: the file is open in Excel (lock file {lock.name}); "
-                            "close it and try again")
-    if not path.parent.is_dir():
-        raise WorkbookError(f"{path.parent}: folder not found")
-    fd, tmp = tempfile.mkstemp(prefix=".~suskin-", suffix=path.suffix, dir=path.parent)
-    os.close(fd)
-    try:
-        wb.save(tmp)
-        if path.exists():
-            shutil.copymode(path, tmp)
-        else:
-            umask = os.umask(0)
-            os.umask(umask)
-            os.chmod(tmp, 0o666 & ~umask)
-        os.replace(tmp, path)
-    except PermissionError as exc:
-        raise WorkbookError(f"{path}: cannot write the file ({exc.strerror})") from None
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+
+def new_tool_file(path: Path) -> Workbook:
+    """The workbook a new tool file starts from: the built macro-enabled tool workbook
+    (buttons, VBA) for an .xlsm, a fresh headless one for an .xlsx."""
+    if tool_suffix(path) == ".xlsx":
+        return new_tool_workbook()
+    if not TOOL_XLSM.is_file():
+        raise WorkbookError(f"{path}: the macro-enabled tool workbook {TOOL_XLSM.name} is not "
+                            "installed (python -m addin.build makes it); use an .xlsx name")
+    return load_tool_workbook(TOOL_XLSM)
+
+
+def save_workbook(wb: Workbook, path: Path) -> None:
+    """Save ``wb`` to ``path`` through ``addin.safe_write`` (lock, temporary file, replace;
+    refused for a read-only file, a folder, a file open in Excel, ...). An .xlsm keeps the
+    VBA project loaded with ``keep_vba``."""
+    safe_write.replace(path, lambda tmp: wb.save(tmp))
 
 
 # --- in-memory operations ---------------------------------------------------------------
@@ -173,37 +167,46 @@ def plot_runs(wb: Workbook, names: list[str] | None = None) -> dict[str, list[st
 # --- commands on files -----------------------------------------------------------------
 
 def read_command(template: Path, tool: Path) -> HardpointTable:
-    """``suskin read``: template hardpoints into the tool's Input (new file if absent)."""
-    table = read_template(template)
-    wb = load_tool_workbook(tool) if Path(tool).exists() else new_tool_workbook()
-    apply_template(wb, table, Path(template).name)
-    save_workbook(wb, tool)
+    """``suskin read``: template hardpoints into the tool's Input (new file if absent:
+    an .xlsm name gets the macro-enabled tool workbook with its buttons)."""
+    tool_suffix(tool)
+    with safe_write.locked(tool):
+        table = read_template(template)
+        wb = load_tool_workbook(tool) if Path(tool).exists() else new_tool_file(tool)
+        apply_template(wb, table, Path(template).name)
+        save_workbook(wb, tool)
     return table
 
 
 def vertical_command(tool: Path, comment: str = "",
                      clock: Callable[[], datetime] = datetime.now) -> RunResult:
     """``suskin vertical``: a vertical run of Input's design onto a new run sheet."""
-    wb = load_tool_workbook(tool)
-    result = add_run(wb, "vertical", comment, clock=clock)
-    save_workbook(wb, tool)
-    return result
+    return _add_run_command(tool, "vertical", comment, "ground", clock)
 
 
 def steering_command(tool: Path, comment: str = "", mode: str = "ground",
                      clock: Callable[[], datetime] = datetime.now) -> RunResult:
     """``suskin steering``: a steering run of Input's design onto a new run sheet."""
-    wb = load_tool_workbook(tool)
-    result = add_run(wb, "steering", comment, mode=mode, clock=clock)
-    save_workbook(wb, tool)
+    return _add_run_command(tool, "steering", comment, mode, clock)
+
+
+def _add_run_command(tool: Path, kind: str, comment: str, mode: str,
+                     clock: Callable[[], datetime]) -> RunResult:
+    """Load, solve, add the run sheet, save - holding the tool's lock throughout, so a
+    concurrent command's run is read back in and both runs are kept."""
+    with safe_write.locked(tool):
+        wb = load_tool_workbook(tool)
+        result = add_run(wb, kind, comment, mode=mode, clock=clock)
+        save_workbook(wb, tool)
     return result
 
 
 def plot_command(tool: Path, runs: list[str] | None = None) -> dict[str, list[str]]:
     """``suskin plot``: redraw the figure sheets (``runs`` sets the Plot flags first)."""
-    wb = load_tool_workbook(tool)
-    plotted = plot_runs(wb, runs)
-    save_workbook(wb, tool)
+    with safe_write.locked(tool):
+        wb = load_tool_workbook(tool)
+        plotted = plot_runs(wb, runs)
+        save_workbook(wb, tool)
     return plotted
 
 
@@ -218,18 +221,24 @@ def export_command(tool: Path, template: Path, comment: str = "",
 def run_command(template: Path | None, output: Path, comment: str = "",
                 mode: str = "ground", progress: Progress = _quiet,
                 clock: Callable[[], datetime] = datetime.now) -> list[RunResult]:
-    """``suskin run``: read + vertical + steering + figures into a new results workbook."""
+    """``suskin run``: read + vertical + steering + figures into a new results workbook.
+
+    Every input is checked before the first progress line: the output file, the
+    template, the design and the comment; a bad one raises WorkbookError alone.
+    """
     template = Path(template) if template else EXAMPLE_TEMPLATE
     output = Path(output)
     if output.suffix.lower() != ".xlsx":
         raise WorkbookError(f"{output}: the results workbook must be an .xlsx file")
-    if output.exists() and template.exists() and output.samefile(template):
+    real = safe_write.writable_target(output)
+    if real.exists() and template.exists() and real.samefile(template):
         raise WorkbookError(f"{output}: the results workbook would replace the template; "
                             "choose another -o file")
-    progress(f"reading {template.name}")
     table = read_template(template)
     wb = new_tool_workbook()
     apply_template(wb, table, template.name)
+    actions.check_run_input(comment, snapshot(wb))
+    progress(f"read {len(table.rows)} hardpoints from {template.name}")
     runs = []
     for kind in ("vertical", "steering"):
         progress(f"{kind} run")

@@ -166,7 +166,10 @@ def steering_characteristics(wheels, points, axis):
     wheel-centre track and the wheelbase. One design per call (wheels rows alike).
     """
     side = wheels.side
-    delta = np.degrees(np.unwrap(heading(side, axis) - heading(side, wheels.spin0)))
+    raw = heading(side, axis) - heading(side, wheels.spin0)
+    solved = np.isfinite(raw)   # unwrap the solved steps only: a NaN would spread to all
+    delta = np.full_like(raw, np.nan)
+    delta[solved] = np.degrees(np.unwrap(raw[solved]))
     other = -delta[::-1]
     left, right = (delta, other) if side[0] > 0 else (other, delta)
     turn_left = (left + right) >= 0

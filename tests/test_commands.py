@@ -149,7 +149,7 @@ def test_run_is_the_main_job(tmp_path, capsys):
     assert counts[v] == counts["Vertical figure"] == [1] * VERTICAL_CHARTS
     assert counts[s] == counts["Steering figure"] == [2] + [1] * (STEERING_CHARTS - 1)
     err = capsys.readouterr().err.splitlines()
-    assert err[0] == "[1/5] reading example_template.xlsx"
+    assert err[0] == "[1/5] read 21 hardpoints from example_template.xlsx"
     assert err[-1].startswith(f"done: 2 runs, figures plotted, {out} written in ")
     assert openpyxl.load_workbook(out)["Vertical figure"]["C6"].value == 1
 
@@ -207,7 +207,7 @@ def _sheet_not_there(wb):
     (_missing_code, "HP list Front MacP Current: hardpoint hp7 not found"),
     (_text_in_coordinate, "HP list Front MacP Current!F34 (hp7 Y): 'abc' is not a number"),
     (_sheet_not_there, "sheet 'HP list Front MacP Current' not found"),
-    (None, "not an Excel workbook"),
+    (None, "not a readable workbook: not a zip package"),
 ])
 def test_bad_template_exits_2_and_writes_nothing(tmp_path, capsys, edit, message):
     if edit is None:
@@ -221,7 +221,7 @@ def test_bad_template_exits_2_and_writes_nothing(tmp_path, capsys, edit, message
     assert main(["read", str(bad), str(tool)]) == 2
     lines = capsys.readouterr().err.strip().splitlines()
     assert "Traceback" not in "".join(lines)
-    err = [line for line in lines if not line.startswith("[")]   # progress lines
+    err = lines   # the error alone: no progress line before it
     assert [line.split(": error: ")[0] for line in err] == ["suskin run", "suskin read"]
     assert all(message in line and str(bad) in line for line in err)
     assert not out.exists() and not tool.exists()

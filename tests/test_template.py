@@ -141,7 +141,7 @@ def test_sheet_name_with_stray_blanks_and_case_is_found(tmp_path):
 def test_file_that_is_not_a_workbook(tmp_path, content):
     path = tmp_path / "fake.xlsx"
     path.write_bytes(content)
-    with pytest.raises(WorkbookError, match="fake.xlsx: (not an Excel workbook|cannot be read)"):
+    with pytest.raises(WorkbookError, match="fake.xlsx: not a readable workbook: "):
         read_template(path)
 
 

@@ -114,12 +114,12 @@ def _with(rows, code, column, value):
 
 
 @pytest.mark.parametrize("change, message", [
-    (lambda hp, st: (_with(hp, "hp7", 4, "abc"), st), "#VALUE! hp7: y is not a number"),
+    (lambda hp, st: (_with(hp, "hp7", 4, "abc"), st), "#VALUE! hp7: y 'abc' is not a number"),
     (lambda hp, st: (_with(hp, "hp9", 5, None), st), "#VALUE! hp9: z is empty"),
     (lambda hp, st: ([r for r in hp if "hp7" not in r], st), "#VALUE! hardpoint hp7 (strut top mount) is missing"),
     (lambda hp, st: (hp + [list(next(r for r in hp if "hp3" in r))], st), "#VALUE! hp3: appears twice"),
     (lambda hp, st: ([[None] * 7], st), "#VALUE! hardpoints: no hardpoint codes"),
-    (lambda hp, st: (hp, _with(st, "bump_mm", 1, "lots")), "#VALUE! setting bump_mm is not a number"),
+    (lambda hp, st: (hp, _with(st, "bump_mm", 1, "lots")), "#VALUE! setting bump_mm 'lots' is not a number"),
     (lambda hp, st: (hp, _with(st, "steps", 1, None)), "#VALUE! setting steps is empty"),
     (lambda hp, st: (hp, [r for r in st if "wheelbase_mm" not in r]), "#VALUE! settings: wheelbase_mm not in"),
     (lambda hp, st: (hp, _with(st, "frame", 1, "sae")), "#VALUE! frame: 'sae' is not one of cevt, iso"),
@@ -134,7 +134,7 @@ def test_bad_arguments_give_error_values(ranges):
     hardpoints, settings = ranges
     assert udf.SK_CHAR(hardpoints, settings, "camber", 0.0).startswith("#VALUE! key 'camber' is not one of camber_deg")
     assert udf.SK_CHAR(hardpoints, settings, "camber_deg", None) == "#VALUE! travel_mm is empty"
-    assert udf.SK_CHAR(hardpoints, settings, "camber_deg", "up") == "#VALUE! travel_mm is not a number"
+    assert udf.SK_CHAR(hardpoints, settings, "camber_deg", "up") == "#VALUE! travel_mm 'up' is not a number"
     assert udf.SK_CHAR(hardpoints, settings, "camber_deg", 500.0).startswith(
         "#N/A travel 500 mm is outside the solved range -110..80 mm")
     assert udf.SK_GAIN(hardpoints, settings, "anti_dive_pct").startswith("#N/A gain anti_dive_pct is not available")

@@ -19,7 +19,7 @@ from pathlib import Path
 import xlwings as xw
 
 import engine
-from addin import actions
+from addin import actions, safe_write
 from addin.errors import WorkbookError
 from addin.sheets.tables import Grid
 from addin.templateio.template import TEMPLATE_SHEET, find_sheet_name, read_template
@@ -72,6 +72,7 @@ def export(path: str, comment: str = "") -> None:
     """Export: Input's hardpoints into the template at ``path``, through Excel."""
     def work(book: xw.Book) -> str:
         cells = _cells(book)
+        safe_write.refuse_read_only(Path(path))
         template, opened_here = _open(book.app, Path(path))
         try:
             name = find_sheet_name([s.name for s in template.sheets], TEMPLATE_SHEET, Path(path))

@@ -29,6 +29,7 @@ import numpy as np
 import xlwings as xw
 
 import engine
+from engine.errors import finite_number, quoted
 from addin.sheets.tables import X_KEYS
 from addin.sheets.toolbook import FRAMES, SETTINGS
 
@@ -64,14 +65,10 @@ def _rows(values) -> list[list]:
 
 
 def _number(value, what: str) -> float:
+    """A cell value as a finite float by the engine's number rule (``finite_number``)."""
     if value is None or isinstance(value, str) and not value.strip():
         raise UdfInputError(f"{what} is empty")
-    if isinstance(value, bool):
-        raise UdfInputError(f"{what} is not a number")
-    try:
-        return float(value)
-    except (TypeError, ValueError):
-        raise UdfInputError(f"{what} is not a number") from None
+    return finite_number(value, what)
 
 
 def parse_hardpoints(values) -> tuple[dict[str, list[float]], dict[str, str]]:
@@ -116,7 +113,7 @@ def parse_settings(values) -> tuple[str, dict[str, float | int]]:
             raw[key] = row[1] if len(row) > 1 else None
     frame = str(raw.pop("frame", None) or "cevt").strip().lower()
     if frame not in FRAMES:
-        raise UdfInputError(f"frame: {frame!r} is not one of {', '.join(FRAMES)}")
+        raise UdfInputError(f"frame: {quoted(frame)} is not one of {', '.join(FRAMES)}")
     missing = [key for key in _REQUIRED_SETTINGS if key not in raw]
     if missing:
         raise UdfInputError(f"settings: {', '.join(missing)} not in the range")
@@ -162,7 +159,7 @@ def _frozen(values) -> tuple:
 def solved(hardpoints, settings, analysis: str = "vertical") -> Solved:
     """The sweep for these ranges, solved once and then served from the cache."""
     if analysis not in ANALYSES:
-        raise UdfInputError(f"analysis: {analysis!r} is not one of {', '.join(ANALYSES)}")
+        raise UdfInputError(f"analysis: {quoted(analysis)} is not one of {', '.join(ANALYSES)}")
     key = (analysis, _frozen(hardpoints), _frozen(settings))
     hit = _cache.get(key)
     if hit is not None:
@@ -194,7 +191,7 @@ def clear_cache() -> None:
 def _known(key, keys, what: str) -> str:
     key = str(key or "").strip()
     if key not in keys:
-        raise UdfInputError(f"{what} {key!r} is not one of {', '.join(keys)}")
+        raise UdfInputError(f"{what} {quoted(key)} is not one of {', '.join(keys)}")
     return key
 
 

@@ -34,6 +34,9 @@ FRAME_TEXT = {"cevt": "cevt: CEVT design axes, X rearward, Y right, Z up (mm)",
               "iso": "iso: ISO 8855, X forward, Y left, Z up (mm)"}
 TOP_ROW = 12
 CHARTS_CELL = (1, 17)   # "Charts" heading at Q1, the chart grid right of the summary
+#: Said on a steering run that stopped early (see docs/engine_api.md).
+OTHER_WHEEL_NOTE = ("the other wheel's steer angle (and inner/outer, Ackermann) is blank "
+                    "where its mirrored rack travel was not solved")
 #: Gains the engine gives that are not characteristics of their own.
 GAIN_LABELS = {"anti_dive_pct": "Anti-dive", "anti_lift_pct": "Anti-lift"}
 
@@ -116,6 +119,8 @@ def _summary(run: Run) -> list[list[Value]]:
     if stopped:
         where = next((f"{k} = {v:g}" for k, v in stopped.items() if k != "reason"), "")
         outcome = f"stopped at {where}: {stopped['reason']}"
+        if run.kind == "steering":
+            outcome += f"; {OTHER_WHEEL_NOTE}"
     else:
         outcome = "complete"
     residuals = [r for r in res["residual_mm"] if r is not None]

@@ -16,6 +16,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from engine.errors import quoted
+
 from addin.errors import WorkbookError
 from addin.sheets.spec import Block, ButtonSpec, SheetSpec, Value, cell
 from addin.templateio.template import HardpointRow, HardpointTable, hardpoints_from_grid, number
@@ -209,7 +211,7 @@ def read_input(grid: Grid) -> InputData:
         if s.key == "frame":
             frame = str(value or "").strip().lower()
             if frame not in FRAMES:
-                raise WorkbookError(f"{where}: {value!r} is not one of {', '.join(FRAMES)}")
+                raise WorkbookError(f"{where}: {quoted(value)} is not one of {', '.join(FRAMES)}")
             continue
         if value is None or str(value).strip() == "":
             if s.required:
@@ -231,6 +233,6 @@ def read_input(grid: Grid) -> InputData:
             body = str(value).strip().lower()
             if body not in BODIES:
                 raise WorkbookError(f"{INPUT}!{cell(row.row, BODY_COL)} ({row.code} body): "
-                                    f"{value!r} is not one of {', '.join(BODIES)}")
+                                    f"{quoted(value)} is not one of {', '.join(BODIES)}")
             bodies[row.code] = body
     return InputData(frame, settings, table, bodies)

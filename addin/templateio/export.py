@@ -14,29 +14,30 @@ merged ranges, pictures) after one blank column::
     header row     : Export <YYYY-MM-DD HH:MM> | X | Y | Z
     hardpoint rows : <code> | x | y | z          (mm, CEVT axes, the row of that code)
 
-The file is written to a temporary file next to the template and then replaces it; it
-is refused when Excel has it open (a ``~$<name>`` lock file beside it) or it is
-read-only.
+The file is written by ``addin.safe_write``: to a temporary file next to the template
+that then replaces it (a symbolic link's target is written); refused when Excel has it
+open (a ``~$<name>`` lock file beside it), it is read-only, or the four new columns do
+not fit before Excel's last column XFD.
 """
 
 from __future__ import annotations
 
+import html
 import os
 import re
-import shutil
-import stat
-import tempfile
 import zipfile
 from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
 from xml.sax.saxutils import escape
 
+from addin import safe_write
 from addin.errors import WorkbookError
 from addin.sheets.spec import cell, column_index, column_letter
-from addin.templateio.template import TEMPLATE_SHEET, HardpointTable, find_sheet_name, read_template
+from addin.templateio.template import TEMPLATE_SHEET, HardpointTable, cell_text, find_sheet_name, read_template
 
 _NS_REL = "http://schemas.openxmlformats.org/officeDocument/2006/relationships"
+MAX_COLUMN = 16384   # XFD, Excel's last column
 
 
 @dataclass(frozen=True)
@@ -49,39 +50,28 @@ class ExportResult:
     rows: int
 
 
-def check_writable(path: Path) -> None:
-    """Refuse a template that Excel has open or that cannot be replaced."""
-    lock = path.with_name("~$" + path.name)
-    if lock.exists():
-        raise WorkbookError(f"{path}: the file is open in Excel (lock file {lock.name}); "
-                            "close it and export again")
-    mode = path.stat().st_mode
-    if not os.access(path, os.W_OK) or not mode & (stat.S_IWUSR | stat.S_IWGRP | stat.S_IWOTH):
-        raise WorkbookError(f"{path}: the file is read-only")
-    if not os.access(path.parent, os.W_OK):
-        raise WorkbookError(f"{path.parent}: the folder is not writable")
-
-
 def export_hardpoints(template: Path, points: dict[str, tuple[float, float, float]],
                       comment: str, when: datetime,
                       sheet: str = TEMPLATE_SHEET) -> ExportResult:
     """Write ``points`` (code -> CEVT x, y, z in mm) into the template's hardpoint sheet.
 
     Every code of the template's table must be in ``points`` and vice versa, so that an
-    export is a complete hardpoint set; anything else is refused before writing.
+    export is a complete hardpoint set; anything else is refused before writing. The file
+    is written by ``addin.safe_write`` (a symbolic link's target; refused when read-only or
+    open in Excel).
     """
     template = Path(template)
-    table = read_template(template, sheet)
-    check_writable(template)
-    check_complete(table, points, f"{template}: ")
-
-    with zipfile.ZipFile(template) as zin:
-        part = _sheet_part(zin, table.sheet)
-        xml = zin.read(part).decode("utf-8")
-        first_col = _last_used_column(zin, part, xml) + 2
-        cells = hardpoint_columns(table, points, comment, when, first_col)
+    with safe_write.locked(template):
+        table = read_template(template, sheet)
+        check_complete(table, points, f"{template}: ")
+        with zipfile.ZipFile(template) as zin:
+            part = _sheet_part(zin, table.sheet)
+            xml = zin.read(part).decode("utf-8")
+            first_col = _last_used_column(zin, part, xml) + 2
+        cells = hardpoint_columns(table, points, comment, when, first_col, f"{template}: ")
         new_xml = add_cells(xml, cells)
-        _write_zip(template, zin, {part: new_xml.encode("utf-8")}, table.sheet)
+        safe_write.replace(template, lambda tmp: _write_zip(template, tmp, {part: new_xml.encode("utf-8")},
+                                                            table.sheet))
     return ExportResult(template, table.sheet, column_letter(first_col), len(table.rows))
 
 
@@ -98,10 +88,17 @@ def check_complete(table: HardpointTable, points, where: str = "") -> None:
 
 
 def hardpoint_columns(table: HardpointTable, points, comment: str, when: datetime,
-                  col: int) -> dict[tuple[int, int], str | float]:
+                      col: int, where: str = "") -> dict[tuple[int, int], str | float]:
     """(row, col) -> value of every new cell of an export starting at column ``col``:
     the comment above the header, "Export <date>", X Y Z, then code and coordinates
-    on each hardpoint's own row."""
+    on each hardpoint's own row. Refused when the comment cannot be stored or the four
+    columns do not fit before Excel's last column XFD."""
+    cell_text(comment, "comment")
+    if col + 3 > MAX_COLUMN:
+        raise WorkbookError(f"{where}sheet '{table.sheet}' is used up to column "
+                            f"{column_letter(col - 2)}; an export needs 4 more columns after a blank "
+                            f"one, beyond Excel's last column {column_letter(MAX_COLUMN)}: delete "
+                            "old exports or unused columns there")
     cells: dict[tuple[int, int], str | float] = {}
     head = table.header_row
     if comment and head > 1:
@@ -249,23 +246,16 @@ def _widen_dimension(xml: str, p: str, cells) -> str:
     return xml[:match.start()] + new + xml[match.end():]
 
 
-def _write_zip(path: Path, zin: zipfile.ZipFile, replaced: dict[str, bytes], sheet: str) -> None:
-    """Copy ``zin`` with ``replaced`` members to a temp file, check it, then replace ``path``."""
-    fd, tmp = tempfile.mkstemp(prefix=".~export-", suffix=path.suffix, dir=path.parent)
-    os.close(fd)
-    try:
-        with zipfile.ZipFile(tmp, "w") as zout:
-            zout.comment = zin.comment
-            for info in zin.infolist():
-                data = replaced.get(info.filename)
-                zout.writestr(info, zin.read(info) if data is None else data)
-        read_template(Path(tmp), sheet)  # the edited file still reads: fail before replacing
-        shutil.copymode(path, tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
+def _write_zip(source: Path, tmp: Path, replaced: dict[str, bytes], sheet: str) -> None:
+    """Copy the zip ``source`` with ``replaced`` members into ``tmp`` and check that the
+    copy still reads (so a bad edit fails before the template is replaced)."""
+    with zipfile.ZipFile(source) as zin, zipfile.ZipFile(tmp, "w") as zout:
+        zout.comment = zin.comment
+        for info in zin.infolist():
+            data = replaced.get(info.filename)
+            zout.writestr(info, zin.read(info) if data is None else data)
+    with tmp.open("rb") as written:
+        read_template(source, sheet, source=written)
 
 
 def _attr(tag: str, name: str) -> str:
@@ -274,5 +264,5 @@ def _attr(tag: str, name: str) -> str:
 
 
 def _unescape(text: str) -> str:
-    return (text.replace("&lt;", "<").replace("&gt;", ">").replace("&quot;", '"')
-            .replace("&apos;", "'").replace("&amp;", "&"))
+    """An XML attribute value's text (entities and character references resolved)."""
+    return html.unescape(text)

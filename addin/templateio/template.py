@@ -16,6 +16,9 @@ import zipfile
 from collections import Counter
 from dataclasses import dataclass
 from pathlib import Path
+from xml.etree.ElementTree import ParseError
+
+from engine.errors import DesignError, finite_number
 
 from addin.errors import WorkbookError
 from addin.sheets.spec import Value, cell, column_letter
@@ -67,17 +70,34 @@ def _text(value: Value) -> str:
 
 
 def number(value: Value, where: str) -> float:
-    """A cell value as a float; ``where`` names the cell for the error message."""
-    if isinstance(value, bool):
-        raise WorkbookError(f"{where}: {value!r} is not a number")
-    if isinstance(value, (int, float)):
-        return float(value)
-    if value is None or _text(value) == "":
+    """A cell value as a finite float by the engine's number rule
+    (``engine.errors.finite_number``); ``where`` names the cell for the error message."""
+    if value is None or isinstance(value, str) and not value.strip():
         raise WorkbookError(f"{where}: the cell is empty, a number is needed")
     try:
-        return float(_text(value))
-    except ValueError:
-        raise WorkbookError(f"{where}: {value!r} is not a number") from None
+        return finite_number(value, f"{where}:")
+    except DesignError as exc:
+        raise WorkbookError(str(exc)) from None
+
+
+#: Longest text an Excel cell holds.
+CELL_TEXT_MAX = 32767
+#: Characters XML 1.0 (and so a workbook cell) cannot hold: control characters other
+#: than tab, line feed and carriage return, lone surrogates, U+FFFE and U+FFFF.
+_NOT_IN_XML = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ud800-\udfff\ufffe\uffff]")
+
+
+def cell_text(text: str, what: str) -> str:
+    """``text`` if a workbook cell can hold it; else WorkbookError naming ``what`` and
+    the first character it cannot hold (refused, not stripped: nothing is written)."""
+    bad = _NOT_IN_XML.search(text)
+    if bad:
+        kind = "a control character" if bad.group() < " " else "not a character a workbook can store"
+        raise WorkbookError(f"{what}: character U+{ord(bad.group()):04X} at position "
+                            f"{bad.start() + 1} is {kind}; remove it")
+    if len(text) > CELL_TEXT_MAX:
+        raise WorkbookError(f"{what}: {len(text)} characters, a cell holds at most {CELL_TEXT_MAX}")
+    return text
 
 
 def hardpoints_from_grid(grid: Grid, sheet: str,
@@ -133,36 +153,71 @@ def sheet_grid(ws) -> Grid:
     return [list(r) for r in ws.iter_rows(min_row=1, min_col=1, values_only=True)]
 
 
-def open_workbook_values(path: Path):
-    """An openpyxl workbook of cached values (formulas give their last result)."""
+def not_readable(path: Path, exc: BaseException, sheet: str | None = None) -> WorkbookError:
+    """The one error for a file openpyxl cannot read, whatever broke inside it:
+    ``"<path>: not a readable workbook: <what>"`` (damaged XML, a missing part, a cell
+    value that is not what its type says, a shared-string index past the table, ...)."""
+    if isinstance(exc, zipfile.BadZipFile):
+        what = f"not a zip package ({exc})"
+    elif isinstance(exc, KeyError):
+        what = f"a part is missing ({exc.args[0] if exc.args else exc})"
+    elif isinstance(exc, ParseError):
+        what = f"damaged XML ({exc})"
+    elif type(exc).__name__ == "InvalidFileException":
+        what = str(exc)
+    else:
+        what = f"damaged content ({type(exc).__name__}: {exc})"
+    what = " ".join(what.split())
+    if len(what) > 160:
+        what = what[:160] + "..."
+    where = f" in sheet '{sheet}'" if sheet else ""
+    return WorkbookError(f"{path}: not a readable workbook: {what}{where}")
+
+
+def open_workbook_values(path: Path, source=None):
+    """An openpyxl workbook of cached values (formulas give their last result).
+
+    ``source``: a file object to read instead of ``path`` (``path`` then only names it).
+    """
     import openpyxl
 
     path = Path(path)
-    if not path.is_file():
+    if source is None and not path.is_file():
         raise WorkbookError(f"{path}: file not found")
     try:
-        return openpyxl.load_workbook(path, data_only=True, read_only=True)
-    except (zipfile.BadZipFile, KeyError, ValueError, OSError) as exc:
-        raise WorkbookError(f"{path}: not an Excel workbook (.xlsx/.xlsm) ({exc})") from None
-    except Exception as exc:  # openpyxl's InvalidFileException and friends
-        raise WorkbookError(f"{path}: cannot be read as an Excel workbook ({exc})") from None
+        return openpyxl.load_workbook(path if source is None else source,
+                                      data_only=True, read_only=True)
+    except OSError as exc:
+        raise WorkbookError(f"{path}: cannot open the file ({exc.strerror or exc})") from None
+    except Exception as exc:  # openpyxl raises whatever the damaged part makes it raise
+        raise not_readable(path, exc) from None
 
 
 def find_sheet_name(names: list[str], wanted: str, path: Path) -> str:
-    """The sheet called ``wanted`` (ignoring case and surrounding blanks)."""
+    """The sheet called ``wanted``, ignoring case and blanks around either name (so read
+    and export find the same sheet)."""
     for name in names:
-        if name.strip().casefold() == wanted.casefold():
+        if name.strip().casefold() == wanted.strip().casefold():
             return name
-    raise WorkbookError(f"{path}: sheet '{wanted}' not found (sheets: {', '.join(names)})")
+    raise WorkbookError(f"{path}: sheet '{wanted}' not found (sheets: "
+                        f"{', '.join(repr(n) if n != n.strip() else n for n in names)})")
 
 
-def read_template(path: Path, sheet: str = TEMPLATE_SHEET) -> HardpointTable:
-    """The hardpoint table of a CEVT template file (coordinates in the CEVT frame)."""
-    wb = open_workbook_values(path)
+def read_template(path: Path, sheet: str = TEMPLATE_SHEET, source=None) -> HardpointTable:
+    """The hardpoint table of a CEVT template file (coordinates in the CEVT frame).
+
+    ``source``: a file object to read instead of ``path`` (used to check a file written
+    under a temporary name).
+    """
+    wb = open_workbook_values(path, source)
     try:
         name = find_sheet_name(wb.sheetnames, sheet, path)
         try:
-            return hardpoints_from_grid(sheet_grid(wb[name]), name)
+            grid = sheet_grid(wb[name])
+        except Exception as exc:  # read-only mode parses the sheet only now
+            raise not_readable(path, exc, name) from None
+        try:
+            return hardpoints_from_grid(grid, name)
         except WorkbookError as exc:
             raise WorkbookError(f"{path}: {exc}") from None
     finally:
