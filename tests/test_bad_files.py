@@ -27,6 +27,7 @@ from addin.sheets.runsheet import OTHER_WHEEL_NOTE
 from addin.sheets.toolbook import INPUT
 from addin.templateio.export import MAX_COLUMN, export_hardpoints
 from addin.templateio.template import TEMPLATE_SHEET, read_template
+from test_commands import run_sheets, template, tool  # noqa: F401 (fixtures)
 
 ROOT = Path(__file__).resolve().parent.parent
 TEMPLATE = ROOT / "templates" / "example_template.xlsx"
@@ -36,23 +37,7 @@ WHEN = datetime(2026, 12, 14, 13, 5, 1)
 
 @pytest.fixture
 def folder(tmp_path):
-    path = tmp_path / "work"
-    path.mkdir()
-    return path
-
-
-@pytest.fixture
-def template(folder):
-    path = folder / "template.xlsx"
-    shutil.copy(TEMPLATE, path)
-    return path
-
-
-@pytest.fixture
-def tool(folder, template):
-    path = folder / "tool.xlsx"
-    assert main(["read", str(template), str(path)]) == 0
-    return path
+    return tmp_path   # where the template and tool fixtures put their files
 
 
 def state(folder: Path) -> dict[str, tuple[str, int]]:
@@ -83,11 +68,6 @@ def refused(capsys, folder: Path, argv: list[str], *expected: str) -> str:
     assert "Traceback" not in captured.err and captured.out == ""
     assert state(folder) == before
     return lines[0]
-
-
-def run_sheets(path):
-    return [n for n in openpyxl.load_workbook(path, read_only=True).sheetnames
-            if re.fullmatch(r"\d\d \d\d \d\d [vs]\d*", n)]
 
 
 def edited_zip(src: Path, dst: Path, member: str, edit) -> Path:
@@ -222,6 +202,16 @@ def test_damaged_part_inside_a_valid_zip_is_not_a_readable_workbook(capsys, fold
                              lambda xml: xml[:len(xml) // 2])
     assert "xl/worksheets/sheet2.xml" in names
     refused(capsys, folder, ["vertical", str(broken_tool)], f"{broken_tool}: not a readable workbook: ")
+
+
+def test_damaged_part_only_export_reads_is_not_a_readable_workbook(capsys, folder, tool):
+    bad = folder / "bad_drawing.xlsx"
+    with zipfile.ZipFile(TEMPLATE) as zin, zipfile.ZipFile(bad, "w") as zout:
+        for info in zin.infolist():
+            zout.writestr(info, b"\xff\xfe<damaged" if info.filename == "xl/drawings/drawing1.xml"
+                          else zin.read(info))
+    refused(capsys, folder, ["export", str(tool), str(bad)],
+            f"{bad}: not a readable workbook: damaged content (UnicodeDecodeError")
 
 
 # --- writes: one rule for every command (12.3, 12.6, 13) -------------------------------------

@@ -35,8 +35,7 @@ FRAME_TEXT = {"cevt": "cevt: CEVT design axes, X rearward, Y right, Z up (mm)",
 TOP_ROW = 12
 CHARTS_CELL = (1, 17)   # "Charts" heading at Q1, the chart grid right of the summary
 #: Said on a steering run that stopped early (see docs/engine_api.md).
-OTHER_WHEEL_NOTE = ("the other wheel's steer angle (and inner/outer, Ackermann) is blank "
-                    "where its mirrored rack travel was not solved")
+OTHER_WHEEL_NOTE = "other wheel's steer angles blank where its mirrored rack travel was not solved"
 #: Gains the engine gives that are not characteristics of their own.
 GAIN_LABELS = {"anti_dive_pct": "Anti-dive", "anti_lift_pct": "Anti-lift"}
 

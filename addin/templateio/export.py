@@ -34,7 +34,8 @@ from xml.sax.saxutils import escape
 from addin import safe_write
 from addin.errors import WorkbookError
 from addin.sheets.spec import cell, column_index, column_letter
-from addin.templateio.template import TEMPLATE_SHEET, HardpointTable, cell_text, find_sheet_name, read_template
+from addin.templateio.template import (TEMPLATE_SHEET, HardpointTable, cell_text, find_sheet_name, not_readable,
+                                       read_template)
 
 _NS_REL = "http://schemas.openxmlformats.org/officeDocument/2006/relationships"
 MAX_COLUMN = 16384   # XFD, Excel's last column
@@ -64,10 +65,13 @@ def export_hardpoints(template: Path, points: dict[str, tuple[float, float, floa
     with safe_write.locked(template):
         table = read_template(template, sheet)
         check_complete(table, points, f"{template}: ")
-        with zipfile.ZipFile(template) as zin:
-            part = _sheet_part(zin, table.sheet)
-            xml = zin.read(part).decode("utf-8")
-            first_col = _last_used_column(zin, part, xml) + 2
+        try:
+            with zipfile.ZipFile(template) as zin:
+                part = _sheet_part(zin, table.sheet)
+                xml = zin.read(part).decode("utf-8")
+                first_col = _last_used_column(zin, part, xml) + 2
+        except (KeyError, ValueError, zipfile.BadZipFile) as exc:   # a part openpyxl did not need
+            raise not_readable(template, exc, table.sheet) from None
         cells = hardpoint_columns(table, points, comment, when, first_col, f"{template}: ")
         new_xml = add_cells(xml, cells)
         safe_write.replace(template, lambda tmp: _write_zip(template, tmp, {part: new_xml.encode("utf-8")},
