@@ -9,9 +9,11 @@
 ``run_command``                read + vertical + steering + plot into a new file
 =============================  =================================================
 
-Every command loads the workbook, rebuilds the charts openpyxl forgot on load from the
-sheets' own tables, changes it in memory and saves it with ``save_workbook`` (temporary
-file, then replace). A bad input raises ``WorkbookError`` before anything is written.
+Every command holds the workbook's lock (``addin.safe_write``) while it loads the workbook,
+rebuilds the charts openpyxl forgot on load from the sheets' own tables, changes it in
+memory and saves it with ``save_workbook`` (temporary file, then replace), so concurrent
+commands on one file take turns. A bad input raises ``WorkbookError`` before anything is
+written.
 """
 
 from __future__ import annotations

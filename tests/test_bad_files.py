@@ -161,6 +161,14 @@ def test_design_json_real_numbers_and_plain_text_numbers_are_taken(standin_raw):
     assert (design.points_iso["hp7"] == expected).all() and design.settings.steps == 50
 
 
+@pytest.mark.parametrize("stored, shown", [("1e999", "inf"), ("-1E400", "-inf")])
+def test_number_cell_that_is_not_finite_is_refused(capsys, folder, stored, shown):
+    bad = edited_zip(TEMPLATE, folder / "bad.xlsx", SHEET_PART, lambda xml: xml.replace(
+        '<c r="F34" s="5"><v>-577.1</v></c>', f'<c r="F34" s="5"><v>{stored}</v></c>'))
+    refused(capsys, folder, ["read", str(bad), str(folder / "tool.xlsx")],
+            f"{TEMPLATE_SHEET}!F34 (hp7 Y): {shown} is not a finite number")
+
+
 def test_a_32000_character_cell_gives_a_short_error_line(capsys, folder):
     bad = template_with(folder, lambda ws: ws.__setitem__("F34", "7" * 16000 + "x" * 16000))
     line = refused(capsys, folder, ["read", str(bad), str(folder / "tool.xlsx")],
