@@ -162,11 +162,12 @@ def replace(path: Path, write: Callable[[Path], None]) -> None:
     the replace fails: the temporary file is removed and ``path`` is as it was.
     """
     with locked(path) as real:
-        fd, name = tempfile.mkstemp(prefix=f"{_PREFIX}{os.getpid()}-{_tag(real)}-",
-                                    suffix=".tmp", dir=real.parent)
-        os.close(fd)
-        tmp = Path(name)
+        tmp = None
         try:
+            fd, name = tempfile.mkstemp(prefix=f"{_PREFIX}{os.getpid()}-{_tag(real)}-",
+                                        suffix=".tmp", dir=real.parent)
+            os.close(fd)
+            tmp = Path(name)
             write(tmp)
             if real.exists():
                 shutil.copymode(real, tmp)
@@ -178,8 +179,9 @@ def replace(path: Path, write: Callable[[Path], None]) -> None:
         except OSError as exc:
             raise WorkbookError(f"{path}: cannot write the file ({exc.strerror or exc})") from None
         finally:
-            with suppress(FileNotFoundError):
-                tmp.unlink()
+            if tmp is not None:
+                with suppress(FileNotFoundError):
+                    tmp.unlink()
 
 
 def _acquire(real: Path, shown: Path) -> tuple[Path, int]:

@@ -343,6 +343,14 @@ def test_a_failed_write_leaves_no_temporary_file_and_the_file_as_it_was(folder, 
     assert re.fullmatch(rf"\.~suskin-{os.getpid()}-[0-9a-f]{{10}}-\w+\.tmp", seen[0])
     assert state(folder) == before
 
+    def disk_full(tmp):
+        tmp.write_bytes(b"half")
+        raise OSError(28, "No space left on device")
+
+    with pytest.raises(WorkbookError, match=r"tool.xlsx: cannot write the file \(No space left on device\)"):
+        safe_write.replace(tool, disk_full)
+    assert state(folder) == before
+
 
 # --- concurrent commands (12.4) ---------------------------------------------------------
 
