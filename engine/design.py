@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import DesignError, finite_number
+from .errors import DesignError, finite_number, quoted
 from .frames import FRAMES, from_iso, to_iso
 from .mechanisms import DEFAULT as DEFAULT_SUSPENSION
 from .mechanisms import MECHANISMS
@@ -186,8 +186,8 @@ def _options(raw, mech):
                 raise DesignError(f"{name} applies to suspension {other.NAME!r}, not {mech.NAME!r}")
     steered = raw.get("steered", True)
     if not isinstance(steered, bool):
-        raise DesignError(f"steered: {steered!r} is not true or false")
+        raise DesignError(f"steered: {quoted(steered)} is not true or false")
     axle = raw.get("axle", "front" if steered else "rear")
-    if axle not in AXLES:
-        raise DesignError(f"axle: {axle!r} is not one of {', '.join(AXLES)}")
+    if not isinstance(axle, str) or axle not in AXLES:
+        raise DesignError(f"axle: {quoted(axle)} is not one of {', '.join(AXLES)}")
     return steered, axle, mech.options(raw)

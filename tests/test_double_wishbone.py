@@ -4,6 +4,7 @@ against finite differences of the solved positions, and its design input."""
 import copy
 import itertools
 import json
+import re
 import subprocess
 import sys
 
@@ -303,6 +304,7 @@ def test_a_point_on_a_wishbone_moves_with_it():
      "hp56 lies on the upper wishbone pivot axis"),
     (lambda r: r["hardpoints"].update(hp61=r["hardpoints"]["hp60"]), "zero-length spring"),
     (lambda r: r.update(damper_on="strut"), "damper_on: 'strut' is not one of lower, upper, knuckle"),
+    (lambda r: r.update(spring_on=["lower"]), "spring_on: ['lower'] is not one of lower, upper, knuckle"),
     (lambda r: r.update(steered="no"), "steered: 'no' is not true or false"),
     (lambda r: r.update(axle="middle"), "axle: 'middle' is not one of front, rear"),
     (lambda r: r.update(bodies={"hp94": "chassis"}), "hp94: its body is fixed by the mechanism"),
@@ -311,7 +313,7 @@ def test_a_point_on_a_wishbone_moves_with_it():
 def test_bad_double_wishbone_input_is_named(change, message):
     raw = example("front")
     change(raw)
-    with pytest.raises(engine.DesignError, match=message.replace("(", r"\(").replace(")", r"\)")):
+    with pytest.raises(engine.DesignError, match=re.escape(message)):
         engine.load_design(raw)
 
 

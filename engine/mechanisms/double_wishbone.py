@@ -29,7 +29,7 @@ base.arm_velocity).
 """
 import numpy as np
 
-from ..errors import DesignError
+from ..errors import DesignError, quoted
 from ..rotation import cross
 from .base import RigidKnuckle, arm_point
 
@@ -84,8 +84,8 @@ def options(raw):
     out = {}
     for name, default in (("damper_on", "lower"), ("spring_on", None)):
         value = raw.get(name, default if default else out["damper_on"])
-        if value not in ON:
-            raise DesignError(f"{name}: {value!r} is not one of {', '.join(ON)}")
+        if not isinstance(value, str) or value not in ON:
+            raise DesignError(f"{name}: {quoted(value)} is not one of {', '.join(ON)}")
         out[name] = value
     return out
 
