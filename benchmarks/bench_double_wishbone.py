@@ -11,7 +11,9 @@ travel, and for the steered ones a 40-step (41-point) steering sweep, mode "grou
 Lines: median wall time of one vertical sweep (every characteristic and the gains), one
 steering sweep, and a batch of 200 vertical sweeps (the design's hardpoints perturbed by
 N(0, 2 mm), seed 2), each with the ratio double wishbone / MacPherson.
-Timing: time.perf_counter, medians over repeated runs (21 single sweeps, 5 batches).
+Timing: time.perf_counter, medians over repeated rounds (21 single sweeps, 5 batches); in
+each round every case is timed once, in turn, so a busy moment of the shared machine
+falls on all of them, and the ratio is the median of the per-round ratios.
 BLAS threads default to 1 as in bench_engine.py.
 """
 import os
@@ -21,13 +23,13 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import json  # noqa: E402
 import sys  # noqa: E402
+import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from a checkout
 import engine  # noqa: E402
-from benchmarks.bench_engine import median_time  # noqa: E402
 
 TEMPLATES = Path(__file__).resolve().parents[1] / "templates"
 CASES = {"MacPherson, stand-in": "thesis_standin.json",
@@ -52,30 +54,47 @@ def perturbed(raw, n, sd_mm=2.0, seed=2):
     return out
 
 
+def interleaved(fns, repeats):
+    """Wall times (repeats, len(fns)) of each fn, the fns timed in turn within each repeat,
+    so that the machine's load falls on all of them alike (one warm-up round first)."""
+    for fn in fns:
+        fn()
+    times = np.empty((repeats, len(fns)))
+    for r in range(repeats):
+        for k, fn in enumerate(fns):
+            t0 = time.perf_counter()
+            fn()
+            times[r, k] = time.perf_counter() - t0
+    return times
+
+
 def main(quick=False):
     rep, rep_batch, n_batch = (5, 2, 50) if quick else (21, 5, 200)
-    rows = []
-    for name, file_name in CASES.items():
-        vertical = engine.load_design(raw_design(file_name, 50))
-        t_v = median_time(lambda: engine.vertical(vertical), rep)
-        steered = engine.load_design(raw_design(file_name, 40))
-        t_s = median_time(lambda: engine.steering(steered), rep) if steered.steered else None
-        batch = perturbed(raw_design(file_name, 50), n_batch)
-        t_b = median_time(lambda: engine.batch_vertical(batch), rep_batch)
-        stopped = sum(r.stopped is not None for r in engine.batch_vertical(batch))
-        rows.append((name, t_v, t_s, t_b, stopped))
-    ref = rows[0]
+    vertical = {n: engine.load_design(raw_design(f, 50)) for n, f in CASES.items()}
+    steered = {n: engine.load_design(raw_design(f, 40)) for n, f in CASES.items()}
+    steered = {n: d for n, d in steered.items() if d.steered}
+    batches = {n: perturbed(raw_design(f, 50), n_batch) for n, f in CASES.items()}
+    figures = {
+        "vertical 51 pts": interleaved([lambda d=d: engine.vertical(d) for d in vertical.values()], rep),
+        "steering 41 pts": interleaved([lambda d=d: engine.steering(d) for d in steered.values()], rep),
+        f"batch of {n_batch}": interleaved([lambda b=b: engine.batch_vertical(b) for b in batches.values()],
+                                           rep_batch)}
+    names = {"vertical 51 pts": list(vertical), "steering 41 pts": list(steered),
+             f"batch of {n_batch}": list(batches)}
     print(f"numpy {np.__version__}; OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS')}; "
-          f"medians of {rep} sweeps / {rep_batch} batches of {n_batch}")
-    for name, t_v, t_s, t_b, stopped in rows:
-        ratio = "" if name == ref[0] else f"  (x{t_v / ref[1]:.2f} MacPherson)"
-        print(f"{name:40s} vertical 51 pts : {t_v * 1e3:7.3f} ms{ratio}")
-        if t_s is not None:
-            ratio = "" if name == ref[0] else f"  (x{t_s / ref[2]:.2f} MacPherson)"
-            print(f"{'':40s} steering 41 pts : {t_s * 1e3:7.3f} ms{ratio}")
-        ratio = "" if name == ref[0] else f"  (x{t_b / ref[3]:.2f} MacPherson)"
-        print(f"{'':40s} batch of {n_batch}    : {t_b:7.3f} s = {n_batch / t_b:6.0f} design-sweeps/s"
-              f"{ratio}; {stopped} stopped early")
+          f"medians of {rep} sweeps / {rep_batch} batches of {n_batch}, the cases timed in turn; "
+          "ratio = median over the rounds of (case / MacPherson in the same round)")
+    for what, times in figures.items():
+        for k, name in enumerate(names[what]):
+            med = float(np.median(times[:, k]))
+            line = f"{what:16s} {name:40s}: {med * 1e3:8.3f} ms"
+            if what.startswith("batch"):
+                line += f" = {n_batch / med:6.0f} design-sweeps/s"
+            if k:
+                line += f"   x{float(np.median(times[:, k] / times[:, 0])):.2f} MacPherson"
+            print(line)
+    stopped = {n: sum(r.stopped is not None for r in engine.batch_vertical(b)) for n, b in batches.items()}
+    print("stopped early in the batches: " + ", ".join(f"{n} {k}" for n, k in stopped.items()))
 
 
 if __name__ == "__main__":

@@ -156,10 +156,9 @@ def instant_screw_characteristics(wheels, t, tau, points):
     out = {"rch_mm": rch}
     for key, role in (("ir", "damper"), ("ir_spring", "spring")):
         if f"{role}_lower" in wheels.roles:
-            lower = wheels.at(points, f"{role}_lower")
-            strut = lower - wheels.at(points, f"{role}_upper")
-            dlen = (strut * wheels.velocity(points, f"{role}_lower", velocity)).sum(1) / np.linalg.norm(strut, axis=1)
-            out[key] = -1.0 / dlen
+            strut = wheels.at(points, f"{role}_lower") - wheels.at(points, f"{role}_upper")
+            v = wheels.velocity(points, f"{role}_lower", velocity)
+            out[key] = -1.0 / ((strut * v).sum(1) / np.linalg.norm(strut, axis=1))
     out.update(anti_dive_tan=vc[:, 0] / vc[:, 2], anti_lift_tan=vw[:, 0] / vw[:, 2])
     if wheels.rear.any():
         out["anti_squat_tan"] = -out["anti_lift_tan"]

@@ -10,7 +10,8 @@ mechanism module (engine.mechanisms) whose hardpoint codes (or their descriptive
 names, e.g. "upper_ball"), bodies, options (double wishbone: "damper_on", "spring_on")
 and geometry checks apply. For every type: "steered" (default true; false: the tie rod
 is a toe link whose inner point is fixed to the body, and there is no rack travel) and
-"axle" ("front" | "rear"; default "front", "rear" for an unsteered design). Derived points (thesis appendix C, done exactly for either side), for every type:
+"axle" ("front" | "rear"; default "front", "rear" for an unsteered design).
+Derived points (thesis appendix C, done exactly for either side), for every type:
 * hp20 spindle-axis point: 100 mm inboard of hp9 along the spin axis set by the static
   camber (+ top outward) and static toe (+ toe-in).
 * hp21 tyre contact point: hp9 + loaded radius along the wheel plane's lowest direction.
