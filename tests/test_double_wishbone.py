@@ -2,6 +2,7 @@
 frame/origin independence, closed-form planar cases, installation ratios and anti-squat
 against finite differences of the solved positions, and its design input."""
 import copy
+import dataclasses
 import itertools
 import json
 import re
@@ -16,7 +17,8 @@ from dw_designs import (BODY_POINTS, CHASSIS, FRONT, KNUCKLE, LINKS, REAR, ROOT,
                         planar)
 from engine.frames import to_iso
 from engine.mechanisms import double_wishbone as dw
-from engine.mechanisms.base import HOLDS
+from engine.mechanisms.base import HOLDS, arm_point, arm_velocity
+from engine.rotation import expmap
 
 HMMWV = chrono("hmmwv_front")
 GENERIC = chrono("generic")
@@ -93,6 +95,36 @@ def test_newton_and_exact_residuals_vanish_at_design():
         mech0 = dw.Mechanism([d], hold, swept)
         assert np.abs(mech0.evaluate(np.eye(3)[None], np.zeros((1, 3)), z)[0]).max() < 1e-12
         assert mech0.residual_mm(np.eye(3)[None], np.zeros((1, 3)), z)[0] < 1e-12
+
+
+def test_equations_are_complex_step_safe():
+    """Derivatives with respect to a design coordinate by the complex step (as the
+    sensitivity analysis takes them) equal central differences: the mechanism keeps the
+    imaginary part through its constants, equations and Jacobian, and so do the arms.
+    (Wheel-centre driver: the base class's "ground" driver is the sensitivity work's.)"""
+    d = engine.load_design(example("front"))
+    R = expmap(np.array([[0.03, -0.02, 0.04]]))
+    t = np.array([[1.0, -2.0, 6.0]])
+    s = np.array([5.0])
+    h, eps = 1e-30, 1e-5
+    for code, axis in (("hp53", 2), ("hp12", 0), ("hp9", 1)):
+        def moved(step):
+            p = dict(d.points_iso)
+            p[code] = p[code] + step * np.eye(3)[axis]
+            return dataclasses.replace(d, points_iso=p)
+        F_c, J_c, _ = dw.Mechanism([moved(1j * h)], "wheel_centre", "rack").evaluate(R + 0j, t + 0j, s)
+        Fp, Jp, _ = dw.Mechanism([moved(eps)], "wheel_centre", "rack").evaluate(R, t, s)
+        Fm, Jm, _ = dw.Mechanism([moved(-eps)], "wheel_centre", "rack").evaluate(R, t, s)
+        np.testing.assert_allclose(F_c.imag / h, (Fp - Fm) / (2 * eps), rtol=1e-6, atol=1e-8, err_msg=code)
+        np.testing.assert_allclose(J_c.imag / h, (Jp - Jm) / (2 * eps), rtol=1e-5, atol=1e-8, err_msg=code)
+    p = {c: d.points_iso[c][None] for c in ("hp3", "hp4", "hp6", "hp94")}
+    a = (p["hp4"] - p["hp3"]) / np.linalg.norm(p["hp4"] - p["hp3"])
+    tangent = np.cross(a, p["hp6"] - p["hp3"])   # the ball joint's direction on its circle
+    x = arm_point(p["hp3"] + 0j, p["hp4"] + 0j, p["hp6"] + 0j, p["hp6"] + 1j * h * tangent, p["hp94"] + 0j)
+    v = arm_velocity(p["hp3"], p["hp4"], p["hp6"], tangent, p["hp94"])
+    # a first-order motion of the ball joint moves the arm's point by the arm's velocity field
+    np.testing.assert_allclose(x.real, p["hp94"], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(x.imag / h, v, rtol=1e-9, atol=1e-12)
 
 
 @pytest.mark.parametrize("which", ["front", "rear"])

@@ -107,9 +107,10 @@ class RigidKnuckle:
 
 
 def _pivot_frame(front, rear, ball):
-    """Unit pivot axes a (m, 3) and the ball joints' lever r (m, 3) perpendicular to a."""
+    """Unit pivot axes a (m, 3) and the ball joints' lever r (m, 3) perpendicular to a
+    (complex-step safe: the length is sqrt(a.a), not np.linalg.norm)."""
     a = rear - front
-    a = a / np.linalg.norm(a, axis=-1, keepdims=True)
+    a = a / np.sqrt((a * a).sum(-1, keepdims=True))
     d = ball - front
     return a, d - (d * a).sum(-1, keepdims=True) * a
 

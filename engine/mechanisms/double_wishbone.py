@@ -154,7 +154,8 @@ class Mechanism(RigidKnuckle):
     def _setup(self, g):
         self.body = np.stack([g(c) for c in BODY_CODES], axis=1)  # (n, 4, 3)
         self.anchor = np.stack([g(c) for c in _ANCHORS], axis=1)  # (n, 5, 3)
-        self.length = np.linalg.norm(self.body[:, _LINK_END] - self.anchor, axis=2)
+        gap = self.body[:, _LINK_END] - self.anchor
+        self.length = np.sqrt((gap * gap).sum(2))  # complex-step safe (np.linalg.norm is not)
         self._held = _HP6 if self.hold == "ball_joint" else _HP9
 
     def world(self, R, t, lanes=slice(None)):
@@ -174,20 +175,22 @@ class Mechanism(RigidKnuckle):
 
         Rows 0-4: (|D|^2 - L^2) / (2 L) for link vector D of design length L, gradient
         b = D / L with respect to the link's knuckle end; row k of J is [a_k x b_k, b_k]
-        with a_k that end's lever arm from the pose origin t.
+        with a_k that end's lever arm from the pose origin t. Complex-step safe: with
+        complex design points (or poses) every array keeps their dtype.
         """
         m = R.shape[0]
         hold_off, _ = self.drivers(s, lanes)
         P, D = self._gaps(R, t, s, lanes)
         L = self.length[lanes]
         grad = D / L[:, :, None]
-        F = np.empty((m, 6))
+        real = np.result_type(R, t, self.body)  # complex under a complex step
+        F = np.empty((m, 6), real)
         F[:, :5] = 0.5 * ((D * grad).sum(2) - L)
-        J = np.empty((m, 6, 6))
+        J = np.empty((m, 6, 6), real)
         J[:, :5, :3] = cross(P[:, _LINK_END] - t[:, None, :], grad)
         J[:, :5, 3:] = grad
         self.drive(R, t, P[:, self._held], hold_off, lanes, F, J)
-        dFds = np.zeros((m, 6))
+        dFds = np.zeros((m, 6), real)
         if self.swept == "rack":
             dFds[:, 4] = -grad[:, 4, 1]
         else:
