@@ -8,8 +8,9 @@
 
 ISO 8855 axes inside (X forward, Y left, Z up), mm and degrees; results give points in the
 design's own frame. Where things are: design.py (hardpoints, derived hp20/hp21),
-mechanisms/ (one module per suspension type: its hardpoints, link equations and
-Jacobian; base.py the rigid knuckle and driver they share), continuation.py (the
+mechanisms/ (one module per suspension type - macpherson.py, double_wishbone.py: its
+hardpoints, link equations and Jacobian; base.py the rigid knuckle, driver and wishbone
+arms they share), continuation.py (the
 solver, for any type), characteristics.py
 (camber, toe, KPI, caster, scrub, trail, roll centre, anti-dive, Ackermann ...),
 sweeps.py (vertical, steering, batch), results.py (keys, units, JSON).
