@@ -393,3 +393,17 @@ def test_suskin_solve_refuses_steering_a_toe_link_axle():
     assert len(lines) == 1 and "rear_double_wishbone.json" in lines[0] and "not steered" in lines[0]
     ok = _suskin("solve", REAR, "--analysis", "vertical", "--json")
     assert ok.returncode == 0 and "anti_squat_tan" in json.loads(ok.stdout)["characteristics"]
+
+
+def test_axle_and_steered_are_for_every_type(standin_raw):
+    """A MacPherson may be a rear axle too (anti-squat), and unsteered (hp14 on the body)."""
+    front = engine.vertical(engine.load_design(standin_raw))
+    standin_raw.update(axle="rear", steered=False)
+    d = engine.load_design(standin_raw)
+    assert d.bodies["hp14"] == "chassis"
+    rear = engine.vertical(d)
+    np.testing.assert_array_equal(rear.characteristics["camber_deg"], front.characteristics["camber_deg"])
+    np.testing.assert_array_equal(rear.characteristics["anti_squat_tan"], -front.characteristics["anti_lift_tan"])
+    assert "anti_squat_tan" not in front.characteristics
+    with pytest.raises(engine.DesignError, match="not steered"):
+        engine.steering(d)
