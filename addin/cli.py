@@ -6,7 +6,7 @@
     suskin steering TOOL [--comment TEXT] [--steer-mode ground|thesis]
     suskin plot TOOL [--runs NAME ...] [--delete]
     suskin export TOOL TEMPLATE [--comment TEXT]
-    suskin solve DESIGN.json --analysis vertical|steering [--steer-mode ...] --json
+    suskin solve DESIGN.json --analysis vertical|steering|roll|map [--steer-mode ...] --json
 
 Exit status: 0 done; 2 bad input (one line on stderr naming the file, sheet, cell or
 setting; nothing written). Progress and summaries go to stderr, ``solve --json`` prints
@@ -20,6 +20,8 @@ import json
 import sys
 import time
 from pathlib import Path
+
+import numpy as np
 
 import engine
 from addin import commands
@@ -80,18 +82,19 @@ def _cmd_export(args) -> None:
 
 
 def _cmd_solve(args) -> None:
+    analyses = {"vertical": engine.vertical, "roll": engine.roll, "map": engine.bump_steer_map,
+                "steering": lambda d: engine.steering(d, mode=args.steer_mode)}
     try:
-        design = engine.load_design(args.design)
-        res = (engine.vertical(design) if args.analysis == "vertical"
-               else engine.steering(design, mode=args.steer_mode))
+        res = analyses[args.analysis](engine.load_design(args.design))
     except engine.DesignError as exc:
         raise WorkbookError(f"{args.design}: {exc}") from None
     if args.json:
         print(json.dumps(res.to_dict()))
     else:
-        stopped = f", stopped: {res.stopped['reason']}" if res.stopped else ""
-        _say(f"{args.analysis}: {len(res.residual_mm)} steps solved{stopped} "
-             "(add --json for the results)")
+        solved = int(np.isfinite(res.residual_mm).sum())
+        stopped = f", stopped: {res.message}" if res.stopped else ""
+        _say(f"{args.analysis}: {solved} {'grid points' if args.analysis == 'map' else 'steps'} solved"
+             f"{stopped} (add --json for the results)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -144,7 +147,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("solve", help="solve a design JSON file (no workbook)")
     p.add_argument("design", type=Path)
-    p.add_argument("--analysis", choices=("vertical", "steering"), required=True)
+    p.add_argument("--analysis", choices=("vertical", "steering", "roll", "map"), required=True,
+                   help="vertical (wheel travel), steering (rack travel), roll (both wheels, "
+                        "opposite travel) or map (bump steer: wheel travel x rack positions)")
     steer_mode(p)
     p.add_argument("--json", action="store_true", help="print the result as JSON on stdout")
     p.set_defaults(func=_cmd_solve)

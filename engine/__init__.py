@@ -4,6 +4,8 @@
     design = engine.load_design("design.json")     # or a dict; CEVT or ISO frame
     res = engine.vertical(design)                   # parallel wheel travel
     res = engine.steering(design, mode="ground")    # rack travel, contact centre at ground
+    res = engine.roll(design)                       # opposite wheel travel, both wheels
+    res = engine.bump_steer_map(design)             # wheel travel x rack positions
     res.to_dict()                                   # the JSON of `suskin solve --json`
 
 ISO 8855 axes inside (X forward, Y left, Z up), mm and degrees; results give points in the
@@ -12,14 +14,20 @@ mechanisms/ (one module per suspension type: its hardpoints, link equations and
 Jacobian; base.py the rigid knuckle and driver they share), continuation.py (the
 solver, for any type), characteristics.py
 (camber, toe, KPI, caster, scrub, trail, roll centre, anti-dive, Ackermann ...),
-sweeps.py (vertical, steering, batch), results.py (keys, units, JSON).
+sweeps.py (vertical, steering, batch), roll.py (the axle in roll), bump_steer.py (the
+bump-steer map), steering_package.py (turning circle, Ackermann, steering ratio),
+results.py (keys, units, JSON).
 """
 from .design import Design, load_design
 from .errors import DesignError
-from .results import CHARACTERISTICS, GAIN_UNITS, STEERING_KEYS, VERTICAL_KEYS, Characteristic, SweepResult
+from .bump_steer import MapResult, bump_steer_map
+from .results import (CHARACTERISTICS, GAIN_UNITS, MAP_KEYS, ROLL_GAIN_UNITS, ROLL_KEYS, RUN_CHARTS, STEERING_KEYS,
+                      STEERING_SUMMARY, VERTICAL_KEYS, Characteristic, SweepResult)
+from .roll import RollResult, roll
 from .settings import Settings
 from .sweeps import STEER_MODES, batch_vertical, steering, sweep, vertical
 
-__all__ = ["CHARACTERISTICS", "Characteristic", "Design", "DesignError", "GAIN_UNITS", "STEERING_KEYS",
-           "STEER_MODES", "Settings", "SweepResult", "VERTICAL_KEYS", "batch_vertical", "load_design",
-           "steering", "sweep", "vertical"]
+__all__ = ["CHARACTERISTICS", "Characteristic", "Design", "DesignError", "GAIN_UNITS", "MAP_KEYS", "MapResult",
+           "ROLL_GAIN_UNITS", "ROLL_KEYS", "RUN_CHARTS", "RollResult", "STEERING_KEYS", "STEERING_SUMMARY",
+           "STEER_MODES", "Settings", "SweepResult", "VERTICAL_KEYS", "batch_vertical", "bump_steer_map",
+           "load_design", "roll", "steering", "sweep", "vertical"]

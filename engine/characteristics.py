@@ -8,14 +8,18 @@ the thesis's planar instant-centre constructions are the special case.
 
 Where this is computed:
   camber, toe ........ wheel_angles()      kpi, caster ...... kingpin()
-  scrub, trail ....... kingpin()           track, wc_x ...... vertical_characteristics()
+  scrub, trail ....... kingpin()           track, wc_x ...... _pose()
+  kingpin offset at the wheel centre, hub trail, mechanical trail: kingpin_offsets()
   rch, anti-dive/lift, installation ratio: instant_screw_characteristics()
-  steer angles, Ackermann, track-rod/steering-arm angle: steering_characteristics()
+  steer angles, Ackermann, turning circle, track-rod/steering-arm angle:
+                                           steering_characteristics() (engine.steering_package)
+  the axle in roll (both wheels): axle_roll_centre(), ground_normal(), camber_to_ground()
 """
 from dataclasses import dataclass
 
 import numpy as np
 
+from . import steering_package as sp
 from .design import lowest_direction
 from .rotation import cross
 
@@ -27,7 +31,9 @@ class Wheels:
     side: +1 left wheel / -1 right (n,); radius: tyre loaded radius, mm (n,);
     wc0: design wheel centre, ISO (n, 3); spin0: design outboard spin axis (n, 3);
     wheelbase: mm (n,); roles: the suspension type's role -> hardpoint code
-    (engine.mechanisms, e.g. "kingpin_upper" -> "hp7"), one type per call.
+    (engine.mechanisms, e.g. "kingpin_upper" -> "hp7"), one type per call;
+    contact0: design tyre contact centre hp21, ISO (n, 3); tyre_width: mm, 0 where the
+    setting tyre_width_mm is not given (n,).
     """
     side: np.ndarray
     radius: np.ndarray
@@ -35,6 +41,8 @@ class Wheels:
     spin0: np.ndarray
     wheelbase: np.ndarray
     roles: dict
+    contact0: np.ndarray
+    tyre_width: np.ndarray
 
     @classmethod
     def of(cls, designs, counts):
@@ -45,7 +53,8 @@ class Wheels:
         spin = np.array([q["hp9"] - q["hp20"] for q in p])
         return cls(rows([d.side for d in designs]), rows([d.settings.tyre_loaded_radius_mm for d in designs]),
                    rows([q["hp9"] for q in p]), rows(spin / np.linalg.norm(spin, axis=1, keepdims=True)),
-                   rows([d.settings.wheelbase_mm for d in designs]), designs[0].mechanism.ROLES)
+                   rows([d.settings.wheelbase_mm for d in designs]), designs[0].mechanism.ROLES,
+                   rows([q["hp21"] for q in p]), rows([d.settings.tyre_width_mm or 0.0 for d in designs]))
 
     def at(self, points, role):
         """The points (n, 3) of the hardpoint playing ``role``."""
@@ -64,6 +73,13 @@ def heading(side, axis):
     return np.arctan2(-side * axis[:, 0], side * axis[:, 1])
 
 
+def heading_rate(axis, w):
+    """Rate of heading() (rad per unit of the sweep parameter) of outboard spin axes (n, 3)
+    turning at angular velocity w (n, 3): d(axis) = w x axis; either side."""
+    da = cross(w, axis)
+    return (axis[:, 0] * da[:, 1] - axis[:, 1] * da[:, 0]) / (axis[:, 0] ** 2 + axis[:, 1] ** 2)
+
+
 def contact_point(radius, wc, axis):
     """Tyre contact centre: lowest point of the wheel disc of loaded radius (n, 3)."""
     return wc + np.asarray(radius)[..., None] * lowest_direction(axis)
@@ -76,10 +92,33 @@ def kingpin(side, lower, upper, ground):
     u = upper - lower
     kpi = np.degrees(np.arctan2(-side * u[:, 1], u[:, 2]))
     caster = np.degrees(np.arctan2(-u[:, 0], u[:, 2]))
-    foot = lower + u * ((ground[:, 2] - lower[:, 2]) / u[:, 2])[:, None]
+    foot = _axis_at_height(lower, u, ground[:, 2])
     scrub = side * (ground[:, 1] - foot[:, 1])
     trail = foot[:, 0] - ground[:, 0]
     return kpi, caster, scrub, trail
+
+
+def _axis_at_height(lower, u, z):
+    """Point of the kingpin axis (through ``lower``, direction u) at height z."""
+    return lower + u * ((z - lower[:, 2]) / u[:, 2])[:, None]
+
+
+def kingpin_offsets(side, lower, upper, wc, ground):
+    """Kingpin offsets at the wheel centre and the mechanical trail, mm (dict of (n,)).
+
+    * kingpin_offset_wc_mm: front view, wheel centre to the kingpin axis at wheel-centre
+      height, lateral; + axis inboard of the wheel centre (as scrub_mm at the ground).
+    * hub_trail_mm: side view, the same point's longitudinal distance to the wheel centre
+      (caster trail at wheel-centre height); + axis point ahead of the wheel centre.
+    * mechanical_trail_mm: side view (x, z), perpendicular distance from the contact centre
+      to the kingpin axis; + axis ahead of the contact centre (= trail_mm x cos(caster)).
+    """
+    u = upper - lower
+    at_wc = _axis_at_height(lower, u, wc[:, 2])
+    d = ground - lower
+    mechanical = (u[:, 0] * d[:, 2] - d[:, 0] * u[:, 2]) / np.hypot(u[:, 0], u[:, 2]) * np.sign(u[:, 2])
+    return {"kingpin_offset_wc_mm": side * (wc[:, 1] - at_wc[:, 1]),
+            "hub_trail_mm": at_wc[:, 0] - wc[:, 0], "mechanical_trail_mm": mechanical}
 
 
 def _pose(wheels, points, axis):
@@ -89,13 +128,21 @@ def _pose(wheels, points, axis):
                                         wheels.at(points, "kingpin_upper"), points["hp21"])
     wc = points["hp9"]
     pose = {"camber_deg": camber, "toe_deg": toe, "track_mm": 2 * wheels.side * wc[:, 1],
+            "track_ground_mm": 2 * wheels.side * points["hp21"][:, 1],
             "wc_x_mm": wc[:, 0] - wheels.wc0[:, 0], "kpi_deg": kpi, "caster_deg": caster}
     return pose, scrub, trail
 
 
 def pose_characteristics(wheels, points, axis):
-    """Camber, toe, track, wheel-centre x displacement, KPI and caster (dict of (n,))."""
+    """Camber, toe, track (wheel centres and contact centres), wheel-centre x
+    displacement, KPI and caster (dict of (n,))."""
     return _pose(wheels, points, axis)[0]
+
+
+def point_velocity(t, tau, x):
+    """Velocity (n, 3) of the knuckle points at x (n, 3) under the instant screw tau (n, 6):
+    w' x (x - t) + t', per unit of the sweep parameter."""
+    return cross(tau[:, :3], x - t) + tau[:, 3:]
 
 
 def instant_screw_characteristics(wheels, t, tau, points):
@@ -111,10 +158,8 @@ def instant_screw_characteristics(wheels, t, tau, points):
       (+ when the instant centre is behind and above: anti-dive for a front axle).
     * ir: wheel travel / damper compression, instantaneous (MacPherson: hp7-hp44).
     """
-    w, tdot = tau[:, :3], tau[:, 3:]
-
     def velocity(x):
-        return cross(w, x - t) + tdot
+        return point_velocity(t, tau, x)
 
     c = points["hp21"]
     vc = velocity(c)
@@ -131,6 +176,8 @@ def vertical_characteristics(wheels, points, axis, t, tau):
     """All vertical-sweep characteristics (dict key -> (n,)), keys as in DESIGN.md."""
     out, scrub, trail = _pose(wheels, points, axis)
     out.update(scrub_mm=scrub, trail_mm=trail)
+    out.update(kingpin_offsets(wheels.side, wheels.at(points, "kingpin_lower"),
+                               wheels.at(points, "kingpin_upper"), points["hp9"], points["hp21"]))
     out.update(instant_screw_characteristics(wheels, t, tau, points))
     return out
 
@@ -145,25 +192,15 @@ def arm_angle(lower, upper, outer, inner):
     return np.degrees(np.arccos(np.clip(cos, -1, 1)))
 
 
-def ackermann_pct(inner_deg, outer_deg, track_mm, wheelbase_mm):
-    """K = (ti - to)/(ti_ideal - to) * 100, ideal from cot(to) - cot(ti) = track/wheelbase.
-
-    NaN where the outer wheel is not steered (K undefined at straight ahead).
-    """
-    ti, to = np.radians(inner_deg), np.radians(outer_deg)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ideal = np.arctan2(1.0, 1.0 / np.tan(to) - track_mm / wheelbase_mm)
-        k = (ti - to) / (ideal - to) * 100.0
-    return np.where(to > 1e-6, k, np.nan)
-
-
 def steering_characteristics(wheels, points, axis):
     """Steering-sweep characteristics over a rack grid symmetric about 0 (rack[i] = -rack[-1-i]).
 
     The other wheel is the mirror image at the mirrored rack travel, so the modelled
     wheel's sweep gives both: steer_left/right (+ to the left, ISO yaw), inner/outer
-    (magnitudes, inner = the wheel on the inside of the turn), Ackermann on the design
-    wheel-centre track and the wheelbase. One design per call (wheels rows alike).
+    (magnitudes, inner = the wheel on the inside of the turn), the steering package
+    (engine.steering_package: ideal outer angle, Ackermann error, K and percent Ackermann
+    at the turning radius on the design wheel-centre track, turning-circle radius,
+    kerb-to-kerb diameter on the design contact-centre track). One design per call.
     """
     side = wheels.side
     delta = np.degrees(np.unwrap(heading(side, axis) - heading(side, wheels.spin0)))
@@ -173,10 +210,52 @@ def steering_characteristics(wheels, points, axis):
     inner = np.abs(np.where(turn_left, left, right))
     outer = np.abs(np.where(turn_left, right, left))
     track0 = 2 * side * wheels.wc0[:, 1]
+    ground_track0 = 2 * side * wheels.contact0[:, 1]
+    base = wheels.wheelbase
+    ideal_outer = sp.ideal_outer_deg(inner, track0, base)
+    radius = sp.turning_radius_mm(inner, outer, base)
     out = {"steer_left_deg": left, "steer_right_deg": right,
            "steer_inner_deg": inner, "steer_outer_deg": outer,
-           "ackermann_pct": ackermann_pct(inner, outer, track0, wheels.wheelbase),
+           "steer_outer_ideal_deg": ideal_outer, "ackermann_error_deg": outer - ideal_outer,
+           "ackermann_pct": sp.ackermann_pct(inner, outer, track0, base),
+           "ackermann_radius_pct": sp.ackermann_radius_pct(inner, outer, radius, track0, base),
+           "turning_radius_mm": radius,
+           "kerb_diameter_mm": sp.kerb_diameter_mm(radius, base, ground_track0, wheels.tyre_width),
            "arm_angle_deg": arm_angle(*(wheels.at(points, role) for role in
                                         ("kingpin_lower", "kingpin_upper", "tierod_outer", "tierod_inner")))}
     out.update(pose_characteristics(wheels, points, axis))
     return out
+
+
+def camber_to_ground(axis, ground_normal):
+    """Camber relative to the ground, deg, + top outward: outboard spin axes (n, 3) against
+    the ground's upward unit normals (n, 3) (the body-frame camber when the normal is +Z)."""
+    return np.degrees(np.arcsin(np.clip(-(axis * ground_normal).sum(1), -1, 1)))
+
+
+def ground_normal(contact_left, contact_right):
+    """Upward unit normal (n, 3) of the roll-only ground plane through both contact centres:
+    the plane holds the line between them and the body's X axis."""
+    d = contact_left - contact_right
+    n = np.stack([np.zeros(len(d)), -d[:, 2], d[:, 1]], axis=1)
+    return n / np.linalg.norm(n, axis=1, keepdims=True)
+
+
+def axle_roll_centre(contact_left, v_left, contact_right, v_right):
+    """Kinematic roll centre of an axle, front view (y, z): rc_y_mm, rch_mm (dict of (n,)).
+
+    Each side's line passes through its contact centre perpendicular to the (y, z)
+    velocity of the knuckle point there; the lines meet in the roll centre. rc_y_mm is its
+    body y (ISO, + left), rch_mm its body-vertical height above the line through both
+    contact centres. NaN where the lines are parallel (roll centre at infinity).
+    """
+    a = np.stack([v_left[:, 1:], v_right[:, 1:]], axis=1)               # (n, 2, 2) rows (vy, vz)
+    b = np.stack([(contact_left[:, 1:] * v_left[:, 1:]).sum(1),
+                  (contact_right[:, 1:] * v_right[:, 1:]).sum(1)], axis=1)
+    det = a[:, 0, 0] * a[:, 1, 1] - a[:, 0, 1] * a[:, 1, 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        y = (b[:, 0] * a[:, 1, 1] - a[:, 0, 1] * b[:, 1]) / det
+        z = (a[:, 0, 0] * b[:, 1] - b[:, 0] * a[:, 1, 0]) / det
+        slope = (contact_left[:, 2] - contact_right[:, 2]) / (contact_left[:, 1] - contact_right[:, 1])
+    ground_z = contact_right[:, 2] + (y - contact_right[:, 1]) * slope
+    return {"rch_mm": z - ground_z, "rc_y_mm": y}

@@ -1,5 +1,7 @@
-"""Result of a sweep and its JSON form (the object `suskin solve --json` prints)."""
-from dataclasses import dataclass
+"""Results and their JSON form (the object `suskin solve --json` prints); the labels,
+units and signs of every key (CHARACTERISTICS, GAIN_UNITS, ROLL_GAIN_UNITS,
+STEERING_SUMMARY) and the charts each kind of run draws (RUN_CHARTS)."""
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -21,7 +23,11 @@ CHARACTERISTICS = {
     "kpi_deg": Characteristic("Kingpin inclination", "deg", "hp6->hp7 vs vertical, front view; + top inward"),
     "caster_deg": Characteristic("Caster", "deg", "hp6->hp7 vs vertical, side view; + top rearward"),
     "scrub_mm": Characteristic("Scrub radius", "mm", "kingpin ground point to contact centre, front view; + ground point inboard"),
-    "trail_mm": Characteristic("Caster trail", "mm", "kingpin ground point to contact centre, side view; + ground point ahead"),
+    "trail_mm": Characteristic("Caster offset at ground", "mm", "kingpin ground point to contact centre, side view; + ground point ahead"),
+    "track_ground_mm": Characteristic("Track width at ground", "mm", "contact-centre track, both sides"),
+    "kingpin_offset_wc_mm": Characteristic("Kingpin offset at wheel centre", "mm", "wheel centre to kingpin axis at wheel-centre height, front view; + axis inboard"),
+    "hub_trail_mm": Characteristic("Hub trail", "mm", "kingpin axis at wheel-centre height to wheel centre, side view; + axis ahead"),
+    "mechanical_trail_mm": Characteristic("Mechanical trail", "mm", "contact centre to kingpin axis, perpendicular, side view; + axis ahead"),
     "ir": Characteristic("Installation ratio", "-", "wheel travel / damper compression (hp7-hp44)"),
     "anti_dive_tan": Characteristic("Anti-dive (tan)", "-", "side-view slope contact centre -> instant centre"),
     "anti_lift_tan": Characteristic("Anti-lift (tan)", "-", "side-view slope wheel centre -> instant centre"),
@@ -30,19 +36,67 @@ CHARACTERISTICS = {
     "steer_inner_deg": Characteristic("Steer angle, inner wheel", "deg", "magnitude, wheel on the inside of the turn"),
     "steer_outer_deg": Characteristic("Steer angle, outer wheel", "deg", "magnitude, wheel on the outside of the turn"),
     "ackermann_pct": Characteristic("Percent Ackermann", "%", "(ti - to)/(ti,ideal - to) x 100, design track and wheelbase"),
+    "steer_outer_ideal_deg": Characteristic("Ideal outer steer angle", "deg", "Ackermann: cot(to) - cot(ti) = track/wheelbase, at the inner angle"),
+    "ackermann_error_deg": Characteristic("Ackermann error", "deg", "to - to,ideal(ti); + outer wheel steers more than ideal"),
+    "ackermann_radius_pct": Characteristic("Percent Ackermann at the turning radius", "%", "(ti - to)/(ti,ideal(R) - to,ideal(R)) x 100"),
+    "turning_radius_mm": Characteristic("Turning-circle radius", "mm", "L (cot ti + cot to)/2, turn centre to the vehicle centre line at the rear axle"),
+    "kerb_diameter_mm": Characteristic("Kerb-to-kerb turning-circle diameter", "mm", "outer front wheel: 2 sqrt(L^2 + (R + t/2)^2), + tyre width if given"),
     "arm_angle_deg": Characteristic("Track rod to steering arm angle", "deg", "hp14->hp12 vs kingpin-axis foot -> hp12"),
     "residual_mm": Characteristic("Constraint residual", "mm", "largest constraint error of the step"),
+    # roll (both wheels of the axle)
+    "roll_deg": Characteristic("Roll angle", "deg", "body to ground; + body's left side up (ISO)"),
+    "travel_left_mm": Characteristic("Wheel travel, left", "mm", "relative to the body, at the travel_at point; + bump"),
+    "travel_right_mm": Characteristic("Wheel travel, right", "mm", "relative to the body, at the travel_at point; + bump"),
+    "rc_y_mm": Characteristic("Roll centre lateral position", "mm", "body y of the roll centre; + left (ISO)"),
+    "camber_left_deg": Characteristic("Camber, left wheel", "deg", "to the body; + top leans outward"),
+    "camber_right_deg": Characteristic("Camber, right wheel", "deg", "to the body; + top leans outward"),
+    "camber_ground_left_deg": Characteristic("Camber to ground, left wheel", "deg", "to the line through both contact centres; + top outward"),
+    "camber_ground_right_deg": Characteristic("Camber to ground, right wheel", "deg", "to the line through both contact centres; + top outward"),
+    "toe_left_deg": Characteristic("Toe, left wheel", "deg", "+ toe-in"),
+    "toe_right_deg": Characteristic("Toe, right wheel", "deg", "+ toe-in"),
+    "steer_mean_deg": Characteristic("Mean steer angle", "deg", "(left + right steer)/2 from design; + to the left (ISO yaw)"),
+    "wc_x_left_mm": Characteristic("Wheel centre X displacement, left", "mm", "from design; + forward (ISO)"),
+    "wc_x_right_mm": Characteristic("Wheel centre X displacement, right", "mm", "from design; + forward (ISO)"),
 }
-VERTICAL_KEYS = ("camber_deg", "toe_deg", "track_mm", "wc_x_mm", "rch_mm", "kpi_deg", "caster_deg",
-                 "scrub_mm", "trail_mm", "ir", "anti_dive_tan", "anti_lift_tan")
+VERTICAL_KEYS = ("camber_deg", "toe_deg", "track_mm", "track_ground_mm", "wc_x_mm", "rch_mm", "kpi_deg",
+                 "caster_deg", "scrub_mm", "trail_mm", "kingpin_offset_wc_mm", "hub_trail_mm",
+                 "mechanical_trail_mm", "ir", "anti_dive_tan", "anti_lift_tan")
 STEERING_KEYS = ("steer_left_deg", "steer_right_deg", "steer_inner_deg", "steer_outer_deg",
-                 "ackermann_pct", "arm_angle_deg", "camber_deg", "toe_deg", "track_mm", "wc_x_mm",
-                 "kpi_deg", "caster_deg")
+                 "steer_outer_ideal_deg", "ackermann_error_deg", "ackermann_pct", "ackermann_radius_pct",
+                 "turning_radius_mm", "kerb_diameter_mm", "arm_angle_deg", "camber_deg", "toe_deg",
+                 "track_mm", "track_ground_mm", "wc_x_mm", "kpi_deg", "caster_deg")
+ROLL_KEYS = ("rch_mm", "rc_y_mm", "camber_left_deg", "camber_right_deg", "camber_ground_left_deg",
+             "camber_ground_right_deg", "toe_left_deg", "toe_right_deg", "steer_mean_deg", "track_mm",
+             "track_ground_mm", "wc_x_left_mm", "wc_x_right_mm")
+MAP_KEYS = ("toe_deg", "camber_deg", "caster_deg", "kpi_deg", "track_mm", "track_ground_mm", "wc_x_mm")
 GAIN_KEYS = ("camber_deg", "toe_deg", "track_mm", "wc_x_mm", "rch_mm", "kpi_deg", "caster_deg",
              "scrub_mm", "trail_mm", "ir")
 GAIN_UNITS = {**{k: f"{CHARACTERISTICS[k].unit}/m" for k in GAIN_KEYS},
               "anti_dive_tan": "-", "anti_lift_tan": "-", "anti_dive_pct": "%", "anti_lift_pct": "%"}
 GAIN_TRAVEL_MM = 10.0
+#: roll coefficients at design, per degree of roll (engine.roll): every ROLL_KEYS key, and
+#: roll steer as ADAMS/Car prints it, mean steer change / roll angle x 100
+ROLL_GAIN_UNITS = {**{k: f"{CHARACTERISTICS[k].unit}/deg" for k in ROLL_KEYS}, "roll_steer_pct": "%"}
+ROLL_GAIN_DEG = 1.0
+#: the steering run's summary (SweepResult.summary): label, unit, meaning
+STEERING_SUMMARY = {
+    "rack_gain_deg_per_mm": Characteristic("Rack gain at centre", "deg/mm", "mean steer per mm of rack at straight ahead; + steers left for + rack"),
+    "steering_ratio": Characteristic("Overall steering ratio", "-", "360 / (c x |rack gain|), c = rack_travel_per_rev_mm; None without c"),
+    **{f"{turn}_lock_{key}": Characteristic(f"{turn.capitalize()} lock: {label}", unit, f"at the full-rack end that turns the car {turn}")
+       for turn in ("left", "right")
+       for key, label, unit in (("rack_mm", "rack position", "mm"), ("inner_deg", "inner steer angle", "deg"),
+                                ("outer_deg", "outer steer angle", "deg"), ("radius_mm", "turning-circle radius", "mm"),
+                                ("kerb_diameter_mm", "kerb-to-kerb diameter", "mm"))},
+}
+#: the charts each kind of run draws: (x key, y keys); a map chart has one series per rack
+#: position (addin.sheets lays them out and titles them)
+RUN_CHARTS = {
+    "roll": (("roll_deg", ("camber_ground_left_deg", "camber_ground_right_deg")),
+             ("roll_deg", ("toe_left_deg", "toe_right_deg")), ("roll_deg", ("rch_mm",)), ("roll_deg", ("rc_y_mm",))),
+    "map": (("travel_mm", ("toe_deg",)),),
+    "steering_package": (("steer_inner_deg", ("steer_outer_deg", "steer_outer_ideal_deg")),
+                         ("rack_mm", ("turning_radius_mm",))),
+}
 
 
 def _json(x):
@@ -56,15 +110,39 @@ def _json(x):
     return x
 
 
+def json_scalars(values):
+    """A dict of floats / None for JSON (numpy scalars to float, NaN to None)."""
+    return {k: None if v is None else _json(float(v)) for k, v in values.items()}
+
+
+class Outcome:
+    """``success`` / ``message`` from ``stopped``, as SciPy's results say them."""
+
+    @property
+    def success(self):
+        """True when every requested step was solved."""
+        return self.stopped is None
+
+    @property
+    def message(self):
+        """"complete", or why and where the run stopped."""
+        return "complete" if self.stopped is None else self.stopped["reason"]
+
+    def _outcome(self):
+        return {"stopped": self.stopped, "success": self.success, "message": self.message}
+
+
 @dataclass
-class SweepResult:
+class SweepResult(Outcome):
     """A solved sweep.
 
     analysis: "vertical" | "steering". travel: wheel travel (mm, + bump) or rack travel
     (mm, + towards the vehicle's left) per step. characteristics: key -> (n,) array.
     gains: vertical value table (GAIN_UNITS), {} for steering. points: code -> (n, 3)
     in the design's input frame. residual_mm: (n,). stopped: None or {"reason", "travel_mm"
-    (or "rack_mm")}. mode: steering mode ("ground" | "thesis") or None.
+    (or "rack_mm")}. mode: steering mode ("ground" | "thesis") or None. summary: the
+    steering run's summary (STEERING_SUMMARY), {} for vertical. travel_at: where the
+    vertical run's travel is measured (setting travel_at), None for steering.
     """
     analysis: str
     travel: np.ndarray
@@ -75,6 +153,8 @@ class SweepResult:
     stopped: dict | None
     frame: str
     mode: str | None = None
+    summary: dict = field(default_factory=dict)
+    travel_at: str | None = None
 
     @property
     def travel_key(self):
@@ -85,10 +165,14 @@ class SweepResult:
         out = {"analysis": self.analysis, "frame": self.frame}
         if self.mode:
             out["steer_mode"] = self.mode
+        if self.travel_at:
+            out["travel_at"] = self.travel_at
         out[self.travel_key] = _json(self.travel)
         out["characteristics"] = {k: _json(v) for k, v in self.characteristics.items()}
-        out["gains"] = {k: _json(float(v)) if v is not None else None for k, v in self.gains.items()}
+        out["gains"] = json_scalars(self.gains)
+        if self.summary:
+            out["summary"] = json_scalars(self.summary)
         out["points"] = {k: _json(v) for k, v in self.points.items()}
         out["residual_mm"] = _json(self.residual_mm)
-        out["stopped"] = self.stopped
+        out.update(self._outcome())
         return out

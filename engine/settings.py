@@ -1,9 +1,13 @@
-"""Simulation settings (the thesis's settings table, Table 4.1, plus solver limits).
+"""Simulation settings (the thesis's settings table, Table 4.1, plus solver limits and the
+settings of the roll run, the bump-steer map and the steering package).
 
 Lengths in mm, angles in degrees, time in s. Sign conventions: static toe positive =
 toe-in, static camber positive = top of the wheel leaning outward (ISO 8855).
 """
+import re
 from dataclasses import MISSING, dataclass, fields
+
+import numpy as np
 
 from .errors import DesignError, finite_number
 
@@ -20,6 +24,16 @@ class Settings:
     max_time_s: wall time allowed for one sweep; the sweep stops with what converged.
     cog_height_mm, brake_front_fraction, drive_front_fraction: optional, for % anti-dive
     and % anti-lift (fractions of the braking / driving force on the front axle, 0..1).
+    travel_at: where wheel travel is measured (vertical run, roll, map): "wheel_centre"
+    (the wheel centre's height, as the thesis) or "contact_patch" (the tyre contact
+    centre's height, as Lotus SHARK and ADAMS/Car measure bump travel).
+    roll_deg / roll_steps: the roll run goes from -roll_deg to +roll_deg (ISO: + = body's
+    left side up) in roll_steps intervals (0 is always a step); 0 < roll_deg <= 15.
+    map_rack_mm: rack positions of the bump-steer map (mm, + towards the vehicle's left),
+    each within +-rack_travel_mm; None = -T, -T/2, 0, T/2, T with T = rack_travel_mm.
+    tyre_width_mm: optional, added to the kerb-to-kerb turning-circle diameter.
+    rack_travel_per_rev_mm: optional c-factor (rack travel per steering-wheel turn), for
+    the overall steering ratio.
     """
     bump_mm: float
     rebound_mm: float
@@ -35,11 +49,56 @@ class Settings:
     cog_height_mm: float | None = None
     brake_front_fraction: float | None = None
     drive_front_fraction: float | None = None
+    travel_at: str = "wheel_centre"
+    roll_deg: float = 3.0
+    roll_steps: int = 20
+    map_rack_mm: tuple | None = None
+    tyre_width_mm: float | None = None
+    rack_travel_per_rev_mm: float | None = None
+
+    @property
+    def map_racks(self):
+        """The bump-steer map's rack positions (mm): map_rack_mm, or -T, -T/2, 0, T/2, T."""
+        if self.map_rack_mm is not None:
+            return self.map_rack_mm
+        t = self.rack_travel_mm
+        return tuple(sorted({-t, -t / 2, 0.0, t / 2, t}))
 
 
 REQUIRED = tuple(f.name for f in fields(Settings) if f.default is MISSING)
-_INTEGERS = ("steps", "max_iterations")
-_OPTIONAL_NONE = ("cog_height_mm", "brake_front_fraction", "drive_front_fraction")
+TRAVEL_AT = ("wheel_centre", "contact_patch")
+MAX_ROLL_DEG = 15.0
+MAX_ROLL_STEPS = 1000
+MAX_MAP_RACKS = 25
+_INTEGERS = ("steps", "max_iterations", "roll_steps")
+_OPTIONAL_NONE = ("cog_height_mm", "brake_front_fraction", "drive_front_fraction", "map_rack_mm",
+                  "tyre_width_mm", "rack_travel_per_rev_mm")
+
+
+def _travel_at(value):
+    text = str(value).strip().lower() if isinstance(value, str) else value
+    if text not in TRAVEL_AT:
+        raise DesignError(f"setting travel_at: {value!r} is not one of {', '.join(TRAVEL_AT)}")
+    return text
+
+
+def rack_positions(value, where):
+    """Rack positions (tuple, mm) from a list or array, a number or a text "-40, 0, 40"."""
+    if isinstance(value, str):
+        items = [v for v in re.split(r"[,;\s]+", value.strip()) if v]
+    else:
+        items = list(np.atleast_1d(np.asarray(value, dtype=object)).ravel())
+    if not items:
+        raise DesignError(f"{where} is empty: give at least one rack position")
+    if len(items) > MAX_MAP_RACKS:
+        raise DesignError(f"{where}: {len(items)} rack positions, at most {MAX_MAP_RACKS}")
+    racks = tuple(finite_number(v, f"{where}:") for v in items)
+    if len(set(racks)) < len(racks):
+        raise DesignError(f"{where}: a rack position appears twice")
+    return racks
+
+
+_PARSERS = {"travel_at": _travel_at, "map_rack_mm": lambda v: rack_positions(v, "setting map_rack_mm")}
 
 
 def settings_from_dict(raw):
@@ -57,6 +116,9 @@ def settings_from_dict(raw):
     for name, value in raw.items():
         if name in _OPTIONAL_NONE and value is None:
             values[name] = None
+            continue
+        if name in _PARSERS:
+            values[name] = _PARSERS[name](value)
             continue
         x = finite_number(value, f"setting {name}:")
         if name in _INTEGERS:
@@ -94,3 +156,30 @@ def _check(s):
         v = getattr(s, name)
         if v is not None and not 0 <= v <= 1:
             raise DesignError(f"setting {name}: {v:g} must be between 0 and 1")
+    check_roll(s.roll_deg, s.roll_steps, "setting ")
+    for name in ("tyre_width_mm", "rack_travel_per_rev_mm"):
+        v = getattr(s, name)
+        if v is not None and v <= 0:
+            raise DesignError(f"setting {name}: {v:g} must be greater than 0")
+    if s.map_rack_mm is not None:
+        check_racks(s.map_rack_mm, s.rack_travel_mm, "setting map_rack_mm")
+
+
+def check_roll(roll_deg, roll_steps, prefix=""):
+    """(roll_deg, roll_steps) as float and int, or DesignError naming ``prefix`` + the name
+    (0 < roll_deg <= MAX_ROLL_DEG, 1 <= roll_steps <= MAX_ROLL_STEPS, a whole number)."""
+    phi = finite_number(roll_deg, f"{prefix}roll_deg:")
+    if not 0 < phi <= MAX_ROLL_DEG:
+        raise DesignError(f"{prefix}roll_deg: {phi:g} must be greater than 0 and at most {MAX_ROLL_DEG:g} deg")
+    n = finite_number(roll_steps, f"{prefix}roll_steps:")
+    if n != int(n) or not 1 <= n <= MAX_ROLL_STEPS:
+        raise DesignError(f"{prefix}roll_steps: {roll_steps!r} must be a whole number from 1 to {MAX_ROLL_STEPS}")
+    return phi, int(n)
+
+
+def check_racks(racks, rack_travel_mm, where):
+    """Refuse rack positions beyond the rack travel (DesignError naming ``where``)."""
+    beyond = [r for r in racks if abs(r) > rack_travel_mm * (1 + 1e-12)]
+    if beyond:
+        raise DesignError(f"{where}: {beyond[0]:g} mm is beyond the rack travel "
+                          f"(rack_travel_mm = {rack_travel_mm:g})")

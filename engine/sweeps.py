@@ -1,19 +1,40 @@
 """Sweeps: vertical (parallel wheel travel), steering (rack travel), and batches of designs.
 
-Vertical: driven by wheel-centre z from rebound to bump in `steps` intervals, rack fixed.
-Steering: rack from -T to +T in `steps` intervals, with the tyre contact centre held at
-ground height (mode "ground", default) or the ball-joint z held (mode "thesis", as the
-thesis did). Each sweep is solved outward from the design position in both directions
-(engine.continuation); the gains come from extra solves at exactly -10 and +10 mm.
+Vertical: driven by the wheel travel from rebound to bump in `steps` intervals, rack
+fixed; the travel is the wheel centre's height change or, with the setting travel_at =
+"contact_patch", the tyre contact centre's. Steering: rack from -T to +T in `steps`
+intervals, with the tyre contact centre held at ground height (mode "ground", default) or
+the ball-joint z held (mode "thesis", as the thesis did), and the steering package
+(engine.steering_package) in its characteristics and summary. Each sweep is solved
+outward from the design position in both directions (engine.continuation); the gains
+come from extra solves at exactly -10 and +10 mm. The helpers here (solve_poses,
+mechanism_points, points_in_input_frame, travel_hold, travel_grid) serve the other
+analyses too (engine.roll, engine.bump_steer).
 """
 import numpy as np
 
 from . import characteristics as ch
+from . import steering_package as sp
 from .continuation import LaneLimits, solve_targets, tangent
 from .errors import DesignError
 from .results import GAIN_KEYS, GAIN_TRAVEL_MM, SweepResult
 
 STEER_MODES = {"ground": "ground", "thesis": "ball_joint"}
+#: the driver (engine.mechanisms.base.HOLDS) for each value of the setting travel_at
+TRAVEL_HOLDS = {"wheel_centre": "wheel_centre", "contact_patch": "ground"}
+
+
+def travel_hold(designs):
+    """The held point for wheel travel of ``designs`` (setting travel_at; one for all)."""
+    kinds = {d.settings.travel_at for d in designs}
+    if len(kinds) > 1:
+        raise DesignError("designs with different settings travel_at cannot be solved in one batch")
+    return TRAVEL_HOLDS[kinds.pop()]
+
+
+def travel_grid(settings):
+    """The vertical run's wheel travels: rebound..bump in `steps` intervals (mm)."""
+    return _grid(settings.rebound_mm, settings.bump_mm, settings.steps)
 
 
 def _limits(design):
@@ -64,7 +85,7 @@ class Solved:
         return [x[e - c:e] for c, e in zip(self.counts, ends)]
 
 
-def _solve(designs, hold, swept, values, fixed=None, starts=None):
+def solve_poses(designs, hold, swept, values, fixed=None, starts=None):
     """Solve each design at each of its values of the swept parameter (outward from 0).
 
     values: list of 1-D arrays (per design). fixed: per design (hold_mm, rack_mm).
@@ -142,13 +163,14 @@ def other_points(design, R, t, rack):
     return out
 
 
-def _points_in_input_frame(design, core, R, t, rack, keep):
+def points_in_input_frame(design, core, R, t, rack, keep):
     pts = dict(core)
     pts.update(other_points(design, R, t, rack))
     return {c: design.to_input_frame(p[keep]) for c, p in pts.items()}
 
 
-def _stop_info(key, upper, lower):
+def stop_info(key, upper, lower):
+    """{"reason", key: last solved value} from a design's two lane stops, or None."""
     names = ("bump", "rebound") if key == "travel_mm" else ("rack +", "rack -")
     reasons = [(side, st) for side, st in zip(names, (upper, lower)) if st]
     if not reasons:
@@ -177,18 +199,19 @@ def batch_vertical(designs, rack_mm=0.0, travel_mm=None):
     designs = list(designs)
     if not designs:
         return []
+    hold = travel_hold(designs)
     starts = None
     if rack_mm:
-        first = _solve(designs, "wheel_centre", "rack", [np.array([rack_mm])] * len(designs))
+        first = solve_poses(designs, hold, "rack", [np.array([rack_mm])] * len(designs))
         if not first.ok.all():
             raise DesignError(f"the rack cannot reach {rack_mm:g} mm at design height")
         starts = list(zip(first.R, first.t))
-    grids = [_grid(d.settings.rebound_mm, d.settings.bump_mm, d.settings.steps) if travel_mm is None
+    grids = [travel_grid(d.settings) if travel_mm is None
              else np.atleast_1d(np.asarray(travel_mm, float)) for d in designs]
     extra = np.array([-GAIN_TRAVEL_MM, 0.0, GAIN_TRAVEL_MM])
     values = [np.r_[g, extra] for g in grids]
-    sol = _solve(designs, "wheel_centre", "travel", values, fixed=[(0.0, rack_mm)] * len(designs),
-                 starts=starts)
+    sol = solve_poses(designs, hold, "travel", values, fixed=[(0.0, rack_mm)] * len(designs),
+                      starts=starts)
     # every step of every design in one vectorised pass
     R, t = sol.filled()
     tau = tangent(sol.mech, R, t, sol.s, sol.lane)
@@ -213,10 +236,11 @@ def batch_vertical(designs, rack_mm=0.0, travel_mm=None):
         gains["anti_lift_tan"] = float(c["anti_lift_tan"][mid])
         gains["anti_dive_pct"] = _anti_pct(gains["anti_dive_tan"], d.settings.brake_front_fraction, d.settings)
         gains["anti_lift_pct"] = _anti_pct(gains["anti_lift_tan"], d.settings.drive_front_fraction, d.settings)
-        points = _points_in_input_frame(d, {k: v[i] for k, v in core_parts.items()}, parts["R"][i],
+        points = points_in_input_frame(d, {k: v[i] for k, v in core_parts.items()}, parts["R"][i],
                                         parts["t"][i], parts["rack"][i], keep)
         results.append(SweepResult("vertical", g[keep], {k: v[keep] for k, v in c.items()}, gains, points,
-                                   parts["res"][i][keep], _stop_info("travel_mm", *sol.stops[i]), d.frame))
+                                   parts["res"][i][keep], stop_info("travel_mm", *sol.stops[i]), d.frame,
+                                   travel_at=d.settings.travel_at))
     return results
 
 
@@ -224,19 +248,24 @@ def vertical(design, rack_mm=0.0, travel_mm=None):
     """Vertical (parallel wheel travel) sweep of one design; engine.SweepResult.
 
     travel_mm: wheel travels (mm, any order) to solve instead of the settings' grid;
-    the gains are still the secants between -10 and +10 mm.
+    the gains are still the secants between -10 and +10 mm. Travel is measured where
+    the setting travel_at says (wheel centre or contact centre height).
     """
     return batch_vertical([design], rack_mm, travel_mm)[0]
 
 
 def steering(design, mode="ground"):
     """Steering sweep over rack travel -T..+T; mode "ground" (contact centre held at
-    ground height) or "thesis" (ball-joint z held, as the thesis did)."""
+    ground height) or "thesis" (ball-joint z held, as the thesis did).
+
+    The summary holds the steering package (engine.results.STEERING_SUMMARY): the rack
+    gain at centre (exact, from the mechanism's tangent at the design position), the
+    overall steering ratio (with rack_travel_per_rev_mm) and the lock values."""
     if mode not in STEER_MODES:
         raise DesignError(f"steering mode {mode!r} is not one of {', '.join(STEER_MODES)}")
     s = design.settings
     rack = _grid(-s.rack_travel_mm, s.rack_travel_mm, s.steps)
-    sol = _solve([design], STEER_MODES[mode], "rack", [rack])
+    sol = solve_poses([design], STEER_MODES[mode], "rack", [rack])
     ok = sol.ok
     # unsolved rows stay NaN so the mirrored wheel's missing steps show as NaN too
     core, axis, wheels = mechanism_points([design], [len(rack)], sol.R, sol.t, rack)
@@ -244,9 +273,22 @@ def steering(design, mode="ground"):
     R, t = sol.filled()
     residual = sol.mech.residual_mm(R, t, rack, sol.lane)
     keep = np.flatnonzero(ok)
-    return SweepResult("steering", rack[keep], {k: v[keep] for k, v in chars.items()}, {},
-                       _points_in_input_frame(design, core, sol.R, sol.t, rack, keep), residual[keep],
-                       _stop_info("rack_mm", *sol.stops[0]), design.frame, mode)
+    chars = {k: v[keep] for k, v in chars.items()}
+    summary = sp.summary(rack[keep], chars, s.rack_travel_mm, rack_gain_deg_per_mm(sol.mech, wheels),
+                         s.rack_travel_per_rev_mm)
+    return SweepResult("steering", rack[keep], chars, {},
+                       points_in_input_frame(design, core, sol.R, sol.t, rack, keep), residual[keep],
+                       stop_info("rack_mm", *sol.stops[0]), design.frame, mode, summary)
+
+
+def rack_gain_deg_per_mm(mech, wheels):
+    """Mean steer per mm of rack at straight ahead (deg/mm, + steers left), exact.
+
+    mech: a rack-swept mechanism whose lane 0 is the design; the right wheel at rack r is
+    the left one mirrored at -r, so both wheels' steer rates at centre equal lane 0's.
+    """
+    tau = tangent(mech, np.eye(3)[None], np.zeros((1, 3)), np.zeros(1), np.zeros(1, int))
+    return float(np.degrees(ch.heading_rate(wheels.spin0[:1], tau[:, :3]))[0])
 
 
 def sweep(design, travel_mm=0.0, rack_mm=0.0, hold="wheel_centre"):
@@ -263,16 +305,16 @@ def sweep(design, travel_mm=0.0, rack_mm=0.0, hold="wheel_centre"):
         raise DesignError("sweep: give an array for only one of travel_mm and rack_mm")
     swept_rack = rack.size > 1 or (travel[0] == 0 and rack[0] != 0)
     if swept_rack:
-        first = _solve([design], hold, "travel", [travel[:1]])
+        first = solve_poses([design], hold, "travel", [travel[:1]])
         values, key, racks = rack, "rack_mm", rack
         fixed, swept = (travel[0], 0.0), "rack"
     else:
-        first = _solve([design], hold, "rack", [rack[:1]])
+        first = solve_poses([design], hold, "rack", [rack[:1]])
         values, key, racks = travel, "travel_mm", np.full(travel.size, rack[0])
         fixed, swept = (0.0, rack[0]), "travel"
     if not first.ok[0]:
         raise DesignError(f"sweep: cannot reach the start (travel {travel[0]:g} mm, rack {rack[0]:g} mm)")
-    sol = _solve([design], hold, swept, [values], fixed=[fixed], starts=[(first.R[0], first.t[0])])
+    sol = solve_poses([design], hold, swept, [values], fixed=[fixed], starts=[(first.R[0], first.t[0])])
     R, t = sol.filled()
     core, axis, wheels = mechanism_points([design], [len(values)], R, t, racks)
     chars = ch.pose_characteristics(wheels, core, axis)
@@ -280,5 +322,5 @@ def sweep(design, travel_mm=0.0, rack_mm=0.0, hold="wheel_centre"):
     keep = np.flatnonzero(sol.ok)
     return SweepResult("steering" if swept_rack else "vertical", values[keep],
                        {k: v[keep] for k, v in chars.items()}, {},
-                       _points_in_input_frame(design, core, R, t, racks, keep), residual[keep],
-                       _stop_info(key, *sol.stops[0]), design.frame)
+                       points_in_input_frame(design, core, R, t, racks, keep), residual[keep],
+                       stop_info(key, *sol.stops[0]), design.frame)

@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 import engine
-from engine.characteristics import ackermann_pct, arm_angle, kingpin, wheel_angles
+from engine.characteristics import arm_angle, kingpin, wheel_angles
+from engine.steering_package import ackermann_pct
 
 
 def test_ackermann_percent_ideal_parallel_and_undefined():

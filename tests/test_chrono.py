@@ -273,3 +273,26 @@ def test_engine_grid_matches_chrono(chrono_case, order):
             assert res.stopped is None, res.stopped
             _check_rows(design, res, sel, wheel, lambda r: 1000.0 * r["rack_link_y"],
                         f"{name} {side} grid dz {dz:+g} mm")
+
+
+def test_bump_steer_map_matches_chrono_grid(chrono_case):
+    """engine.bump_steer_map on Chrono's travel x rack grid: every grid point, every
+    position, camber and toe within 1e-6 mm / deg of Chrono's assembly."""
+    name, side, design = chrono_case
+    wheel = "L" if side == "left" else "R"
+    rows = chrono_rows(name, "grid")
+    dzs = np.unique([1000.0 * r[f"dz_cmd_{wheel}"] for r in rows])
+    racks = np.unique([1000.0 * r["rack_link_y"] for r in rows])
+    res = engine.bump_steer_map(design, travel_mm=dzs, rack_mm=racks)
+    assert res.success, res.message
+    assert np.nanmax(res.residual_mm) <= ENGINE_TOL
+    hp7 = np.asarray(design.points_iso["hp7"], float)
+    assert len(rows) == res.travel_mm.size * res.rack_mm.size
+    for r in rows:
+        i = int(np.flatnonzero(np.abs(res.rack_mm - 1000.0 * r["rack_link_y"]) < 1e-9)[0])
+        j = int(np.flatnonzero(np.abs(res.travel_mm - 1000.0 * r[f"dz_cmd_{wheel}"]) < 1e-9)[0])
+        where = f"{name} {side} map rack {res.rack_mm[i]:+g} travel {res.travel_mm[j]:+g}"
+        compare(our_state({c: p[i, j] for c, p in res.points.items()}, hp7), chrono_state(r, wheel), where)
+        for key, col in (("camber_deg", "camber_deg"), ("toe_deg", "toe_in_deg")):
+            dev = abs(res.characteristics[key][i, j] - r[f"{wheel}_{col}"])
+            assert dev < ANG_TOL_DEG, f"{where}: {key} off by {dev:.3e} deg"

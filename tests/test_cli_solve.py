@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import engine
+from addin.cli import main
 from conftest import STANDIN_PATH
 
 
@@ -57,3 +58,33 @@ def test_solve_bad_design_exits_2_with_one_line(tmp_path):
     bad.write_text(json.dumps(raw))
     out = _suskin("solve", bad, "--analysis", "steering", "--json")
     assert out.returncode == 2 and "steps" in out.stderr and "Traceback" not in out.stderr
+
+
+@pytest.mark.parametrize("analysis", ["roll", "map"])
+def test_solve_roll_and_map_print_json(analysis):
+    out = _suskin("solve", STANDIN_PATH, "--analysis", analysis, "--json")
+    assert out.returncode == 0, out.stderr
+    obj = json.loads(out.stdout)
+    assert obj["analysis"] == analysis and obj["success"] is True and obj["message"] == "complete"
+    if analysis == "roll":
+        assert len(obj["roll_deg"]) == 21 and set(obj["points"]) == {"left", "right"}
+        assert set(engine.ROLL_KEYS) == set(obj["characteristics"])
+    else:
+        assert len(obj["rack_mm"]) == 5 and len(obj["characteristics"]["toe_deg"][0]) == 51
+
+
+@pytest.mark.parametrize("setting,value,analysis", [
+    ("roll_deg", 0, "roll"), ("roll_deg", 20, "roll"), ("map_rack_mm", [], "map"),
+    ("map_rack_mm", [0, 100], "map"), ("travel_at", "axle", "vertical"),
+])
+def test_bad_roll_and_map_settings_exit_2_with_one_line(tmp_path, capsys, setting, value, analysis):
+    """In-process (addin.cli.main, as the console script calls it): exit 2, one line."""
+    raw = json.loads(STANDIN_PATH.read_text())
+    raw["settings"][setting] = value
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(raw))
+    assert main(["solve", str(bad), "--analysis", analysis, "--json"]) == 2
+    out = capsys.readouterr()
+    assert out.out == ""
+    lines = out.err.strip().splitlines()
+    assert len(lines) == 1 and f"setting {setting}" in lines[0] and "Traceback" not in out.err

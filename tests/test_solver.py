@@ -177,3 +177,26 @@ def test_vertical_at_chosen_travels_matches_the_sweep(standin_raw):
     for k, v in sweep.characteristics.items():
         np.testing.assert_allclose(at.characteristics[k], v[[40, 3, 17]], rtol=1e-9, atol=1e-9, err_msg=k)
     assert at.gains == pytest.approx(sweep.gains)
+
+
+def test_vertical_travel_at_contact_patch_holds_the_contact_centre(standin_raw):
+    """travel_at = contact_patch: travel is the tyre contact centre's height change (Lotus
+    SHARK, ADAMS/Car); the same mechanism, so the same pose at the same wheel-centre height."""
+    wc = engine.vertical(engine.load_design(standin_raw))
+    standin_raw["settings"]["travel_at"] = "contact_patch"
+    d = engine.load_design(standin_raw)
+    res = engine.vertical(d)
+    assert res.stopped is None and res.to_dict()["travel_at"] == "contact_patch"
+    _check_mechanism(d, res)
+    np.testing.assert_allclose(res.points["hp21"][:, 2] - d.input_points["hp21"][2], res.travel, atol=1e-9)
+    # the contact centre moves less than the wheel centre as camber builds up: not the same steps
+    assert not np.allclose(res.points["hp9"][:, 2], wc.points["hp9"][:, 2], atol=1e-3)
+    # ... but the same poses: at the wheel-centre heights this run reached, the wheel-centre run agrees
+    again = engine.vertical(engine.load_design(dict(standin_raw, settings=dict(standin_raw["settings"],
+                                                                                 travel_at="wheel_centre"))),
+                            travel_mm=res.points["hp9"][:, 2] - d.input_points["hp9"][2])
+    for key in ("camber_deg", "toe_deg", "kpi_deg", "rch_mm"):
+        np.testing.assert_allclose(again.characteristics[key], res.characteristics[key], atol=1e-7, err_msg=key)
+    with pytest.raises(engine.DesignError, match="travel_at"):
+        engine.batch_vertical([d, engine.load_design(dict(standin_raw, settings=dict(standin_raw["settings"],
+                                                                                    travel_at="wheel_centre")))])

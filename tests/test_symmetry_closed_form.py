@@ -4,10 +4,10 @@ import math
 
 import numpy as np
 import pytest
-from scipy.optimize import brentq
 
 import engine
 from engine.frames import to_iso
+from planar import T, closed_form, contact_centre, instant_centre, planar_design
 
 
 def _mirror_raw(raw):
@@ -61,52 +61,8 @@ def test_origin_does_not_change_results(standin_raw):
 
 
 # ---------------------------------------------------------------- closed form
-A_Y, A_Z = 350.0, 200.0                     # lower-arm pivot axis, parallel to X
-B0 = np.array([720.0, 180.0])               # ball joint (y, z)
-T = np.array([560.0, 850.0])                # top mount (y, z)
-WC0 = np.array([780.0, 330.0])              # wheel centre (y, z)
-RADIUS = 300.0
-
-
-def _planar_design():
-    """Front-view planar MacPherson: every knuckle point in x = 0 except the tie rod,
-    which runs parallel to the lower arm (so the motion stays planar: zero bump steer)."""
-    hp6 = [0.0, *B0]
-    hp44 = list(np.array(hp6) + 0.4 * (np.array([0.0, *T]) - np.array(hp6)))
-    return engine.load_design({
-        "frame": "iso",
-        "hardpoints": {"hp3": [200.0, A_Y, A_Z], "hp4": [-200.0, A_Y, A_Z], "hp6": hp6,
-                       "hp7": [0.0, *T], "hp44": hp44, "hp9": [0.0, *WC0],
-                       "hp12": [-150.0, *B0], "hp14": [-150.0, A_Y, A_Z]},
-        "settings": {"bump_mm": 80, "rebound_mm": -80, "steps": 16, "rack_travel_mm": 0,
-                     "tyre_loaded_radius_mm": RADIUS, "wheelbase_mm": 2700,
-                     "static_camber_deg": 0.0, "static_toe_deg": 0.0}})
-
-
-def _closed_form(dz):
-    """Knuckle rotation (rad, about +X), ball joint and wheel centre for wheel travel dz."""
-    r = math.hypot(B0[0] - A_Y, B0[1] - A_Z)
-    th0 = math.atan2(B0[1] - A_Z, B0[0] - A_Y)
-
-    def state(th):
-        b = np.array([A_Y + r * math.cos(th), A_Z + r * math.sin(th)])
-        phi = math.atan2(*(T - b)[::-1]) - math.atan2(*(T - B0)[::-1])
-        c, s = math.cos(phi), math.sin(phi)
-        wc = b + np.array([[c, -s], [s, c]]) @ (WC0 - B0)
-        return phi, b, wc
-
-    th = brentq(lambda x: state(x)[2][1] - WC0[1] - dz, th0 - 0.6, th0 + 0.6)
-    return state(th)
-
-
-def _line_intersection(p1, d1, p2, d2):
-    m = np.array([d1, -d2]).T
-    a, _ = np.linalg.solve(m, p2 - p1)
-    return p1 + a * d1
-
-
 def test_planar_case_matches_closed_form():
-    res = engine.vertical(_planar_design())
+    res = engine.vertical(planar_design())
     assert res.stopped is None
     c = res.characteristics
     np.testing.assert_allclose(c["toe_deg"], 0.0, atol=1e-9)        # no bump steer
@@ -114,18 +70,16 @@ def test_planar_case_matches_closed_form():
     np.testing.assert_allclose(c["wc_x_mm"], 0.0, atol=1e-9)
     np.testing.assert_allclose(c["anti_dive_tan"], 0.0, atol=1e-9)  # side-view IC at infinity
     for i, dz in enumerate(res.travel):
-        phi, b, wc = _closed_form(dz)
+        phi, b, wc = closed_form(dz)
         # camber + top outward: a rotation about +X tips the top of the left wheel inward
         assert c["camber_deg"][i] == pytest.approx(-math.degrees(phi), abs=1e-9)
         assert c["track_mm"][i] == pytest.approx(2 * wc[0], abs=1e-8)
         assert c["kpi_deg"][i] == pytest.approx(math.degrees(math.atan2(b[0] - T[0], T[1] - b[1])), abs=1e-9)
-        # roll centre by the classic construction: the instant centre is where the lower
-        # arm line meets the normal to the strut at the top mount
-        ic = _line_intersection(np.array([A_Y, A_Z]), b - np.array([A_Y, A_Z]), T,
-                                np.array([-(T - b)[1], (T - b)[0]]))
-        tilt = phi  # contact centre: lowest point of the tilted wheel disc
-        contact = wc + RADIUS * np.array([math.sin(tilt) * math.cos(tilt), -math.cos(tilt) ** 2]) \
-            / abs(math.cos(tilt))
+        # roll centre by the classic construction: the line from the contact centre
+        # through the instant centre, at the centre plane y = 0
+        ic = instant_centre(b)
+        contact = contact_centre(wc, phi)
+        assert c["track_ground_mm"][i] == pytest.approx(2 * contact[0], abs=1e-8)
         z_rc = contact[1] + (0.0 - contact[0]) * (ic[1] - contact[1]) / (ic[0] - contact[0])
         assert c["rch_mm"][i] == pytest.approx(z_rc - contact[1], abs=1e-6)
 

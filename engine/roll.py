@@ -1,0 +1,169 @@
+"""Roll: opposite wheel travel of both wheels of the axle, on a fixed-body rig.
+
+The axle is the design wheel and its mirror image in y = 0, each solved as a mechanism
+of its own (the right wheel is not copied from the left, so mirror symmetry is a check).
+Roll angle phi (deg; ISO 8855: + = the body's left side up relative to the ground) runs
+from -roll_deg to +roll_deg in roll_steps intervals; 0 is always a step. With T the
+design track between the tyre contact centres, the left wheel travels -(T/2) tan(phi)
+relative to the body and the right wheel +(T/2) tan(phi), measured where the setting
+travel_at says (wheel-centre or contact-centre height); the rack stays at 0.
+
+Per step (keys and units: engine.results.ROLL_KEYS, CHARACTERISTICS): camber of each
+wheel to the body and to the ground (the roll-only plane through both contact centres),
+toe, the mean steer angle, the wheel-centre and contact-centre tracks, each wheel
+centre's x, and the roll centre (engine.characteristics.axle_roll_centre: each side's
+line through its contact centre perpendicular to that point's front-view velocity, the
+two intersected) as its height above the line through both contact centres (rch_mm) and
+its body y (rc_y_mm, + left).
+
+Coefficients at design, per degree of roll (engine.results.ROLL_GAIN_UNITS): secants
+between -1 and +1 deg (ROLL_GAIN_DEG); for the quantities a symmetric axle keeps even in
+phi (rch_mm, track_mm, track_ground_mm) the change from 0 to +1 deg instead (the same
+towards -1 deg). roll_steer_pct = mean steer change / roll angle x 100 (ADAMS/Car's roll
+steer; negative = the axle steers against the direction of the turn that rolls the body
+that way, i.e. roll understeer on a front axle).
+"""
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import characteristics as ch
+from .continuation import tangent
+from .results import ROLL_GAIN_DEG, ROLL_KEYS, Outcome, _json, json_scalars
+from .settings import check_roll
+from .sweeps import mechanism_points, points_in_input_frame, solve_poses, travel_hold
+
+#: quantities of a mirror-symmetric axle that are even in the roll angle
+EVEN_KEYS = ("rch_mm", "track_mm", "track_ground_mm")
+SIDES = ("left", "right")
+
+
+@dataclass
+class RollResult(Outcome):
+    """A solved roll run (both wheels).
+
+    roll_deg: (n,) roll angles. travel_mm: "left"/"right" -> (n,) wheel travel relative to
+    the body at the travel_at point, + bump. characteristics: ROLL_KEYS -> (n,). gains:
+    coefficients at design per degree (ROLL_GAIN_UNITS), None where a gain step did not
+    solve. points: "left"/"right" -> code -> (n, 3), input frame. residual_mm: (n,), the
+    larger of the two wheels' constraint residuals. stopped: None or {"reason", "roll_deg"
+    (last roll angle solved for both wheels on the side that stopped)}.
+    """
+    roll_deg: np.ndarray
+    travel_mm: dict
+    characteristics: dict
+    gains: dict
+    points: dict
+    residual_mm: np.ndarray
+    stopped: dict | None
+    frame: str
+    travel_at: str
+    analysis: str = "roll"
+
+    def to_dict(self):
+        """The JSON object of `suskin solve --analysis roll --json`."""
+        out = {"analysis": self.analysis, "frame": self.frame, "travel_at": self.travel_at,
+               "roll_deg": _json(self.roll_deg),
+               "travel_left_mm": _json(self.travel_mm["left"]), "travel_right_mm": _json(self.travel_mm["right"]),
+               "characteristics": {k: _json(v) for k, v in self.characteristics.items()},
+               "gains": json_scalars(self.gains),
+               "points": {side: {k: _json(v) for k, v in pts.items()} for side, pts in self.points.items()},
+               "residual_mm": _json(self.residual_mm)}
+        out.update(self._outcome())
+        return out
+
+
+def roll_grid(roll_deg, steps):
+    """Roll angles -roll_deg..+roll_deg in ``steps`` intervals, with 0 exactly (deg)."""
+    g = np.linspace(-roll_deg, roll_deg, steps + 1)
+    return np.union1d(np.where(np.abs(g) < 1e-9 * roll_deg, 0.0, g), [0.0])
+
+
+def axle(design):
+    """(left wheel, right wheel): the design and its mirror image in y = 0."""
+    return (design, design.mirrored()) if design.side > 0 else (design.mirrored(), design)
+
+
+def axle_characteristics(wheels, core, axis, t, tau, m):
+    """Roll characteristics (ROLL_KEYS -> (m,)) of left rows [:m] and right rows [m:]."""
+    c = core["hp21"]
+    v = ch.point_velocity(t, tau, c)
+    out = ch.axle_roll_centre(c[:m], v[:m], c[m:], v[m:])
+    pose = ch.pose_characteristics(wheels, core, axis)
+    normal = ch.ground_normal(c[:m], c[m:])
+    to_ground = ch.camber_to_ground(axis, np.concatenate([normal, normal]))
+    steer = np.degrees(ch.heading(wheels.side, axis) - ch.heading(wheels.side, wheels.spin0))
+    wc = core["hp9"]
+    for i, side in enumerate(SIDES):
+        rows = slice(i * m, (i + 1) * m)
+        out[f"camber_{side}_deg"] = pose["camber_deg"][rows]
+        out[f"camber_ground_{side}_deg"] = to_ground[rows]
+        out[f"toe_{side}_deg"] = pose["toe_deg"][rows]
+        out[f"wc_x_{side}_mm"] = pose["wc_x_mm"][rows]
+    out["steer_mean_deg"] = (steer[:m] + steer[m:]) / 2
+    out["track_mm"] = wc[:m, 1] - wc[m:, 1]
+    out["track_ground_mm"] = c[:m, 1] - c[m:, 1]
+    return {k: out[k] for k in ROLL_KEYS}
+
+
+def _gains(c, ok, lo, mid, hi):
+    gains = {}
+    for k in ROLL_KEYS:
+        if k in EVEN_KEYS:
+            gains[k] = (c[k][hi] - c[k][mid]) / ROLL_GAIN_DEG if ok[hi] else None
+        else:
+            gains[k] = (c[k][hi] - c[k][lo]) / (2 * ROLL_GAIN_DEG) if ok[hi] and ok[lo] else None
+    steer = gains["steer_mean_deg"]
+    gains["roll_steer_pct"] = None if steer is None else steer * 100.0
+    return gains
+
+
+def _stop_info(stops, phis, keep):
+    """Why and where the roll run stopped: lanes (upper = + travel, lower = - travel)."""
+    (left_up, left_down), (right_up, right_down) = stops
+    reasons = [(direction, side, st) for direction, side, st in
+               (("roll +", "left", left_down), ("roll +", "right", right_up),
+                ("roll -", "left", left_up), ("roll -", "right", right_down)) if st]
+    if not reasons:
+        return None
+    text = "; ".join(f"{d}: {side} wheel: {st['reason']} (last solved travel {st['s']:g} mm)"
+                     for d, side, st in reasons)
+    solved = phis[keep]
+    last = solved.max() if reasons[0][0] == "roll +" else solved.min()
+    return {"reason": text, "roll_deg": float(last)}
+
+
+def roll(design, roll_deg=None, steps=None):
+    """Roll run of the axle of ``design`` (the design wheel and its mirror); RollResult.
+
+    roll_deg, steps: the range +-roll_deg (deg) and its intervals instead of the settings
+    roll_deg / roll_steps (DesignError when out of range, as for the settings).
+    """
+    s = design.settings
+    phi_max, n = check_roll(s.roll_deg if roll_deg is None else roll_deg,
+                            s.roll_steps if steps is None else steps)
+    grid = roll_grid(phi_max, n)
+    m = len(grid)
+    phis = np.r_[grid, -ROLL_GAIN_DEG, ROLL_GAIN_DEG]
+    half_track = abs(float(design.points_iso["hp21"][1]))
+    z = half_track * np.tan(np.radians(phis))
+    wheels_designs = axle(design)
+    sol = solve_poses(list(wheels_designs), travel_hold([design]), "travel", [-z, z])
+    R, t = sol.filled()
+    count = len(phis)
+    core, axis, wheels = mechanism_points(list(wheels_designs), sol.counts, R, t, np.zeros(2 * count))
+    tau = tangent(sol.mech, R, t, sol.s, sol.lane)
+    chars = axle_characteristics(wheels, core, axis, t, tau, count)
+    residual = sol.mech.residual_mm(R, t, sol.s, sol.lane)
+    ok = sol.ok[:count] & sol.ok[count:]
+    gains = _gains(chars, ok, m, int(np.flatnonzero(grid == 0)[0]), m + 1)
+    keep = np.flatnonzero(ok[:m])
+    points = {}
+    for i, (side, d) in enumerate(zip(SIDES, wheels_designs)):
+        rows = slice(i * count, (i + 1) * count)
+        points[side] = points_in_input_frame(d, {c: p[rows] for c, p in core.items()}, R[rows], t[rows],
+                                             np.zeros(count), keep)
+    return RollResult(grid[keep], {"left": -z[keep], "right": z[keep]},
+                      {k: v[keep] for k, v in chars.items()}, gains, points,
+                      np.maximum(residual[:count], residual[count:])[keep],
+                      _stop_info(sol.stops, grid, keep), design.frame, s.travel_at)
