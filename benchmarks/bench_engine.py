@@ -8,6 +8,9 @@ synthetic, not CEVT data; settings: rebound -110 .. bump 80 mm in 50 steps, rack
 2. median wall time of one steering sweep (41 points, mode "ground");
 3. design-sweeps per second of the batch vertical solve for 1000 designs (the stand-in's
    primary hardpoints perturbed by N(0, 2 mm) per coordinate, fixed seed 2);
+3a. median wall time of the roll run (both wheels, +-3 deg in 20 steps, gains) and of the
+   bump-steer map (5 rack positions x 51 travels), each as a ratio to the vertical sweep
+   of item 1 timed in the same run;
 4. the same vertical sweep done the thesis's way (ch. 2.7): per-step SLSQP minimisation of
    the squared slack variables subject to the 23 constraint equations, warm-started from the
    previous step (engine/global_coordinates.py), once with SLSQP's own finite-difference
@@ -87,6 +90,11 @@ def main(quick=False):
     n_s = len(sres.to_dict()["rack_mm"])
     t_steer = median_time(lambda: engine.steering(steer_design, mode="ground"), rep)
 
+    rres = engine.roll(design)
+    t_roll = median_time(lambda: engine.roll(design), rep)
+    mres = engine.bump_steer_map(design)
+    t_map = median_time(lambda: engine.bump_steer_map(design), rep)
+
     name, batch = batch_function()
     n_designs = 100 if quick else 1000
     designs = perturbed_designs(base, n_designs)
@@ -112,6 +120,10 @@ def main(quick=False):
           f"({rep} runs)")
     print(f"steering sweep, {n_s} points, mode ground          : median {t_steer * 1e3:8.3f} ms "
           f"({rep} runs)")
+    print(f"roll run, {len(rres.roll_deg)} steps x 2 wheels, coefficients   : median {t_roll * 1e3:8.3f} ms "
+          f"= {t_roll / t_vert:5.2f} x vertical")
+    print(f"bump-steer map, {mres.rack_mm.size} racks x {mres.travel_mm.size} travels             : median "
+          f"{t_map * 1e3:8.3f} ms = {t_map / t_vert:5.2f} x vertical")
     print(f"batch vertical (engine.{name}), {n_designs} designs  : median {t_batch:8.3f} s  "
           f"= {n_designs / t_batch:8.0f} design-sweeps/s ({n_stopped} stopped early)")
     print(f"thesis peer (SLSQP, finite-difference gradients)  : median {t_peer_fd * 1e3:8.1f} ms "
