@@ -9,7 +9,7 @@ from dataclasses import MISSING, dataclass, fields
 
 import numpy as np
 
-from .errors import DesignError, finite_number
+from .errors import DesignError, finite_number, quoted
 
 
 @dataclass(frozen=True)
@@ -78,7 +78,7 @@ _OPTIONAL_NONE = ("cog_height_mm", "brake_front_fraction", "drive_front_fraction
 def _travel_at(value):
     text = str(value).strip().lower() if isinstance(value, str) else value
     if text not in TRAVEL_AT:
-        raise DesignError(f"setting travel_at: {value!r} is not one of {', '.join(TRAVEL_AT)}")
+        raise DesignError(f"setting travel_at: {quoted(value)} is not one of {', '.join(TRAVEL_AT)}")
     return text
 
 
@@ -173,7 +173,8 @@ def check_roll(roll_deg, roll_steps, prefix=""):
         raise DesignError(f"{prefix}roll_deg: {phi:g} must be greater than 0 and at most {MAX_ROLL_DEG:g} deg")
     n = finite_number(roll_steps, f"{prefix}roll_steps:")
     if n != int(n) or not 1 <= n <= MAX_ROLL_STEPS:
-        raise DesignError(f"{prefix}roll_steps: {roll_steps!r} must be a whole number from 1 to {MAX_ROLL_STEPS}")
+        raise DesignError(f"{prefix}roll_steps: {quoted(roll_steps)} must be a whole number from 1 to "
+                          f"{MAX_ROLL_STEPS}")
     return phi, int(n)
 
 
