@@ -147,11 +147,11 @@ def roll(design, roll_deg=None, steps=None):
     phis = np.r_[grid, -ROLL_GAIN_DEG, ROLL_GAIN_DEG]
     half_track = abs(float(design.points_iso["hp21"][1]))
     z = half_track * np.tan(np.radians(phis))
-    wheels_designs = axle(design)
-    sol = solve_poses(list(wheels_designs), travel_hold([design]), "travel", [-z, z])
+    pair = axle(design)
+    sol = solve_poses(list(pair), travel_hold([design]), "travel", [-z, z])
     R, t = sol.filled()
     count = len(phis)
-    core, axis, wheels = mechanism_points(list(wheels_designs), sol.counts, R, t, np.zeros(2 * count))
+    core, axis, wheels = mechanism_points(list(pair), sol.counts, R, t, np.zeros(2 * count))
     tau = tangent(sol.mech, R, t, sol.s, sol.lane)
     chars = axle_characteristics(wheels, core, axis, t, tau, count)
     residual = sol.mech.residual_mm(R, t, sol.s, sol.lane)
@@ -159,7 +159,7 @@ def roll(design, roll_deg=None, steps=None):
     gains = _gains(chars, ok, m, int(np.flatnonzero(grid == 0)[0]), m + 1)
     keep = np.flatnonzero(ok[:m])
     points = {}
-    for i, (side, d) in enumerate(zip(SIDES, wheels_designs)):
+    for i, (side, d) in enumerate(zip(SIDES, pair)):
         rows = slice(i * count, (i + 1) * count)
         points[side] = points_in_input_frame(d, {c: p[rows] for c, p in core.items()}, R[rows], t[rows],
                                              np.zeros(count), keep)
