@@ -21,13 +21,13 @@ results.py (keys, units, JSON).
 from .design import Design, load_design
 from .errors import DesignError
 from .bump_steer import MapResult, bump_steer_map
-from .results import (CHARACTERISTICS, GAIN_UNITS, MAP_KEYS, ROLL_GAIN_UNITS, ROLL_KEYS, RUN_CHARTS, STEERING_KEYS,
-                      STEERING_SUMMARY, VERTICAL_KEYS, Characteristic, SweepResult)
+from .results import (CHARACTERISTICS, GAIN_UNITS, MAP_KEYS, ROLL_GAIN_UNITS, ROLL_GAINS, ROLL_KEYS, RUN_CHARTS,
+                      STEERING_KEYS, STEERING_SUMMARY, VERTICAL_KEYS, Characteristic, SweepResult)
 from .roll import RollResult, roll
 from .settings import Settings
 from .sweeps import STEER_MODES, batch_vertical, steering, sweep, vertical
 
 __all__ = ["CHARACTERISTICS", "Characteristic", "Design", "DesignError", "GAIN_UNITS", "MAP_KEYS", "MapResult",
-           "ROLL_GAIN_UNITS", "ROLL_KEYS", "RUN_CHARTS", "RollResult", "STEERING_KEYS", "STEERING_SUMMARY",
-           "STEER_MODES", "Settings", "SweepResult", "VERTICAL_KEYS", "batch_vertical", "bump_steer_map",
-           "load_design", "roll", "steering", "sweep", "vertical"]
+           "ROLL_GAIN_UNITS", "ROLL_GAINS", "ROLL_KEYS", "RUN_CHARTS", "RollResult", "STEERING_KEYS",
+           "STEERING_SUMMARY", "STEER_MODES", "Settings", "SweepResult", "VERTICAL_KEYS", "batch_vertical",
+           "bump_steer_map", "load_design", "roll", "steering", "sweep", "vertical"]

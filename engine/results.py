@@ -1,5 +1,5 @@
 """Results and their JSON form (the object `suskin solve --json` prints); the labels,
-units and signs of every key (CHARACTERISTICS, GAIN_UNITS, ROLL_GAIN_UNITS,
+units and signs of every key (CHARACTERISTICS, GAIN_UNITS, ROLL_GAINS / ROLL_GAIN_UNITS,
 STEERING_SUMMARY) and the charts each kind of run draws (RUN_CHARTS)."""
 from dataclasses import dataclass, field
 
@@ -74,10 +74,27 @@ GAIN_KEYS = ("camber_deg", "toe_deg", "track_mm", "wc_x_mm", "rch_mm", "kpi_deg"
 GAIN_UNITS = {**{k: f"{CHARACTERISTICS[k].unit}/m" for k in GAIN_KEYS},
               "anti_dive_tan": "-", "anti_lift_tan": "-", "anti_dive_pct": "%", "anti_lift_pct": "%"}
 GAIN_TRAVEL_MM = 10.0
+ROLL_GAIN_DEG = 1.0
+#: quantities of a mirror-symmetric axle that are even in the roll angle: their roll
+#: coefficient is the change from 0 to +1 deg (a secant over -1..+1 deg would be 0)
+ROLL_EVEN_KEYS = ("rch_mm", "track_mm", "track_ground_mm")
+_ROLL_GAIN_NAMES = {"rch_mm": "Roll centre height change", "rc_y_mm": "Roll centre lateral migration",
+                    "camber_ground_left_deg": "Roll camber, left wheel",
+                    "camber_ground_right_deg": "Roll camber, right wheel",
+                    "toe_left_deg": "Roll steer (toe), left wheel", "toe_right_deg": "Roll steer (toe), right wheel",
+                    "steer_mean_deg": "Roll steer (mean steer)"}
 #: roll coefficients at design, per degree of roll (engine.roll): every ROLL_KEYS key, and
 #: roll steer as ADAMS/Car prints it, mean steer change / roll angle x 100
-ROLL_GAIN_UNITS = {**{k: f"{CHARACTERISTICS[k].unit}/deg" for k in ROLL_KEYS}, "roll_steer_pct": "%"}
-ROLL_GAIN_DEG = 1.0
+ROLL_GAINS = {
+    **{k: Characteristic(_ROLL_GAIN_NAMES.get(k, f"{CHARACTERISTICS[k].label} per degree of roll"),
+                         f"{CHARACTERISTICS[k].unit}/deg",
+                         "change from 0 to +1 deg of roll" if k in ROLL_EVEN_KEYS
+                         else "secant between -1 and +1 deg of roll")
+       for k in ROLL_KEYS},
+    "roll_steer_pct": Characteristic("Roll steer", "%", "mean steer change / roll angle x 100 (ADAMS/Car); "
+                                     "< 0: steers out of the turn (front axle: roll understeer)"),
+}
+ROLL_GAIN_UNITS = {k: c.unit for k, c in ROLL_GAINS.items()}
 #: the steering run's summary (SweepResult.summary): label, unit, meaning
 STEERING_SUMMARY = {
     "rack_gain_deg_per_mm": Characteristic("Rack gain at centre", "deg/mm", "mean steer per mm of rack at straight ahead; + steers left for + rack"),

@@ -16,7 +16,7 @@ line through its contact centre perpendicular to that point's front-view velocit
 two intersected) as its height above the line through both contact centres (rch_mm) and
 its body y (rc_y_mm, + left).
 
-Coefficients at design, per degree of roll (engine.results.ROLL_GAIN_UNITS): secants
+Coefficients at design, per degree of roll (engine.results.ROLL_GAINS): secants
 between -1 and +1 deg (ROLL_GAIN_DEG); for the quantities a symmetric axle keeps even in
 phi (rch_mm, track_mm, track_ground_mm) the change from 0 to +1 deg instead (the same
 towards -1 deg). roll_steer_pct = mean steer change / roll angle x 100 (ADAMS/Car's roll
@@ -29,12 +29,10 @@ import numpy as np
 
 from . import characteristics as ch
 from .continuation import tangent
-from .results import ROLL_GAIN_DEG, ROLL_KEYS, Outcome, _json, json_scalars
+from .results import ROLL_EVEN_KEYS, ROLL_GAIN_DEG, ROLL_KEYS, Outcome, _json, json_scalars
 from .settings import check_roll
 from .sweeps import mechanism_points, points_in_input_frame, solve_poses, travel_hold
 
-#: quantities of a mirror-symmetric axle that are even in the roll angle
-EVEN_KEYS = ("rch_mm", "track_mm", "track_ground_mm")
 SIDES = ("left", "right")
 
 
@@ -109,7 +107,7 @@ def axle_characteristics(wheels, core, axis, t, tau, m):
 def _gains(c, ok, lo, mid, hi):
     gains = {}
     for k in ROLL_KEYS:
-        if k in EVEN_KEYS:
+        if k in ROLL_EVEN_KEYS:
             gains[k] = (c[k][hi] - c[k][mid]) / ROLL_GAIN_DEG if ok[hi] else None
         else:
             gains[k] = (c[k][hi] - c[k][lo]) / (2 * ROLL_GAIN_DEG) if ok[hi] and ok[lo] else None

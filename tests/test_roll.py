@@ -132,7 +132,8 @@ def test_coefficients_per_degree_are_the_secants_at_one_degree(standin_raw):
     res = engine.roll(engine.load_design(standin_raw), roll_deg=1.0, steps=2)   # steps -1, 0, +1 deg
     np.testing.assert_array_equal(res.roll_deg, [-1.0, 0.0, 1.0])
     c, g = res.characteristics, res.gains
-    assert set(g) == set(engine.ROLL_GAIN_UNITS)
+    assert set(g) == set(engine.ROLL_GAIN_UNITS) == set(engine.ROLL_GAINS)
+    assert engine.ROLL_GAINS["camber_ground_left_deg"].unit == "deg/deg"
     for key in engine.ROLL_KEYS:
         expected = c[key][2] - c[key][1] if key in ("rch_mm", "track_mm", "track_ground_mm") \
             else (c[key][2] - c[key][0]) / 2
