@@ -75,11 +75,13 @@ def bump_steer_map(design, travel_mm=None, rack_mm=None):
     """Bump-steer map of ``design``; MapResult ([rack][travel] arrays).
 
     travel_mm: wheel travels (mm) instead of the vertical run's grid; rack_mm: rack
-    positions (mm) instead of the setting map_rack_mm (each within +-rack_travel_mm).
+    positions (mm) instead of the setting map_rack_mm (each within +-rack_travel_mm). A
+    design that is not steered (toe link) has the one rack position 0 by default.
     """
     s = design.settings
     travel = travel_grid(s) if travel_mm is None else _travels(travel_mm)
-    racks = np.array(s.map_racks if rack_mm is None else rack_positions(rack_mm, "rack_mm"))
+    default = s.map_racks if design.steered else (0.0,)
+    racks = np.array(default if rack_mm is None else rack_positions(rack_mm, "rack_mm"))
     check_racks(racks, s.rack_travel_mm, "rack_mm" if rack_mm is not None else "setting map_rack_mm")
     hold = travel_hold([design])
     nr, nt = len(racks), len(travel)

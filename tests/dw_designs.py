@@ -8,11 +8,14 @@ TIEROD_U/TIEROD_C tie rod outer/inner, SPRING_A/SPRING_C and SHOCK_A/SHOCK_C the
 ISO, metres, z = 0 near wheel-centre height (not ground); left wheel.
 """
 import copy
+import itertools
 import csv
 import json
 from pathlib import Path
 
 import numpy as np
+
+from engine.mechanisms.double_wishbone import CARRIED_CODES
 
 ROOT = Path(__file__).resolve().parents[1]
 CHRONO = ROOT.parent / "shared" / "reference" / "chrono"
@@ -76,3 +79,40 @@ def mirrored(raw):
     out = copy.deepcopy(raw)
     out["hardpoints"] = {c: [x, -y, z] for c, (x, y, z) in raw["hardpoints"].items()}
     return out
+
+
+def dist(p, a, b):
+    return np.linalg.norm(np.asarray(p[a], float) - np.asarray(p[b], float), axis=-1)
+
+
+def check_links(design, pts):
+    """Every link, the rigid knuckle and the carried spring/damper ends on their bodies, at
+    every step of one wheel's solved points (pts: code -> (n, 3); the lengths are the
+    design's, so the mirrored wheel of a roll run is checked the same way)."""
+    p0 = design.input_points
+    for a, b in list(LINKS) + list(itertools.combinations(KNUCKLE, 2)):
+        np.testing.assert_allclose(dist(pts, a, b), dist(p0, a, b), atol=1e-8, err_msg=f"{a}-{b}")
+    for code in CARRIED_CODES:
+        for other in BODY_POINTS[design.bodies[code]]:
+            np.testing.assert_allclose(dist(pts, code, other), dist(p0, code, other), atol=1e-8,
+                                       err_msg=f"{code}-{other} on {design.bodies[code]}")
+
+
+def check_mechanism(design, res):
+    """Residual, the links (check_links) and the fixed chassis points of a solved sweep."""
+    p0 = design.input_points
+    n = len(res.travel)
+    assert n > 0 and res.residual_mm.max() <= 1e-9
+    check_links(design, res.points)
+    for c in CHASSIS:
+        np.testing.assert_allclose(res.points[c], np.repeat(np.asarray(p0[c])[None], n, 0), atol=0)
+
+
+def front_view_ic(pts, i):
+    """Instant centre (y, z) of step i by the classic construction: the intersection of the
+    lower (hp3 -> hp6) and upper (hp53 -> hp56) wishbone lines in front view."""
+    a1, b1 = pts["hp3"][i, 1:], pts["hp6"][i, 1:]
+    a2, b2 = pts["hp53"][i, 1:], pts["hp56"][i, 1:]
+    M = np.column_stack([b1 - a1, a2 - b2])
+    k = np.linalg.solve(M, a2 - a1)
+    return a1 + k[0] * (b1 - a1)

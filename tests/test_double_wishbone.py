@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 import engine
-from dw_designs import (BODY_POINTS, CHASSIS, FRONT, KNUCKLE, LINKS, REAR, ROOT, chrono, example, mirrored,
-                        planar)
+from dw_designs import (BODY_POINTS, FRONT, REAR, ROOT, check_mechanism, chrono, dist, example, front_view_ic,
+                        mirrored, planar)
 from engine.frames import to_iso
 from engine.mechanisms import double_wishbone as dw
 from engine.mechanisms.base import HOLDS, arm_point, arm_velocity
@@ -23,29 +23,6 @@ from engine.rotation import expmap
 HMMWV = chrono("hmmwv_front")
 GENERIC = chrono("generic")
 needs_chrono = pytest.mark.skipif(HMMWV is None, reason="shared/reference/chrono not beside the clone")
-
-
-def _dist(p, a, b):
-    return np.linalg.norm(np.asarray(p[a], float) - np.asarray(p[b], float), axis=-1)
-
-
-def check_mechanism(design, res):
-    """Residual, every link, the rigid knuckle, the carried points on their bodies, the
-    chassis points and the driver, at every step of a solved sweep."""
-    p0 = design.input_points
-    pts = res.points
-    n = len(res.travel)
-    assert n > 0 and res.residual_mm.max() <= 1e-9
-    for a, b in LINKS:
-        np.testing.assert_allclose(_dist(pts, a, b), _dist(p0, a, b), atol=1e-8, err_msg=f"{a}-{b}")
-    for a, b in itertools.combinations(KNUCKLE, 2):
-        np.testing.assert_allclose(_dist(pts, a, b), _dist(p0, a, b), atol=1e-8, err_msg=f"{a}-{b}")
-    for code in dw.CARRIED_CODES:  # spring / damper lower ends stay rigid on their body
-        for other in BODY_POINTS[design.bodies[code]]:
-            np.testing.assert_allclose(_dist(pts, code, other), _dist(p0, code, other), atol=1e-8,
-                                       err_msg=f"{code}-{other} on {design.bodies[code]}")
-    for c in CHASSIS:
-        np.testing.assert_allclose(pts[c], np.repeat(np.asarray(p0[c])[None], n, 0), atol=0)
 
 
 DESIGNS = {"front example": lambda: example("front"), "rear example": lambda: example("rear")}
@@ -183,16 +160,6 @@ def test_parallel_equal_wishbones_keep_camber():
     assert track[0] < track[i] and track[-1] < track[i]
 
 
-def _front_view_ic(pts, i):
-    """Instant centre (y, z) of step i by the classic construction: the intersection of the
-    lower (hp3 -> hp6) and upper (hp53 -> hp56) wishbone lines in front view."""
-    a1, b1 = pts["hp3"][i, 1:], pts["hp6"][i, 1:]
-    a2, b2 = pts["hp53"][i, 1:], pts["hp56"][i, 1:]
-    M = np.column_stack([b1 - a1, a2 - b2])
-    k = np.linalg.solve(M, a2 - a1)
-    return a1 + k[0] * (b1 - a1)
-
-
 def test_swing_arm_roll_centre_and_camber_gain_by_the_classic_construction():
     """Converging wishbones in a planar front view: the roll centre is where the line from
     the contact centre through the instant centre (wishbone lines' intersection) crosses
@@ -204,13 +171,13 @@ def test_swing_arm_roll_centre_and_camber_gain_by_the_classic_construction():
     pts = res.points
     assert res.stopped is None
     for i in range(0, len(res.travel), 5):
-        ic = _front_view_ic(pts, i)
+        ic = front_view_ic(pts, i)
         c = pts["hp21"][i, 1:]
         rc = c[1] + (ic[1] - c[1]) * (0.0 - c[0]) / (ic[0] - c[0])
         # height above the ground, which is at the contact centre's height in every step
         assert res.characteristics["rch_mm"][i] == pytest.approx(rc - c[1], abs=1e-8)
     i = int(np.flatnonzero(res.travel == 0)[0])
-    ic = _front_view_ic(pts, i)
+    ic = front_view_ic(pts, i)
     assert 100 < res.characteristics["rch_mm"][i] < 200  # the case is not trivial
     h = 1e-3
     fine = engine.vertical(d, travel_mm=[-h, h])
@@ -238,7 +205,7 @@ def test_installation_ratios_match_the_solved_spring_and_damper_lengths(on):
         d = engine.load_design(raw)
     res = engine.vertical(d, travel_mm=[0.0])
     for key, (lower, upper) in (("ir", ("hp94", "hp57")), ("ir_spring", ("hp60", "hp61"))):
-        dlen = _rate(d, lambda p: _dist(p, lower, upper))
+        dlen = _rate(d, lambda p: dist(p, lower, upper))
         assert res.characteristics[key][0] == pytest.approx(-1.0 / dlen, rel=1e-6), key
 
 
@@ -322,7 +289,7 @@ def test_a_point_on_a_wishbone_moves_with_it():
     res = engine.vertical(d)
     for code, body in (("hp70", "upper_wishbone"), ("hp71", "lower_wishbone")):
         for other in BODY_POINTS[body]:
-            np.testing.assert_allclose(_dist(res.points, code, other), _dist(d.input_points, code, other),
+            np.testing.assert_allclose(dist(res.points, code, other), dist(d.input_points, code, other),
                                        atol=1e-8)
         assert np.ptp(res.points[code][:, 2]) > 10  # it really moves
 
