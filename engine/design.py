@@ -62,6 +62,11 @@ class Design:
         return MECHANISMS[self.suspension]
 
     @property
+    def fixed_bodies(self):
+        """code -> body of the points whose body the mechanism fixes for this design."""
+        return fixed_bodies(self.mechanism, self.options, self.steered)
+
+    @property
     def side_name(self):
         return "left" if self.side > 0 else "right"
 
@@ -153,9 +158,7 @@ def load_design(source):
     side = 1 if wc_y > 0 else -1
     mech.check_geometry(p)
     _derive(p, settings, side, mech)
-    fixed = mech.default_bodies(opts)
-    if not steered:
-        fixed[mech.RACK_CODE] = "chassis"
+    fixed = fixed_bodies(mech, opts, steered)
     bodies = dict(fixed)
     for code, body in (raw.get("bodies") or {}).items():
         if body not in mech.BODIES:
@@ -166,6 +169,15 @@ def load_design(source):
     for code in p:
         bodies.setdefault(code, None)
     return Design(frame, p, settings, bodies, side, suspension, axle, steered, opts)
+
+
+def fixed_bodies(mech, options, steered):
+    """code -> body fixed by mechanism module ``mech`` for a design with these options;
+    an unsteered design's rack point is on the chassis (a toe link's inner point)."""
+    fixed = mech.default_bodies(options)
+    if not steered:
+        fixed[mech.RACK_CODE] = "chassis"
+    return fixed
 
 
 def _codes(hps, mech):

@@ -258,6 +258,7 @@ def test_role_names_and_codes_are_the_same_design():
         np.testing.assert_array_equal(a.points_iso[c], b.points_iso[c])
     assert a.bodies == b.bodies and a.axle == "rear" and not a.steered
     assert a.bodies["hp14"] == "chassis" and a.bodies["hp94"] == "knuckle" and a.bodies["hp60"] == "lower_wishbone"
+    assert a.fixed_bodies == {c: a.bodies[c] for c in dw.REQUIRED_CODES + ("hp20",)}
 
 
 def test_macpherson_accepts_its_role_names_too(standin_raw):
