@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .design import lowest_direction
-from .rotation import cross
+from .rotation import atan2, cross, degrees, norm
 
 
 @dataclass
@@ -40,11 +40,11 @@ class Wheels:
     def of(cls, designs, counts):
         """Rows for designs[i] repeated counts[i] times."""
         def rows(values):
-            return np.repeat(np.asarray(values, float), counts, axis=0)
+            return np.repeat(np.asarray(values) + 0.0, counts, axis=0)  # float (or complex step)
         p = [d.points_iso for d in designs]
         spin = np.array([q["hp9"] - q["hp20"] for q in p])
         return cls(rows([d.side for d in designs]), rows([d.settings.tyre_loaded_radius_mm for d in designs]),
-                   rows([q["hp9"] for q in p]), rows(spin / np.linalg.norm(spin, axis=1, keepdims=True)),
+                   rows([q["hp9"] for q in p]), rows(spin / norm(spin, keepdims=True)),
                    rows([d.settings.wheelbase_mm for d in designs]), designs[0].mechanism.ROLES)
 
     def at(self, points, role):
@@ -54,14 +54,14 @@ class Wheels:
 
 def wheel_angles(side, axis):
     """Camber (+ top outward) and toe (+ toe-in), deg, from outboard spin axes (n, 3)."""
-    camber = np.degrees(np.arcsin(np.clip(-axis[:, 2], -1, 1)))
-    toe = np.degrees(np.arctan2(axis[:, 0], side * axis[:, 1]))
+    camber = degrees(np.arcsin(np.clip(-axis[:, 2], -1, 1)))
+    toe = degrees(atan2(axis[:, 0], side * axis[:, 1]))
     return camber, toe
 
 
 def heading(side, axis):
     """Yaw angle of the wheel's rolling direction, rad, ISO (+ to the left)."""
-    return np.arctan2(-side * axis[:, 0], side * axis[:, 1])
+    return atan2(-side * axis[:, 0], side * axis[:, 1])
 
 
 def contact_point(radius, wc, axis):
@@ -74,8 +74,8 @@ def kingpin(side, lower, upper, ground):
     contact centre) and trail (+ ground point ahead of it) of the kingpin axis through
     points lower -> upper (MacPherson hp6 -> hp7); ground = contact centres."""
     u = upper - lower
-    kpi = np.degrees(np.arctan2(-side * u[:, 1], u[:, 2]))
-    caster = np.degrees(np.arctan2(-u[:, 0], u[:, 2]))
+    kpi = degrees(atan2(-side * u[:, 1], u[:, 2]))
+    caster = degrees(atan2(-u[:, 0], u[:, 2]))
     foot = lower + u * ((ground[:, 2] - lower[:, 2]) / u[:, 2])[:, None]
     scrub = side * (ground[:, 1] - foot[:, 1])
     trail = foot[:, 0] - ground[:, 0]
@@ -122,7 +122,7 @@ def instant_screw_characteristics(wheels, t, tau, points):
     rch = c[:, 1] * vc[:, 1] / vc[:, 2]
     lower = wheels.at(points, "damper_lower")
     strut = lower - wheels.at(points, "damper_upper")
-    dlen = (strut * velocity(lower)).sum(1) / np.linalg.norm(strut, axis=1)
+    dlen = (strut * velocity(lower)).sum(1) / norm(strut)
     return {"rch_mm": rch, "ir": -1.0 / dlen,
             "anti_dive_tan": vc[:, 0] / vc[:, 2], "anti_lift_tan": vw[:, 0] / vw[:, 2]}
 

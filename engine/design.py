@@ -14,8 +14,7 @@ apply. Derived points (thesis appendix C, done exactly for either side), for eve
 and the type's own (MacPherson: hp46, 10 % of the way from hp44 towards hp7).
 """
 import json
-import math
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
@@ -24,6 +23,7 @@ from .errors import DesignError, finite_number
 from .frames import FRAMES, from_iso, to_iso
 from .mechanisms import DEFAULT as DEFAULT_SUSPENSION
 from .mechanisms import MECHANISMS
+from .rotation import norm
 from .settings import Settings, settings_from_dict
 
 SPINDLE_OFFSET_MM = 100.0
@@ -60,6 +60,17 @@ class Design:
         """code -> (x, y, z) in the input frame, including derived points."""
         return {c: tuple(float(v) for v in from_iso(p, self.frame)) for c, p in self.points_iso.items()}
 
+    def to_dict(self):
+        """The design JSON (input frame) that load_design reads back to this design:
+        the given hardpoints (not the derived ones), every setting, the extra bodies."""
+        mech = self.mechanism
+        return {"frame": self.frame, "suspension": self.suspension,
+                "hardpoints": {c: list(p) for c, p in self.input_points.items()
+                               if c not in mech.DERIVED_CODES},
+                "settings": asdict(self.settings),
+                "bodies": {c: b for c, b in self.bodies.items()
+                           if b is not None and c not in mech.DEFAULT_BODIES}}
+
     def to_input_frame(self, xyz_iso):
         """ISO point(s) (..., 3) -> the frame the design was given in."""
         return from_iso(xyz_iso, self.frame)
@@ -73,15 +84,15 @@ class Design:
 
 def spin_axis_outboard(camber_deg, toe_deg, side):
     """Unit spin axis pointing outboard, ISO axes, from camber (+ top out) and toe (+ in)."""
-    c, t = math.radians(camber_deg), math.radians(toe_deg)
-    return np.array([math.sin(t) * math.cos(c), side * math.cos(t) * math.cos(c), -math.sin(c)])
+    c, t = camber_deg * (np.pi / 180.0), toe_deg * (np.pi / 180.0)  # complex-step safe
+    return np.array([np.sin(t) * np.cos(c), side * np.cos(t) * np.cos(c), -np.sin(c)])
 
 
 def lowest_direction(axis):
     """Unit vector(s) in the wheel plane (normal `axis`, (..., 3)) pointing most downward."""
     down = np.array([0.0, 0.0, -1.0])
     q = down - (axis @ down)[..., None] * axis
-    return q / np.linalg.norm(q, axis=-1, keepdims=True)
+    return q / norm(q, keepdims=True)
 
 
 def _point(code, value):
@@ -90,7 +101,10 @@ def _point(code, value):
     return np.array([finite_number(v, f"hardpoint {code}: {axis} =") for axis, v in zip("xyz", value)])
 
 
-def _derive(p, s, side, mech):
+def derive_points(p, s, side, mech):
+    """Add the derived points to p (code -> ISO point, in place), as load_design does:
+    hp20 and hp21 from hp9 and settings s (static camber/toe, loaded radius), then the
+    mechanism module mech's own (MacPherson hp46). Complex-step safe."""
     a = spin_axis_outboard(s.static_camber_deg, s.static_toe_deg, side)
     p["hp20"] = p["hp9"] - SPINDLE_OFFSET_MM * a
     p["hp21"] = p["hp9"] + s.tyre_loaded_radius_mm * lowest_direction(a)
@@ -138,7 +152,7 @@ def load_design(source):
         raise DesignError("hardpoint hp9 (wheel centre) has y = 0: cannot tell the left wheel from the right")
     side = 1 if wc_y > 0 else -1
     mech.check_geometry(p)
-    _derive(p, settings, side, mech)
+    derive_points(p, settings, side, mech)
     bodies = dict(mech.DEFAULT_BODIES)
     for code, body in (raw.get("bodies") or {}).items():
         if body not in mech.BODIES:

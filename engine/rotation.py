@@ -2,9 +2,31 @@
 
 Rotations act on column vectors in ISO axes; a small rotation vector w (rad) turns a
 vector v into v + w x v to first order.
+
+``norm``, ``atan2`` and ``degrees`` are complex-step safe: given x + i h x' (h tiny) they return
+f(x) + i h f'(x) x', so derivatives can be taken through the engine's geometry by the
+complex-step method (engine.sensitivity). np.linalg.norm, np.arctan2 and np.degrees are not.
 """
 import numpy as np
 
+
+def norm(x, axis=-1, keepdims=False):
+    """Euclidean length over ``axis``: sqrt(sum x*x), analytic (complex-step safe)."""
+    return np.sqrt((x * x).sum(axis=axis, keepdims=keepdims))
+
+
+def degrees(x):
+    """Radians -> degrees (np.degrees, which refuses complex numbers)."""
+    return x * (180.0 / np.pi)
+
+
+def atan2(y, x):
+    """np.arctan2(y, x), extended to complex-step arguments (real part: the angle; imaginary
+    part: its first-order change, (x Im y - y Im x) / (x^2 + y^2))."""
+    if not (np.iscomplexobj(y) or np.iscomplexobj(x)):
+        return np.arctan2(y, x)
+    yr, xr = np.real(y), np.real(x)
+    return np.arctan2(yr, xr) + 1j * (xr * np.imag(y) - yr * np.imag(x)) / (xr * xr + yr * yr)
 
 
 # (a (x) b).ravel() @ _LEVI_CIVITA = a x b

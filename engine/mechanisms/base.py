@@ -19,6 +19,8 @@ continuation (engine.continuation) only uses ``n``, ``evaluate`` and ``residual_
 """
 import numpy as np
 
+from ..rotation import norm
+
 HOLDS = ("wheel_centre", "ground", "ball_joint")
 EZ = np.array([0.0, 0.0, 1.0])
 
@@ -42,7 +44,7 @@ class RigidKnuckle:
         g = lambda c: np.array([p[c] for p in pts])  # noqa: E731 (n, 3)
         self.n = len(designs)
         spin = g("hp9") - g("hp20")
-        self.spin_axis = spin / np.linalg.norm(spin, axis=1, keepdims=True)  # outboard
+        self.spin_axis = spin / norm(spin, keepdims=True)  # outboard
         self.radius = np.array([d.settings.tyre_loaded_radius_mm for d in designs])
         self.ground_z = g("hp21")[:, 2]
         held = self.ball_joint if hold == "ball_joint" else "hp9"

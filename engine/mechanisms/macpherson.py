@@ -15,7 +15,7 @@ Roles for the characteristics: kingpin axis hp6 -> hp7, damper hp44 -> hp7.
 import numpy as np
 
 from ..errors import DesignError
-from ..rotation import cross
+from ..rotation import cross, norm
 from .base import RigidKnuckle
 
 NAME = "macpherson"
@@ -108,7 +108,7 @@ def _perpendiculars(u):
     """Two unit vectors (n, 2, 3) perpendicular to unit vectors u (n, 3) and to each other."""
     helper = np.where(np.abs(u[:, :1]) < 0.9, np.array([[1.0, 0, 0]]), np.array([[0, 1.0, 0]]))
     e1 = cross(u, helper)
-    e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
+    e1 = e1 / norm(e1, keepdims=True)
     return np.stack([e1, cross(u, e1)], axis=1)
 
 
@@ -122,9 +122,9 @@ class Mechanism(RigidKnuckle):
         self.hp7 = g("hp7")
         # the three distance constraints: hp6-hp3, hp6-hp4, hp12-hp14 (hp14 before rack)
         self.anchor = np.stack([g("hp3"), g("hp4"), g("hp14")], axis=1)  # (n, 3, 3)
-        self.length = np.linalg.norm(self.body[:, [_HP6, _HP6, _HP12]] - self.anchor, axis=2)
+        self.length = norm(self.body[:, [_HP6, _HP6, _HP12]] - self.anchor)
         strut = self.hp7 - self.body[:, _HP44]
-        self.strut_dir = strut / np.linalg.norm(strut, axis=1, keepdims=True)
+        self.strut_dir = strut / norm(strut, keepdims=True)
         self.strut_normals = _perpendiculars(self.strut_dir)  # (n, 2, 3), knuckle-fixed
         self._held = _HP6 if self.hold == "ball_joint" else _HP9
 
@@ -152,20 +152,21 @@ class Mechanism(RigidKnuckle):
         grad = D / L[:, :, None]
         E = self.strut_normals[lanes] @ R.transpose(0, 2, 1)  # (m, 2, 3)
         gap = self.hp7[lanes] - P[:, _HP44]
-        F = np.empty((m, 6))
+        real = np.result_type(R, t, self.body)  # complex under a complex step
+        F = np.empty((m, 6), real)
         F[:, [0, 1, 4]] = 0.5 * ((D * grad).sum(2) - L)
         F[:, 2:4] = (E * gap[:, None, :]).sum(2)
         arms = np.concatenate([P[:, [_HP6, _HP6, _HP12]], self.hp7[lanes, None]], 1)
         arms -= t[:, None, :]
         A = arms[:, [0, 1, 3, 3, 2]]
-        B = np.empty((m, 5, 3))
+        B = np.empty((m, 5, 3), real)
         B[:, [0, 1, 4]] = grad
         B[:, 2:4] = -E
-        J = np.empty((m, 6, 6))
+        J = np.empty((m, 6, 6), real)
         J[:, :5, :3] = cross(A, B)
         J[:, :5, 3:] = B
         self.drive(R, t, P[:, self._held], hold_off, lanes, F, J)
-        dFds = np.zeros((m, 6))
+        dFds = np.zeros((m, 6), real)
         if self.swept == "rack":
             dFds[:, 4] = -grad[:, 2, 1]
         else:
