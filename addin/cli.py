@@ -6,11 +6,13 @@
     suskin steering TOOL [--comment TEXT] [--steer-mode ground|thesis]
     suskin plot TOOL [--runs NAME ...] [--delete]
     suskin export TOOL TEMPLATE [--comment TEXT]
-    suskin solve DESIGN.json --analysis vertical|steering [--steer-mode ...] --json
+    suskin solve DESIGN.json --analysis vertical|steering|sensitivity [--steer-mode ...] --json
+    suskin solve DESIGN.json --targets TARGETS.json --json
 
 Exit status: 0 done; 2 bad input (one line on stderr naming the file, sheet, cell or
 setting; nothing written). Progress and summaries go to stderr, ``solve --json`` prints
-its JSON on stdout.
+its JSON on stdout (targets that cannot all be met are a result, not an error: exit 0,
+"success": false and the message in the JSON).
 """
 
 from __future__ import annotations
@@ -79,19 +81,39 @@ def _cmd_export(args) -> None:
          f"of {done.path}")
 
 
+def _solve_summary(analysis, res) -> str:
+    if analysis == "targets":
+        moved = ", ".join(f"{name} {offset:+.3f}" for name, offset in res.changes.items())
+        return f"targets: {res.message}; moved {moved}"
+    if analysis == "sensitivity":
+        return (f"sensitivity: {len(res.coordinates)} coordinates x {len(res.design)} characteristics "
+                f"and {len(res.gains)} gains{'' if res.success else '; ' + res.message}")
+    stopped = f", stopped: {res.stopped['reason']}" if res.stopped else ""
+    return f"{analysis}: {len(res.residual_mm)} steps solved{stopped}"
+
+
 def _cmd_solve(args) -> None:
+    if (args.analysis is None) == (args.targets is None):
+        raise WorkbookError("give exactly one of --analysis vertical|steering|sensitivity and "
+                            "--targets TARGETS.json")
+    analysis = args.analysis or "targets"
     try:
         design = engine.load_design(args.design)
-        res = (engine.vertical(design) if args.analysis == "vertical"
-               else engine.steering(design, mode=args.steer_mode))
+        if analysis == "targets":
+            try:
+                res = engine.solve_targets(design, *engine.targets.read_problem(args.targets))
+            except engine.DesignError as exc:
+                raise WorkbookError(f"{args.targets}: {exc}") from None
+        elif analysis == "sensitivity":
+            res = engine.sensitivity(design)
+        else:
+            res = (engine.vertical(design) if analysis == "vertical"
+                   else engine.steering(design, mode=args.steer_mode))
     except engine.DesignError as exc:
         raise WorkbookError(f"{args.design}: {exc}") from None
     if args.json:
         print(json.dumps(res.to_dict()))
-    else:
-        stopped = f", stopped: {res.stopped['reason']}" if res.stopped else ""
-        _say(f"{args.analysis}: {len(res.residual_mm)} steps solved{stopped} "
-             "(add --json for the results)")
+    _say(_solve_summary(analysis, res) + ("" if args.json else " (add --json for the results)"))
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -144,7 +166,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("solve", help="solve a design JSON file (no workbook)")
     p.add_argument("design", type=Path)
-    p.add_argument("--analysis", choices=("vertical", "steering"), required=True)
+    p.add_argument("--analysis", choices=("vertical", "steering", "sensitivity"),
+                   help="sensitivity: d(characteristic, gain)/d(coordinate) and the tolerance stack")
+    p.add_argument("--targets", type=Path, metavar="TARGETS.json",
+                   help="solve for targets: {\"targets\": [...], \"free\": {...}, \"options\": {...}}")
     steer_mode(p)
     p.add_argument("--json", action="store_true", help="print the result as JSON on stdout")
     p.set_defaults(func=_cmd_solve)

@@ -5,6 +5,8 @@
     res = engine.vertical(design)                   # parallel wheel travel
     res = engine.steering(design, mode="ground")    # rack travel, contact centre at ground
     res.to_dict()                                   # the JSON of `suskin solve --json`
+    engine.sensitivity(design)                      # d(characteristic, gain)/d(hardpoint coordinate)
+    engine.solve_targets(design, targets, free)     # move free coordinates to meet targets
 
 ISO 8855 axes inside (X forward, Y left, Z up), mm and degrees; results give points in the
 design's own frame. Where things are: design.py (hardpoints, derived hp20/hp21),
@@ -12,14 +14,18 @@ mechanisms/ (one module per suspension type: its hardpoints, link equations and
 Jacobian; base.py the rigid knuckle and driver they share), continuation.py (the
 solver, for any type), characteristics.py
 (camber, toe, KPI, caster, scrub, trail, roll centre, anti-dive, Ackermann ...),
-sweeps.py (vertical, steering, batch), results.py (keys, units, JSON).
+sweeps.py (vertical, steering, batch), results.py (keys, units, JSON), sensitivity.py
+(exact derivatives, tolerance stack), targets.py (inverse design; scipy imported there only).
 """
 from .design import Design, load_design
 from .errors import DesignError
 from .results import CHARACTERISTICS, GAIN_UNITS, STEERING_KEYS, VERTICAL_KEYS, Characteristic, SweepResult
+from .sensitivity import SensitivityResult, ToleranceStack, sensitivity
 from .settings import Settings
 from .sweeps import STEER_MODES, batch_vertical, steering, sweep, vertical
+from .targets import TargetResult, solve_targets
 
 __all__ = ["CHARACTERISTICS", "Characteristic", "Design", "DesignError", "GAIN_UNITS", "STEERING_KEYS",
-           "STEER_MODES", "Settings", "SweepResult", "VERTICAL_KEYS", "batch_vertical", "load_design",
-           "steering", "sweep", "vertical"]
+           "STEER_MODES", "SensitivityResult", "Settings", "SweepResult", "TargetResult", "ToleranceStack",
+           "VERTICAL_KEYS", "batch_vertical", "load_design", "sensitivity", "solve_targets", "steering",
+           "sweep", "vertical"]
