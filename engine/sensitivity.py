@@ -47,7 +47,7 @@ DEFAULT_TOLERANCE_MM = 1.0
 DEFAULT_TOLERANCE_DEG = 0.0   # static camber/toe are alignment settings, not jig tolerances
 TOP_COUNT = 5
 GAIN_TRAVELS_MM = (-GAIN_TRAVEL_MM, 0.0, GAIN_TRAVEL_MM)
-_STEP = 1e-30                 # complex step
+STEP = 1e-30                  # complex step
 
 
 def coordinates(design):
@@ -94,17 +94,18 @@ def moved_design(design, changes):
     return load_design(raw)
 
 
-def _complex_design(design, name):
-    """The design with parameter ``name`` moved by i * _STEP, derived points re-derived."""
+def complex_step_design(design, name):
+    """The design with parameter ``name`` moved by i * STEP (complex points), derived
+    points re-derived: evaluating anything of it gives f + i * STEP * df/d(name)."""
     mech = design.mechanism
     p = {c: v + 0j for c, v in design.points_iso.items() if c not in mech.DERIVED_CODES}
     settings = design.settings
     if name in SETTING_PARAMETERS:
-        settings = replace(settings, **{name: getattr(settings, name) + 1j * _STEP})
+        settings = replace(settings, **{name: getattr(settings, name) + 1j * STEP})
     else:
         code, axis = name.split(".")
         step = np.zeros(3)
-        step[AXES.index(axis)] = _STEP
+        step[AXES.index(axis)] = STEP
         p[code] = p[code] + 1j * to_iso(step, design.frame)
     derive_points(p, settings, design.side, mech)
     return replace(design, points_iso=p, settings=settings)
@@ -139,20 +140,20 @@ def derivatives(design, names, travels):
     travels = np.asarray(travels, float)
     R, t = solve_poses(design, travels)
     k, n = len(travels), len(names)
-    lanes = [_complex_design(design, name) for name in names] * k      # lane i*n + j
+    lanes = [complex_step_design(design, name) for name in names] * k      # lane i*n + j
     mech = design.mechanism.Mechanism(lanes, "wheel_centre", "travel")
     R, t, s = np.repeat(R, n, 0), np.repeat(t, n, 0), np.repeat(travels, n)
     F, J, _ = mech.evaluate(R, t, s)
-    dq = -np.linalg.solve(J.real, F.imag[..., None] / _STEP)[..., 0]  # dq/dp = -J_q^-1 J_p
+    dq = -np.linalg.solve(J.real, F.imag[..., None] / STEP)[..., 0]  # dq/dp = -J_q^-1 J_p
     # the exact first-order motion of the pose: R -> exp(i h [dw]x) R, t -> t + i h dt
-    Rc = R + 1j * _STEP * np.cross(dq[:, None, :3], R.transpose(0, 2, 1)).transpose(0, 2, 1)
-    tc = t + 1j * _STEP * dq[:, 3:]
+    Rc = R + 1j * STEP * np.cross(dq[:, None, :3], R.transpose(0, 2, 1)).transpose(0, 2, 1)
+    tc = t + 1j * STEP * dq[:, 3:]
     _, Jc, dFds = mech.evaluate(Rc, tc, s)
     tau = np.linalg.solve(Jc, -dFds[..., None])[..., 0]                # tau and d tau/dp
     points, axis, wheels = mechanism_points(lanes, [1] * len(lanes), Rc, tc, np.zeros(len(lanes)))
     chars = ch.vertical_characteristics(wheels, points, axis, tc, tau)
     values = {key: v.real.reshape(k, n)[:, 0] for key, v in chars.items()}
-    slopes = {key: v.imag.reshape(k, n) / _STEP for key, v in chars.items()}
+    slopes = {key: v.imag.reshape(k, n) / STEP for key, v in chars.items()}
     return values, slopes
 
 

@@ -372,7 +372,8 @@ def solve_targets(design, targets, free, options=None):
     success = all(met)
     stop = fit.message.rstrip(".")
     if success:
-        message = f"all {len(targets)} targets met (solver: {stop})"
+        met_text = "the target is met" if len(targets) == 1 else f"all {len(targets)} targets met"
+        message = f"{met_text} (solver: {stop})"
     else:
         message = (f"{len(missed)} of {len(targets)} targets not met - " + "; ".join(missed)
                    + (f"; {', '.join(at_bound)}" if at_bound else "")

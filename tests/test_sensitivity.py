@@ -1,6 +1,7 @@
 """Sensitivity (issue 9, section 1): exact derivatives against central differences of full
 sweeps, closed-form and invariance checks, the tolerance stack against sampling, JSON."""
 import copy
+import importlib
 import json
 import subprocess
 import sys
@@ -17,6 +18,7 @@ from engine.sensitivity import SETTING_PARAMETERS, coordinates, moved_design
 
 FD_STEP = 1e-2       # mm / deg; the sweeps' round-off (~1e-13 mm) over 2h stays far below 1e-5
 REL_TOL = 1e-5
+sens = importlib.import_module("engine.sensitivity")  # the module (engine.sensitivity is the function)
 
 
 def _asymmetric_right_iso(raw):
@@ -254,3 +256,47 @@ def test_engine_and_sensitivity_do_not_import_scipy_optimize():
                          timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "False"
+
+
+def test_parameter_jacobian_by_complex_step_is_exact():
+    """J_p = dF/dp at a fixed pose (travel +10 mm) by complex step against fourth-order
+    (Richardson) central differences of the mechanism's equations on designs built by
+    load_design: they agree to the differences' own error; and the complex step does not
+    depend on its step (1e-20 .. 1e-40) beyond 1e-12 of the largest entry: no truncation
+    error, exact to round-off."""
+    design = DESIGNS["asymmetric_iso_right"]
+    names = coordinates(design)
+    R, t = sens.solve_poses(design, [10.0])
+    mech_type = design.mechanism.Mechanism
+
+    def residuals(designs):
+        mech = mech_type(designs, "wheel_centre", "travel")
+        n = len(designs)
+        return mech.evaluate(np.repeat(R, n, 0), np.repeat(t, n, 0), np.full(n, 10.0))[0]
+
+    def complex_step(h):
+        sens.STEP, saved = h, sens.STEP
+        try:
+            return residuals([sens.complex_step_design(design, n) for n in names]).imag / h
+        finally:
+            sens.STEP = saved
+
+    def central(h):
+        plus = residuals([moved_design(design, {n: h}) for n in names])
+        minus = residuals([moved_design(design, {n: -h}) for n in names])
+        return (plus - minus) / (2 * h)
+    exact = complex_step(1e-30)
+    fd = (4 * central(1e-3) - central(2e-3)) / 3
+    scale = np.abs(exact).max()
+    assert np.abs(exact - fd).max() <= 1e-8 * scale
+    for h in (1e-20, 1e-40):
+        assert np.abs(complex_step(h) - exact).max() <= 1e-12 * scale
+    # and the whole table likewise
+    res = sens.derivatives(design, names, [-10.0, 10.0])[1]
+    sens.STEP = 1e-40
+    try:
+        again = sens.derivatives(design, names, [-10.0, 10.0])[1]
+    finally:
+        sens.STEP = 1e-30
+    for key, col in res.items():
+        assert np.abs(again[key] - col).max() <= 1e-12 * max(np.abs(col).max(), 1e-300), key

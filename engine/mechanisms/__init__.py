@@ -13,7 +13,9 @@ else does (continuation, sweeps, characteristics and results work on any of them
 * ``check_geometry(p)``, ``derive(p)`` (its own derived points, in place) and
   ``move_body_point(design, body, p, R, t)`` for its other bodies;
 * ``Mechanism``: a :class:`engine.mechanisms.base.RigidKnuckle` with the type's five
-  link equations and their analytic Jacobian.
+  link equations and their analytic Jacobian. Its ``_setup`` and ``evaluate`` must be
+  complex-step safe (engine.sensitivity differentiates through them with complex design
+  points): lengths by ``engine.rotation.norm``, arrays in the inputs' dtype.
 
 Adding a suspension type means one new module here and one line in ``MECHANISMS``.
 """
