@@ -20,11 +20,14 @@ against 1 mm. scipy.optimize.least_squares (trust-region reflective) with the ex
 Jacobian of engine.sensitivity; the first start is today's design, then the box centre,
 then random points in the box (seeded); it stops at the first start that meets every
 target, else keeps the lowest cost. A trial design that is invalid or cannot reach a
-target's travel is refused (its residual is made huge, so the step is rejected).
+target's travel is refused (its residual is made huge, so the step is rejected). The
+whole solve stops after the design's max_time_s (setting) with the best design so far.
 """
 import json
+import time
 from dataclasses import dataclass
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -238,6 +241,10 @@ class TargetResult:
                 "starts": self.starts, "design": self.design.to_dict()}
 
 
+class _OutOfTime(Exception):
+    """The solve has used the design's max_time_s."""
+
+
 class _Problem:
     """Residuals and Jacobian of the weighted targets, cached per x (offsets of names)."""
 
@@ -247,12 +254,17 @@ class _Problem:
         self.weights = np.concatenate([np.full(len(t.value), t.weight) for t in targets])
         self.wanted = np.concatenate([t.value for t in targets])
         self.evaluations = 0
+        self.deadline = time.perf_counter() + base.settings.max_time_s
+        self.best = None        # (cost, x) of the best design evaluated
         self._cache = {}
 
     def evaluate(self, x):
-        """(residual, jacobian) at offsets x, or None if that design cannot be solved."""
+        """(residual, jacobian) at offsets x, or None if that design cannot be solved.
+        Raises _OutOfTime once the design's max_time_s is spent."""
         key = np.asarray(x, float).tobytes()
         if key not in self._cache:
+            if time.perf_counter() > self.deadline:
+                raise _OutOfTime
             self.evaluations += 1
             try:
                 design = moved_design(self.base, dict(zip(self.names, map(float, x))))
@@ -262,7 +274,11 @@ class _Problem:
             else:
                 value = np.concatenate([r[0] for r in rows])
                 jac = np.concatenate([r[1] for r in rows])
-                self._cache[key] = (self.weights * (value - self.wanted), self.weights[:, None] * jac)
+                residual = self.weights * (value - self.wanted)
+                self._cache[key] = (residual, self.weights[:, None] * jac)
+                cost = 0.5 * float(residual @ residual)
+                if self.best is None or cost < self.best[0]:
+                    self.best = (cost, np.array(x, float))
             if len(self._cache) > 64:
                 self._cache.pop(next(iter(self._cache)))
         return self._cache[key]
@@ -340,32 +356,41 @@ def solve_targets(design, targets, free, options=None):
     best = None
     tried = 0
     for x0 in _starts(lower, upper, opts["starts"], opts["seed"]):
-        first = problem.evaluate(x0)
-        if first is None:
-            continue
-        tried += 1
-        penalty = 1e6 * (1.0 + np.abs(first[0]).max())
+        out_of_time = False
+        try:
+            first = problem.evaluate(x0)
+            if first is None:
+                continue
+            tried += 1
+            penalty = 1e6 * (1.0 + np.abs(first[0]).max())
 
-        def fun(x):
-            got = problem.evaluate(x)
-            return np.full(len(problem.wanted), penalty) if got is None else got[0]
+            def fun(x):
+                got = problem.evaluate(x)
+                return np.full(len(problem.wanted), penalty) if got is None else got[0]
 
-        def jac(x):
-            got = problem.evaluate(x)
-            return np.zeros((len(problem.wanted), len(names))) if got is None else got[1]
+            def jac(x):
+                got = problem.evaluate(x)
+                return np.zeros((len(problem.wanted), len(names))) if got is None else got[1]
 
-        fit = least_squares(fun, x0, jac=jac, bounds=(lower, upper), method="trf", x_scale="jac",
-                            xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=opts["max_evaluations"])
+            fit = least_squares(fun, x0, jac=jac, bounds=(lower, upper), method="trf", x_scale="jac",
+                                xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=opts["max_evaluations"])
+        except _OutOfTime:
+            if problem.best is None:
+                break
+            out_of_time = True
+            fit = SimpleNamespace(cost=problem.best[0], x=problem.best[1],
+                                  message="max time reached (setting max_time_s)")
         proposal, after = problem.values(fit.x)
         report = _report(targets, before, after, names, fit.x, lower, upper, jac0)
         if best is None or fit.cost < best[0].cost:
             best = (fit, proposal, after, report)
-        if all(report[1]):
+        if all(report[1]) or out_of_time:
             break
-    if best is None:  # no start in the box gives a design that can be solved
-        rows, _, missed, _ = _report(targets, before, before, names, np.zeros(len(names)), lower, upper, jac0)
+    if best is None:  # no start in the box gives a design that can be solved (in time)
+        rows = _report(targets, before, before, names, np.zeros(len(names)), lower, upper, jac0)[0]
         return TargetResult(False, "no start point inside the bounds gives a design that can be solved "
-                            "(invalid geometry or a target travel out of reach); nothing moved",
+                            "(invalid geometry, a target travel out of reach, or max_time_s spent); "
+                            "nothing moved",
                             {n: 0.0 for n in names}, {c: list(p) for c, p in design.input_points.items()},
                             design, rows, float("nan"), problem.evaluations, 0)
     fit, proposal, after, (rows, met, missed, at_bound) = best

@@ -3,6 +3,7 @@ unreachable targets, bounds, nothing but the free coordinates moves, bad input, 
 import json
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
@@ -114,6 +115,19 @@ def test_a_target_no_free_coordinate_moves_is_named(standin_raw):
     res = engine.solve_targets(design, targets, {"hp3.z": [-20, 20], "static_toe_deg": [-1, 1]})
     assert res.success and res.changes["static_toe_deg"] == pytest.approx(0.46, abs=1e-6)
     assert res.design.settings.static_toe_deg == pytest.approx(0.5)
+
+
+def test_the_solve_stops_at_max_time_with_the_best_so_far(standin_raw):
+    standin_raw["settings"]["max_time_s"] = 0.02
+    design = engine.load_design(standin_raw)
+    targets = [{"key": "toe_deg", "of": "gain", "value": -2.0}, {"key": "toe_deg", "of": "gain", "value": 2.0}]
+    t0 = time.perf_counter()
+    res = engine.solve_targets(design, targets, {"hp14.z": [-20, 20], "hp12.z": [-20, 20]},
+                               {"starts": 20, "max_evaluations": 5000})
+    assert time.perf_counter() - t0 < 2.0
+    assert not res.success and "max time reached" in res.message
+    # the best found so far: no worse than today's design (whose toe gain is -6.7 deg/m)
+    assert abs(res.achieved[0]["after"]) <= abs(res.achieved[0]["before"])
 
 
 TARGET = {"key": "toe_deg", "of": "gain", "value": 0.0}
