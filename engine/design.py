@@ -111,6 +111,20 @@ def derive_points(p, s, side, mech):
     mech.derive(p)
 
 
+def read_json(source, what):
+    """The parsed JSON of a path (str or Path), or ``source`` itself (a dict, ...);
+    DesignError "<what> file ... does not exist / is not readable JSON"."""
+    if not isinstance(source, (str, Path)):
+        return source
+    path = Path(source)
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise DesignError(f"{what} file {path} does not exist") from None
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
+        raise DesignError(f"{what} file {path} is not readable JSON: {exc}") from None
+
+
 def load_design(source):
     """Build a Design from a design-JSON path, a JSON string's parsed dict, or a dict.
 
@@ -119,16 +133,7 @@ def load_design(source):
     "bodies": {code: body} (optional, for extra points)}.
     Raises DesignError naming the hardpoint or setting at fault.
     """
-    if isinstance(source, (str, Path)):
-        path = Path(source)
-        try:
-            raw = json.loads(path.read_text(encoding="utf-8"))
-        except FileNotFoundError:
-            raise DesignError(f"design file {path} does not exist") from None
-        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-            raise DesignError(f"design file {path} is not readable JSON: {exc}") from None
-    else:
-        raw = source
+    raw = read_json(source, "design")
     if not isinstance(raw, dict):
         raise DesignError("a design must be a table with 'hardpoints' and 'settings'")
     frame = str(raw.get("frame", "iso")).lower()

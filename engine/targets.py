@@ -23,14 +23,13 @@ target, else keeps the lowest cost. A trial design that is invalid or cannot rea
 target's travel is refused (its residual is made huge, so the step is rejected). The
 whole solve stops after the design's max_time_s (setting) with the best design so far.
 """
-import json
 import time
 from dataclasses import dataclass
-from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
 
+from .design import read_json
 from .errors import DesignError, finite_number
 from .results import CHARACTERISTICS, GAIN_UNITS, VERTICAL_KEYS
 from .sensitivity import GAIN_TRAVELS_MM, anti_pct_factor, check_coordinate, derivatives, gain_rows, moved_design
@@ -163,16 +162,7 @@ def parse_options(options):
 def read_problem(source):
     """(targets, free, options) from a targets-JSON path or dict
     {"targets": [...], "free": {...}, "options": {...} (optional)}; DesignError if unreadable."""
-    if isinstance(source, (str, Path)):
-        path = Path(source)
-        try:
-            raw = json.loads(path.read_text(encoding="utf-8"))
-        except FileNotFoundError:
-            raise DesignError(f"targets file {path} does not exist") from None
-        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-            raise DesignError(f"targets file {path} is not readable JSON: {exc}") from None
-    else:
-        raw = source
+    raw = read_json(source, "targets")
     if not isinstance(raw, dict):
         raise DesignError("a targets file must be a table with 'targets' and 'free'")
     unknown = [k for k in raw if k not in ("targets", "free", "options", "description")]
