@@ -48,6 +48,7 @@ DEFAULT_TOLERANCE_DEG = 0.0   # static camber/toe are alignment settings, not ji
 TOP_COUNT = 5
 GAIN_TRAVELS_MM = (-GAIN_TRAVEL_MM, 0.0, GAIN_TRAVEL_MM)
 STEP = 1e-30                  # complex step
+_NO_LEVER = 1e-12             # |derivative| at or below this: round-off, not a lever
 
 
 def coordinates(design):
@@ -185,15 +186,20 @@ def design_and_gains(design, names):
     arrays of derivatives with respect to ``names``."""
     values, slopes = derivatives(design, names, GAIN_TRAVELS_MM)
     at = {x: i for i, x in enumerate(GAIN_TRAVELS_MM)}
-    out_values = {"design": {k: float(values[k][at[0.0]]) for k in VERTICAL_KEYS},
-                  "gains": {k: float(v) for k, v in gain_rows(design, lambda k, x: values[k][at[x]]).items()}}
+    out_values = {"design": {k: _float(values[k][at[0.0]]) for k in VERTICAL_KEYS},
+                  "gains": {k: _float(v) for k, v in gain_rows(design, lambda k, x: values[k][at[x]]).items()}}
     out_slopes = {"design": {k: slopes[k][at[0.0]] for k in VERTICAL_KEYS},
                   "gains": gain_rows(design, lambda k, x: slopes[k][at[x]])}
     return out_values, out_slopes
 
 
+def _float(v):
+    """float for JSON; NaN / inf (e.g. a roll centre at infinity) become None."""
+    return float(v) if np.isfinite(v) else None
+
+
 def _floats(a):
-    return [float(v) if np.isfinite(v) else None for v in np.asarray(a, float)]
+    return [_float(v) for v in np.asarray(a, float)]
 
 
 def _labels():
@@ -258,11 +264,12 @@ class SensitivityResult:
 
     def top(self, n=TOP_COUNT):
         """The n strongest levers per column: {"design"|"gains": {key: [name, ...]}},
-        hardpoint coordinates only (per mm), largest |derivative| first."""
+        hardpoint coordinates only (per mm), largest |derivative| first; coordinates
+        that do not move the value (|d| <= 1e-12 mm^-1 in its unit) are left out."""
         mm = [i for i, c in enumerate(self.coordinates) if coordinate_unit(c) == "mm"]
 
         def best(col):
-            order = sorted(mm, key=lambda i: -abs(col[i]))
+            order = sorted((i for i in mm if abs(col[i]) > _NO_LEVER), key=lambda i: -abs(col[i]))
             return [self.coordinates[i] for i in order[:n]]
         return {"design": {k: best(v) for k, v in self.design.items()},
                 "gains": {k: best(v) for k, v in self.gains.items()}}
@@ -315,6 +322,6 @@ def sensitivity(design):
     except DesignError as exc:  # +-10 mm out of reach: the design values alone, no gains
         at_design, slope = derivatives(design, names, [0.0])
         return SensitivityResult(names, {k: slope[k][0] for k in VERTICAL_KEYS}, {},
-                                 {"design": {k: float(at_design[k][0]) for k in VERTICAL_KEYS}, "gains": {}},
+                                 {"design": {k: _float(at_design[k][0]) for k in VERTICAL_KEYS}, "gains": {}},
                                  design.frame, False, f"no gains: {exc}")
     return SensitivityResult(names, slopes["design"], slopes["gains"], values, design.frame)

@@ -237,7 +237,10 @@ def test_to_dict_is_the_documented_json():
     assert obj["units"]["coordinates"]["hp3.x"] == "mm" and obj["units"]["coordinates"]["static_toe_deg"] == "deg"
     assert obj["units"]["design"]["rch_mm"] == "mm" and obj["units"]["gains"]["toe_deg"] == "deg/m"
     assert obj["labels"]["design"]["rch_mm"] == "Roll centre height"
-    assert all(len(v) == 5 for v in obj["top"]["design"].values())
+    assert len(obj["top"]["design"]["rch_mm"]) == 5 and len(obj["top"]["design"]["scrub_mm"]) == 5
+    # KPI at design is the front-view angle of hp6 -> hp7: only their y and z move it
+    assert set(obj["top"]["design"]["kpi_deg"]) == {"hp6.y", "hp6.z", "hp7.y", "hp7.z"}
+    assert obj["top"]["design"]["wc_x_mm"] == []     # 0 at design whatever moves
     assert obj["tolerance_stack"]["gains"]["toe_deg"] > 0 and obj["success"] is True
 
 
