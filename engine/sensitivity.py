@@ -258,9 +258,18 @@ class SensitivityResult:
                 "design": {k: CHARACTERISTICS[k].unit for k in self.design},
                 "gains": {k: GAIN_UNITS[k] for k in self.gains}}
 
-    def column(self, key, of="design"):
-        """The derivatives (P,) of one characteristic ("design") or gain ("gains")."""
-        return {"design": self.design, "gains": self.gains}[of][key]
+    def derivative(self, key, coordinate, of="design"):
+        """d(key)/d(coordinate): of "design" (value at design) or "gain"; DesignError naming
+        an unknown key, coordinate or kind (what a worksheet function shows)."""
+        tables = {"design": self.design, "gain": self.gains, "gains": self.gains}
+        if of not in tables:
+            raise DesignError(f"sensitivity: 'of' {of!r} is not design or gain")
+        if key not in tables[of]:
+            raise DesignError(f"sensitivity: no {of} key {key!r} (known: {', '.join(tables[of])})")
+        if coordinate not in self.coordinates:
+            raise DesignError(f"sensitivity: {coordinate!r} is not a coordinate of the design "
+                              f"(e.g. hp14.z, static_toe_deg)")
+        return float(tables[of][key][self.coordinates.index(coordinate)])
 
     def top(self, n=TOP_COUNT):
         """The n strongest levers per column: {"design"|"gains": {key: [name, ...]}},

@@ -225,6 +225,17 @@ def test_bump_steer_lever_is_the_tie_rod_height():
     assert res.gains["toe_deg"][res.coordinates.index("hp14.z")] > 0
 
 
+def test_one_derivative_by_name_and_its_bad_names():
+    res = engine.sensitivity(DESIGNS["standin_cevt_left"])
+    j = res.coordinates.index("hp14.z")
+    assert res.derivative("toe_deg", "hp14.z", "gain") == res.gains["toe_deg"][j]
+    assert res.derivative("rch_mm", "hp14.z") == res.design["rch_mm"][j]
+    for args, word in ((("toe", "hp14.z", "gain"), "'toe'"), (("toe_deg", "hp14.q"), "'hp14.q'"),
+                       (("toe_deg", "hp14.z", "curve"), "'curve'")):
+        with pytest.raises(engine.DesignError, match=word):
+            res.derivative(*args)
+
+
 def test_to_dict_is_the_documented_json():
     design = DESIGNS["asymmetric_iso_right"]
     res = engine.sensitivity(design)
