@@ -210,7 +210,8 @@ class TargetResult:
     design.to_dict() is its design JSON). achieved: per target {"key", "of", "unit",
     "target", "before", "after", "error" (after - target), "tolerance", "met"
     (+ "travel_mm" for a curve)}; values are lists for a curve. cost: 0.5 * sum of
-    squared weighted residuals. evaluations / starts: solver effort.
+    squared weighted residuals (None if no start could be solved). evaluations / starts:
+    solver effort.
     """
     success: bool
     message: str
@@ -218,7 +219,7 @@ class TargetResult:
     hardpoints: dict
     design: object
     achieved: list
-    cost: float
+    cost: float | None
     evaluations: int
     starts: int
 
@@ -382,7 +383,7 @@ def solve_targets(design, targets, free, options=None):
                             "(invalid geometry, a target travel out of reach, or max_time_s spent); "
                             "nothing moved",
                             {n: 0.0 for n in names}, {c: list(p) for c, p in design.input_points.items()},
-                            design, rows, float("nan"), problem.evaluations, 0)
+                            design, rows, None, problem.evaluations, 0)
     fit, proposal, after, (rows, met, missed, at_bound) = best
     success = all(met)
     stop = fit.message.rstrip(".")

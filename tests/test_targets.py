@@ -130,6 +130,15 @@ def test_the_solve_stops_at_max_time_with_the_best_so_far(standin_raw):
     assert abs(res.achieved[0]["after"]) <= abs(res.achieved[0]["before"])
 
 
+def test_no_time_at_all_moves_nothing_and_says_so(standin_raw):
+    standin_raw["settings"]["max_time_s"] = 1e-9
+    design = engine.load_design(standin_raw)
+    res = engine.solve_targets(design, [{"key": "rch_mm", "of": "design", "value": 80.0}], {"hp3.z": [-5, 5]})
+    assert not res.success and "nothing moved" in res.message and res.changes == {"hp3.z": 0.0}
+    assert json.loads(json.dumps(res.to_dict()))["cost"] is None
+    assert res.hardpoints["hp3"] == list(design.input_points["hp3"])
+
+
 TARGET = {"key": "toe_deg", "of": "gain", "value": 0.0}
 
 
