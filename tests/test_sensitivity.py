@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import engine
-from conftest import STANDIN_PATH
+from conftest import ROOT, STANDIN_PATH
 from engine.frames import to_iso
 from engine.results import GAIN_KEYS
 from engine.sensitivity import SETTING_PARAMETERS, coordinates, moved_design
@@ -37,9 +37,16 @@ def _asymmetric_right_iso(raw):
 
 
 def _designs():
+    """The stand-in (CEVT, left), its asymmetric right-hand ISO variant, and every other
+    bundled example design (templates/*.json with hardpoints: one per suspension type)."""
     raw = json.loads(STANDIN_PATH.read_text())
-    return {"standin_cevt_left": engine.load_design(raw),
-            "asymmetric_iso_right": engine.load_design(_asymmetric_right_iso(copy.deepcopy(raw)))}
+    designs = {"standin_cevt_left": engine.load_design(raw),
+               "asymmetric_iso_right": engine.load_design(_asymmetric_right_iso(copy.deepcopy(raw)))}
+    for path in sorted((ROOT / "templates").glob("*.json")):
+        example = json.loads(path.read_text())
+        if "hardpoints" in example and path.name != STANDIN_PATH.name:
+            designs[path.stem] = engine.load_design(example)
+    return designs
 
 
 DESIGNS = _designs()
@@ -120,15 +127,16 @@ def test_closed_form_derivatives_and_signs(name):
     mm = [j for j, c in enumerate(res.coordinates) if c not in SETTING_PARAMETERS]
     assert np.abs(res.design["camber_deg"][mm]).max() < 1e-12
     assert np.abs(res.design["toe_deg"][mm]).max() < 1e-12
-    # track = 2 |y| of the wheel centre: in CEVT (Y right) the left wheel's y is negative,
-    # in ISO the right wheel's y is negative: d track / d hp9.y = -2 for both
-    assert res.design["track_mm"][i("hp9.y")] == pytest.approx(-2.0, abs=1e-12)
-    # KPI grows when the top mount moves inboard (towards the centre plane)
-    inboard = -np.sign(design.input_points["hp7"][1])
-    assert inboard * res.design["kpi_deg"][i("hp7.y")] > 0
-    # caster grows when the top mount moves rearward (CEVT +x, ISO -x)
+    # track = 2 |y| of the wheel centre: +2 per mm outboard; in CEVT (Y right) the left
+    # wheel's y is negative, in ISO the right wheel's: there d track / d hp9.y = -2
+    outboard = np.sign(design.input_points["hp9"][1])
+    assert res.design["track_mm"][i("hp9.y")] == pytest.approx(2.0 * outboard, abs=1e-12)
+    # KPI grows when the kingpin's upper point (MacPherson: the top mount) moves inboard
+    upper = design.mechanism.ROLES["kingpin_upper"]
+    assert -outboard * res.design["kpi_deg"][i(f"{upper}.y")] > 0
+    # caster grows when it moves rearward (CEVT +x, ISO -x)
     rearward = 1.0 if design.frame == "cevt" else -1.0
-    assert rearward * res.design["caster_deg"][i("hp7.x")] > 0
+    assert rearward * res.design["caster_deg"][i(f"{upper}.x")] > 0
 
 
 @pytest.mark.parametrize("name", list(DESIGNS))
