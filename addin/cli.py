@@ -6,7 +6,7 @@
     suskin steering TOOL [--comment TEXT] [--steer-mode ground|thesis]
     suskin plot TOOL [--runs NAME ...] [--delete]
     suskin export TOOL TEMPLATE [--comment TEXT]
-    suskin solve DESIGN.json --analysis vertical|steering|sensitivity [--steer-mode ...] --json
+    suskin solve DESIGN.json --analysis vertical|steering|roll|map|sensitivity [--steer-mode ...] --json
     suskin solve DESIGN.json --targets TARGETS.json --json
 
 Exit status: 0 done; 2 bad input (one line on stderr naming the file, sheet, cell or
@@ -24,6 +24,8 @@ import sys
 import threading
 import time
 from pathlib import Path
+
+import numpy as np
 
 import engine
 from addin import commands
@@ -88,17 +90,22 @@ def _solve_summary(analysis, res) -> str:
         moved = ", ".join(f"{name} {offset:+.3f}" for name, offset in res.changes.items())
         return f"targets: {res.message}; moved {moved}"
     if analysis == "sensitivity":
-        return (f"sensitivity: {len(res.coordinates)} coordinates x {len(res.design)} characteristics "
-                f"and {len(res.gains)} gains{'' if res.success else '; ' + res.message}")
-    stopped = f", stopped: {res.stopped['reason']}" if res.stopped else ""
-    return f"{analysis}: {len(res.residual_mm)} steps solved{stopped}"
+        sizes = ", ".join(f"{len(table)} {of}" for of, table in res.tables.items())
+        return (f"sensitivity: {len(res.coordinates)} coordinates x ({sizes})"
+                f"{'' if res.success else '; ' + res.message}")
+    solved = int(np.isfinite(res.residual_mm).sum())
+    stopped = f", stopped: {res.message}" if res.stopped else ""
+    return f"{analysis}: {solved} {'grid points' if analysis == 'map' else 'steps'} solved{stopped}"
 
 
 def _cmd_solve(args) -> None:
     if (args.analysis is None) == (args.targets is None):
-        raise WorkbookError("give exactly one of --analysis vertical|steering|sensitivity and "
+        raise WorkbookError("give exactly one of --analysis vertical|steering|roll|map|sensitivity and "
                             "--targets TARGETS.json")
     analysis = args.analysis or "targets"
+    analyses = {"vertical": engine.vertical, "roll": engine.roll, "map": engine.bump_steer_map,
+                "steering": lambda d: engine.steering(d, mode=args.steer_mode),
+                "sensitivity": engine.sensitivity}
     try:
         design = engine.load_design(args.design)
         if analysis == "targets":
@@ -106,11 +113,8 @@ def _cmd_solve(args) -> None:
                 res = engine.solve_targets(design, *engine.targets.read_problem(args.targets))
             except engine.DesignError as exc:
                 raise WorkbookError(f"{args.targets}: {exc}") from None
-        elif analysis == "sensitivity":
-            res = engine.sensitivity(design)
         else:
-            res = (engine.vertical(design) if analysis == "vertical"
-                   else engine.steering(design, mode=args.steer_mode))
+            res = analyses[analysis](design)
     except engine.DesignError as exc:
         raise WorkbookError(f"{args.design}: {exc}") from None
     if args.json:
@@ -168,8 +172,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("solve", help="solve a design JSON file (no workbook)")
     p.add_argument("design", type=Path)
-    p.add_argument("--analysis", choices=("vertical", "steering", "sensitivity"),
-                   help="sensitivity: d(characteristic, gain)/d(coordinate) and the tolerance stack")
+    p.add_argument("--analysis", choices=("vertical", "steering", "roll", "map", "sensitivity"),
+                   help="vertical (wheel travel), steering (rack travel), roll (both wheels, "
+                        "opposite travel), map (bump steer: wheel travel x rack positions) or "
+                        "sensitivity (d(characteristic, gain)/d(coordinate), tolerance stack)")
     p.add_argument("--targets", type=Path, metavar="TARGETS.json",
                    help="solve for targets: {\"targets\": [...], \"free\": {...}, \"options\": {...}}")
     steer_mode(p)

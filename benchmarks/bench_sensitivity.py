@@ -6,13 +6,16 @@ Design: the stand-in vehicle (thesis_standin.json, synthetic) with the strut ali
 hp36 added on the strut axis, so it has 9 hardpoints = 27 coordinates (+ static camber and
 toe = 29 parameters); settings as in the file (51-point vertical sweeps).
 1. one vertical sweep (engine.vertical, 51 points, every characteristic and the gains);
-2. engine.sensitivity: the whole table (29 parameters x 12 characteristics + 12 gains),
-   exact; ratio to (1) - the target is <= 3 sweeps;
+2. engine.sensitivity: the whole table, exact - 29 parameters x (16 characteristics at
+   design, 12 gains, 14 roll coefficients, 9 steering-package values); ratio to (1), the
+   target is <= 3 sweeps; and the vertical part alone (characteristics and gains);
 3. the peer: central differences of full sweeps, 2 x 27 perturbed designs (+-0.01 mm on
    each hardpoint coordinate, built by load_design), solved one by one with
    engine.vertical as a script would, and all at once with engine.batch_vertical (the
    engine's vectorised batch, the strongest peer); ratio peer / sensitivity, and the
-   largest relative difference between the two tables where the derivative is not ~0;
+   largest relative difference between the two gain tables where the derivative is not
+   ~0; and the peer of the whole table: each perturbed design's vertical, roll and
+   steering runs, one by one;
 4. engine.solve_targets for the recovery case of the tests: hp14 z moved by +5 mm, the
    original toe gain and bump-steer curve (travel -60, -30, 30, 60 mm) as targets, hp14.z
    free in +-20 mm; median time, evaluations, the coordinate's error.
@@ -31,10 +34,13 @@ from pathlib import Path  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from a checkout
+import importlib  # noqa: E402
+
 import engine  # noqa: E402
 from bench_engine import STANDIN, median_time  # noqa: E402
 
 FD_STEP_MM = 0.01
+sens = importlib.import_module("engine.sensitivity")   # the module (engine.sensitivity is the function)
 CURVE = [-60.0, -30.0, 30.0, 60.0]
 
 
@@ -78,15 +84,22 @@ def main(quick=False):
     rep = 5 if quick else 21
     res = engine.sensitivity(design)
     names = [c for c in res.coordinates if c.startswith("hp")]
+    names_all = res.coordinates
     t_sweep = median_time(lambda: engine.vertical(design), rep)
     t_sens = median_time(lambda: engine.sensitivity(design), rep)
+    t_vert_part = median_time(lambda: sens.design_and_gains(design, sens.TravelMotion(design, names_all,
+                                                                                       sens.GAIN_TRAVELS_MM)), rep)
 
     def serial():
         return [engine.vertical(engine.load_design(d)) for d in perturbed(raw, names, FD_STEP_MM)]
 
     def batch():
         return engine.batch_vertical([engine.load_design(d) for d in perturbed(raw, names, FD_STEP_MM)])
+    def whole():
+        return [(engine.vertical(d), engine.roll(d), engine.steering(d))
+                for d in map(engine.load_design, perturbed(raw, names, FD_STEP_MM))]
     t_serial = median_time(serial, 2 if quick else 5)
+    t_whole = median_time(whole, 1 if quick else 3)
     t_batch = median_time(batch, 2 if quick else 5)
     rows = [res.coordinates.index(n) for n in names]
     diff = largest_relative_difference(res.gains, central_differences(batch(), FD_STEP_MM), rows)
@@ -106,12 +119,17 @@ def main(quick=False):
     print(f"stand-in + hp36: {len(names)} coordinates + 2 settings = {n} parameters; numpy {np.__version__}; "
           f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS')}")
     print(f"one vertical sweep (51 points)                 : median {t_sweep * 1e3:8.2f} ms")
-    print(f"engine.sensitivity ({n} x 12 + 12, exact)       : median {t_sens * 1e3:8.2f} ms "
+    size = " + ".join(str(len(t)) for t in res.tables.values())
+    print(f"engine.sensitivity, whole table ({n} x ({size}))  : median {t_sens * 1e3:8.2f} ms "
           f"= {t_sens / t_sweep:5.2f} vertical sweeps (target <= 3)")
+    print(f"  its vertical part (characteristics and gains)  : median {t_vert_part * 1e3:8.2f} ms "
+          f"= {t_vert_part / t_sweep:5.2f} vertical sweeps")
     print(f"peer: 2 x {len(names)} perturbed sweeps, one by one  : median {t_serial * 1e3:8.1f} ms "
           f"= {t_serial / t_sens:6.1f}x the sensitivity")
     print(f"peer: 2 x {len(names)} perturbed sweeps, batch_vertical : median {t_batch * 1e3:8.1f} ms "
           f"= {t_batch / t_sens:6.1f}x the sensitivity")
+    print(f"peer of the whole table: 2 x {len(names)} x (vertical, roll, steering) : median {t_whole * 1e3:8.1f} ms "
+          f"= {t_whole / t_sens:6.1f}x the sensitivity")
     print(f"exact vs central differences (h = {FD_STEP_MM} mm), gains: largest relative difference "
           f"{diff:.1e}")
     print(f"target solve, recovery of hp14 z (+5 mm)       : median {t_solve * 1e3:8.1f} ms, "

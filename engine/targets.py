@@ -6,9 +6,14 @@ targets: a list of tables
   {"key": "toe_deg", "of": "gain", "value": 0.0}                     the +-10 mm gain
   {"key": "rch_mm", "of": "design", "value": 80.0, "weight": 2.0}    value at design (travel 0)
   {"key": "toe_deg", "of": "curve", "travel_mm": [-50, 0, 50], "value": [0, 0, 0]}
+  {"key": "roll_steer_pct", "of": "roll", "value": -5.0}             a roll coefficient
+  {"key": "left_lock_radius_mm", "of": "steering", "value": 5200}    the steering package
 with optional "weight" (default 1) and "tolerance" (default 1e-3, in the target's unit:
 the target counts as met within it). Keys: engine.VERTICAL_KEYS for "design" and
-"curve", the keys of engine.GAIN_UNITS for "gain".
+"curve", the keys of engine.GAIN_UNITS for "gain", of engine.ROLL_GAINS for "roll"
+(engine.roll's coefficients per degree), and rack_gain_deg_per_mm, steering_ratio and
+the lock values {left,right}_lock_{inner_deg,outer_deg,radius_mm,kerb_diameter_mm} for
+"steering" (engine.steering's summary, mode "ground").
 free: {"hp14.z": [-20, 20], ...}: parameters of engine.sensitivity.coordinates(design)
 (design frame, mm; static_camber_deg / static_toe_deg in deg) with bounds as offsets
 from today's value. Nothing else moves.
@@ -31,10 +36,12 @@ import numpy as np
 
 from .design import read_json
 from .errors import DesignError, finite_number
-from .results import CHARACTERISTICS, GAIN_UNITS, VERTICAL_KEYS
-from .sensitivity import GAIN_TRAVELS_MM, anti_pct_factor, check_coordinate, derivatives, gain_rows, moved_design
+from .sensitivity import (GAIN_TRAVELS_MM, STEERING_TABLE_KEYS, UNITS_AND_LABELS, TravelMotion, anti_pct_factor,
+                          check_coordinate, complex_step_design, gain_rows, moved_design, steering_derivatives)
 
-KINDS = ("design", "gain", "curve")
+KINDS = ("design", "gain", "curve", "roll", "steering")
+#: the SensitivityResult table of each kind of target
+_TABLE = {"design": "design", "curve": "design", "gain": "gains", "roll": "roll", "steering": "steering"}
 TARGET_FIELDS = ("key", "of", "value", "weight", "tolerance", "travel_mm")
 OPTIONS = {"starts": 3, "max_evaluations": 100, "seed": 0}
 DEFAULT_TOLERANCE = 1e-3
@@ -58,7 +65,7 @@ class Target:
 
     @property
     def unit(self):
-        return GAIN_UNITS[self.key] if self.of == "gain" else CHARACTERISTICS[self.key].unit
+        return UNITS_AND_LABELS[_TABLE[self.of]][self.key][0]
 
     @property
     def label(self):
@@ -82,11 +89,15 @@ def _parse_target(design, i, raw):
     if of not in KINDS:
         raise DesignError(f"{where}: 'of' {of!r} is not one of {', '.join(KINDS)}")
     key = raw.get("key")
-    keys = GAIN_UNITS if of == "gain" else VERTICAL_KEYS
+    keys = STEERING_TABLE_KEYS if of == "steering" else UNITS_AND_LABELS[_TABLE[of]]
     if key not in keys:
         raise DesignError(f"{where}: unknown {of} key {key!r} (known: {', '.join(keys)})")
-    if key in _PCT_SETTINGS and anti_pct_factor(design.settings, _PCT_SETTINGS[key]) is None:
+    if of == "gain" and key in _PCT_SETTINGS and anti_pct_factor(design.settings, _PCT_SETTINGS[key]) is None:
         raise DesignError(f"{where}: gain {key} needs the settings cog_height_mm and {_PCT_SETTINGS[key]}")
+    if key == "steering_ratio" and design.settings.rack_travel_per_rev_mm is None:
+        raise DesignError(f"{where}: steering_ratio needs the setting rack_travel_per_rev_mm")
+    if "_lock_" in key and design.settings.rack_travel_mm <= 0:
+        raise DesignError(f"{where}: {key} needs a rack travel (setting rack_travel_mm > 0)")
     if "value" not in raw:
         raise DesignError(f"{where}: no 'value'")
     weight = finite_number(raw.get("weight", 1.0), f"{where}: weight")
@@ -172,6 +183,7 @@ def read_problem(source):
 
 
 def _travels(targets):
+    """The wheel travels the design, gain and curve targets need (sorted, mm)."""
     need = {0.0} if any(t.of == "design" for t in targets) else set()
     if any(t.of == "gain" for t in targets):
         need.update(GAIN_TRAVELS_MM)
@@ -182,17 +194,28 @@ def _travels(targets):
 
 
 def achieved(design, targets, names, travels):
-    """Per target: achieved values (n,) and their derivatives (n, P) wrt ``names``."""
-    values, slopes = derivatives(design, names, travels)
-    at = {float(x): i for i, x in enumerate(travels)}
-    gains = gain_slopes = None
-    if any(t.of == "gain" for t in targets):
-        gains = gain_rows(design, lambda k, x: values[k][at[x]])
-        gain_slopes = gain_rows(design, lambda k, x: slopes[k][at[x]])
+    """Per target: achieved values (n,) and their derivatives (n, P) wrt ``names``
+    (travels: _travels(targets)); DesignError if the design cannot be solved there."""
+    kinds = {t.of for t in targets}
+    moved = [complex_step_design(design, name) for name in names]
+    tables = {}
+    if len(travels) or "roll" in kinds:
+        motion = TravelMotion(design, names, travels, roll="roll" in kinds, moved=moved)
+        if len(travels):
+            values, slopes = motion.vertical()
+            at = {float(x): i for i, x in enumerate(travels)}
+        if "gain" in kinds:
+            tables["gain"] = (gain_rows(design, lambda k, x: values[k][at[x]]),
+                              gain_rows(design, lambda k, x: slopes[k][at[x]]))
+        if "roll" in kinds:
+            tables["roll"] = motion.roll()
+    if "steering" in kinds:
+        tables["steering"] = steering_derivatives(design, names, "ground", moved)
     out = []
     for t in targets:
-        if t.of == "gain":
-            out.append((np.atleast_1d(gains[t.key]), np.atleast_2d(gain_slopes[t.key])))
+        if t.of in tables:
+            value, slope = tables[t.of]
+            out.append((np.atleast_1d(value[t.key]), np.atleast_2d(slope[t.key])))
         else:
             rows = [at[0.0]] if t.of == "design" else [at[float(x)] for x in t.travel]
             out.append((values[t.key][rows], slopes[t.key][rows]))

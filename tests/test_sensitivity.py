@@ -15,6 +15,7 @@ from conftest import ROOT, STANDIN_PATH
 from engine.frames import to_iso
 from engine.results import GAIN_KEYS
 from engine.sensitivity import SETTING_PARAMETERS, coordinates, moved_design
+from engine.sweeps import solve_poses, travel_hold
 
 FD_STEP = 1e-2       # mm / deg; the sweeps' round-off (~1e-13 mm) over 2h stays far below 1e-5
 REL_TOL = 1e-5
@@ -23,7 +24,8 @@ sens = importlib.import_module("engine.sensitivity")  # the module (engine.sensi
 
 def _asymmetric_right_iso(raw):
     """The stand-in turned into an ISO right-hand wheel, every point moved off its place
-    by a few mm (seeded), with the strut aligning point hp36 and the anti-% settings."""
+    by a few mm (seeded), with the strut aligning point hp36, the anti-% settings, travel
+    measured at the contact patch, a steering-ratio setting and a tyre width."""
     rng = np.random.default_rng(9)
     pts = {}
     for code, xyz in raw["hardpoints"].items():
@@ -31,7 +33,8 @@ def _asymmetric_right_iso(raw):
         pts[code] = p
     pts["hp36"] = pts["hp7"] + 0.15 * (pts["hp7"] - pts["hp44"])
     settings = dict(raw["settings"], static_camber_deg=-1.6, static_toe_deg=-0.25, cog_height_mm=560.0,
-                    brake_front_fraction=0.68, drive_front_fraction=1.0)
+                    brake_front_fraction=0.68, drive_front_fraction=1.0, travel_at="contact_patch",
+                    rack_travel_per_rev_mm=52.0, tyre_width_mm=225.0)
     return {"frame": "iso", "hardpoints": {c: [float(v) for v in p] for c, p in pts.items()},
             "settings": settings}
 
@@ -76,9 +79,28 @@ def _central_differences(design, names):
     return d, g
 
 
+def _moved_designs(design, names, **settings):
+    """The designs moved by +FD_STEP and -FD_STEP in each coordinate, in that order."""
+    out = []
+    for n in names:
+        for sign in (1, -1):
+            raw = _moved_raw(design, n, sign * FD_STEP)
+            raw["settings"].update(settings)
+            out.append(engine.load_design(raw))
+    return out
+
+
+def _fd_of(results, table):
+    """Central differences {key: (P,)} of table(result) -> {key: value} over +-h pairs."""
+    plus, minus = [table(r) for r in results[0::2]], [table(r) for r in results[1::2]]
+    return {k: np.array([(a[k] - b[k]) / (2 * FD_STEP) for a, b in zip(plus, minus)])
+            for k in plus[0] if plus[0][k] is not None and "_lock_rack_mm" not in k}
+
+
 def _compare(exact, fd, what):
-    """Relative error <= REL_TOL where the derivative is not ~0 (above 1e-4 of its
-    column's largest), and absolute error <= REL_TOL x that scale elsewhere."""
+    """Relative error <= REL_TOL where the derivative is not ~0 (above 1e-3 of its
+    column's largest: below, the differences' round-off, ~1e-11, is a large part of it),
+    and absolute error <= REL_TOL x that scale elsewhere."""
     worst = 0.0
     for key, ref in fd.items():
         got = exact[key]
@@ -86,7 +108,7 @@ def _compare(exact, fd, what):
         if scale < 1e-12:       # e.g. wc_x at design: identically 0
             assert np.abs(got).max() < 1e-9, (what, key)
             continue
-        big = np.abs(ref) > 1e-4 * scale
+        big = np.abs(ref) > 1e-3 * scale
         rel = np.abs(got[big] - ref[big]) / np.abs(ref[big])
         assert rel.max() <= REL_TOL, (what, key, rel.max())
         assert np.abs(got[~big] - ref[~big]).max(initial=0) <= REL_TOL * scale, (what, key)
@@ -113,6 +135,24 @@ def test_sensitivity_matches_central_differences_of_full_sweeps(name):
     for k, v in sweep.gains.items():
         if v is not None:
             assert res.values["gains"][k] == pytest.approx(v, rel=1e-9, abs=1e-9)
+
+
+@pytest.mark.parametrize("name", list(DESIGNS))
+def test_roll_and_steering_tables_match_central_differences_of_full_runs(name):
+    """The roll coefficients (engine.roll) and the steering package (engine.steering's
+    summary: rack gain, steering ratio, lock angles, radius and kerb diameter) likewise."""
+    design = DESIGNS[name]
+    res = engine.sensitivity(design)
+    assert res.roll and res.steering
+    moved = _moved_designs(design, res.coordinates, roll_steps=2, steps=4)   # coarse grids: same values
+    fd_roll = _fd_of([engine.roll(d) for d in moved], lambda r: r.gains)
+    fd_steer = _fd_of([engine.steering(d) for d in moved], lambda r: r.summary)
+    assert set(fd_roll) == set(res.roll) and set(fd_steer) == set(res.steering)
+    _compare(res.roll, fd_roll, name + " roll")
+    _compare(res.steering, fd_steer, name + " steering")
+    assert res.values["roll"] == pytest.approx(engine.roll(design).gains, rel=1e-9, abs=1e-9)
+    summary = engine.steering(design).summary
+    assert res.values["steering"] == pytest.approx({k: summary[k] for k in res.values["steering"]}, rel=1e-9)
 
 
 @pytest.mark.parametrize("name", list(DESIGNS))
@@ -288,11 +328,13 @@ def test_parameter_jacobian_by_complex_step_is_exact():
     error, exact to round-off."""
     design = DESIGNS["asymmetric_iso_right"]
     names = coordinates(design)
-    R, t = sens.solve_poses(design, [10.0])
+    sol = solve_poses([design], travel_hold([design]), "travel", [np.array([10.0])])
+    R, t = sol.R, sol.t
+    hold = travel_hold([design])
     mech_type = design.mechanism.Mechanism
 
     def residuals(designs):
-        mech = mech_type(designs, "wheel_centre", "travel")
+        mech = mech_type(designs, hold, "travel")
         n = len(designs)
         return mech.evaluate(np.repeat(R, n, 0), np.repeat(t, n, 0), np.full(n, 10.0))[0]
 

@@ -70,6 +70,26 @@ def test_recovers_two_coordinates_from_three_kinds_of_target(standin_raw):
     _unchanged_except(res, design, ["hp14.z", "hp3.z"])
 
 
+def test_recovers_coordinates_from_roll_and_steering_targets(standin_raw):
+    """Roll steer (engine.roll) brings hp14 z back; the left-lock turning radius
+    (engine.steering's summary) brings the steering arm's hp12 x back."""
+    original = engine.load_design(standin_raw)
+    roll_steer = engine.roll(original).gains["roll_steer_pct"]
+    radius = engine.steering(original).summary["left_lock_radius_mm"]
+    raw = json.loads(json.dumps(standin_raw))
+    raw["hardpoints"]["hp14"][2] += 3.0
+    raw["hardpoints"]["hp12"][0] -= 2.0
+    design = engine.load_design(raw)
+    targets = [{"key": "roll_steer_pct", "of": "roll", "value": roll_steer},
+               {"key": "left_lock_radius_mm", "of": "steering", "value": radius}]
+    res = engine.solve_targets(design, targets, {"hp14.z": [-10, 10], "hp12.x": [-10, 10]})
+    assert res.success, res.message
+    assert res.changes["hp14.z"] == pytest.approx(-3.0, abs=1e-3)
+    assert res.changes["hp12.x"] == pytest.approx(2.0, abs=1e-3)
+    assert res.achieved[0]["unit"] == "%" and res.achieved[1]["unit"] == "mm"
+    assert engine.roll(res.design).gains["roll_steer_pct"] == pytest.approx(roll_steer, abs=1e-3)
+
+
 def test_conflicting_targets_give_the_best_compromise_and_say_so(standin_raw):
     design = engine.load_design(standin_raw)
     targets = [{"key": "toe_deg", "of": "gain", "value": -2.0},
@@ -163,6 +183,11 @@ TARGET = {"key": "toe_deg", "of": "gain", "value": 0.0}
     ([{"key": "toe_deg", "of": "curve", "travel_mm": [900], "value": [0]}], {"hp14.z": [-5, 5]}, None,
      ["target 1", "travel_mm"]),
     ([TARGET], {"hp14.z": [-5, 5]}, {"restarts": 3}, ["'restarts'"]),
+    ([{"key": "roll_camber", "of": "roll", "value": 0}], {"hp3.z": [-5, 5]}, None, ["target 1", "'roll_camber'"]),
+    ([{"key": "steering_ratio", "of": "steering", "value": 15}], {"hp12.x": [-5, 5]}, None,
+     ["target 1", "rack_travel_per_rev_mm"]),
+    ([{"key": "left_lock_rack_mm", "of": "steering", "value": 80}], {"hp12.x": [-5, 5]}, None,
+     ["target 1", "'left_lock_rack_mm'"]),
     ([TARGET], {"hp14.z": [-5, 5]}, {"starts": 0}, ["starts"]),
 ])
 def test_bad_input_names_the_item(standin_raw, targets, free, options, words):
