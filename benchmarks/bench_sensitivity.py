@@ -19,7 +19,8 @@ toe = 29 parameters); settings as in the file (51-point vertical sweeps).
 4. engine.solve_targets for the recovery case of the tests: hp14 z moved by +5 mm, the
    original toe gain and bump-steer curve (travel -60, -30, 30, 60 mm) as targets, hp14.z
    free in +-20 mm; median time, evaluations, the coordinate's error.
-Timing: time.perf_counter medians (21 runs; peer 5; targets 5). BLAS threads default to
+Timing: time.perf_counter medians (21 rounds, the sweep and the sensitivity timed in turn
+in each round and the ratio taken per round; peer 5; targets 5). BLAS threads default to
 1 (see bench_engine.py).
 """
 import os
@@ -29,6 +30,7 @@ for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
 
 import json  # noqa: E402
 import sys  # noqa: E402
+import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
@@ -42,6 +44,23 @@ from bench_engine import STANDIN, median_time  # noqa: E402
 FD_STEP_MM = 0.01
 sens = importlib.import_module("engine.sensitivity")   # the module (engine.sensitivity is the function)
 CURVE = [-60.0, -30.0, 30.0, 60.0]
+
+
+def interleaved(fns, rounds):
+    """Each function timed in turn in every round (the machine's load changes slowly):
+    (median time of each, median over rounds of each one's time / the first one's)."""
+    for fn in fns:
+        fn()
+    times = []
+    for _ in range(rounds):
+        row = []
+        for fn in fns:
+            t0 = time.perf_counter()
+            fn()
+            row.append(time.perf_counter() - t0)
+        times.append(row)
+    times = np.array(times)
+    return list(np.median(times, axis=0)), list(np.median(times[:, 1:] / times[:, :1], axis=0))
 
 
 def with_hp36(raw):
@@ -85,10 +104,9 @@ def main(quick=False):
     res = engine.sensitivity(design)
     names = [c for c in res.coordinates if c.startswith("hp")]
     names_all = res.coordinates
-    t_sweep = median_time(lambda: engine.vertical(design), rep)
-    t_sens = median_time(lambda: engine.sensitivity(design), rep)
-    t_vert_part = median_time(lambda: sens.design_and_gains(design, sens.TravelMotion(design, names_all,
-                                                                                       sens.GAIN_TRAVELS_MM)), rep)
+    (t_sweep, t_sens, t_vert_part), (r_sens, r_vert_part) = interleaved(
+        [lambda: engine.vertical(design), lambda: engine.sensitivity(design),
+         lambda: sens.design_and_gains(design, sens.TravelMotion(design, names_all, sens.GAIN_TRAVELS_MM))], rep)
 
     def serial():
         return [engine.vertical(engine.load_design(d)) for d in perturbed(raw, names, FD_STEP_MM)]
@@ -121,9 +139,9 @@ def main(quick=False):
     print(f"one vertical sweep (51 points)                 : median {t_sweep * 1e3:8.2f} ms")
     size = " + ".join(str(len(t)) for t in res.tables.values())
     print(f"engine.sensitivity, whole table ({n} x ({size}))  : median {t_sens * 1e3:8.2f} ms "
-          f"= {t_sens / t_sweep:5.2f} vertical sweeps (target <= 3)")
+          f"= {r_sens:5.2f} vertical sweeps (target <= 3; median of per-round ratios)")
     print(f"  its vertical part (characteristics and gains)  : median {t_vert_part * 1e3:8.2f} ms "
-          f"= {t_vert_part / t_sweep:5.2f} vertical sweeps")
+          f"= {r_vert_part:5.2f} vertical sweeps")
     print(f"peer: 2 x {len(names)} perturbed sweeps, one by one  : median {t_serial * 1e3:8.1f} ms "
           f"= {t_serial / t_sens:6.1f}x the sensitivity")
     print(f"peer: 2 x {len(names)} perturbed sweeps, batch_vertical : median {t_batch * 1e3:8.1f} ms "

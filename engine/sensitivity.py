@@ -133,21 +133,22 @@ def _poses(designs, hold, swept, values, what):
     return sol.R, sol.t
 
 
-def complex_motion(lanes, hold, swept, s, R, t):
-    """The exact first-order motion of solved poses (R, t) (m lanes) when the parameters
-    move: lanes are complex-step designs (complex_step_design), s the driver values
-    (complex where they depend on a parameter, e.g. a roll travel on the track).
+def complex_motion(designs, lane, hold, swept, s, R, t):
+    """The exact first-order motion of solved poses (R, t) (m rows) when the parameters
+    move: designs are complex-step designs (complex_step_design), lane (m,) the design of
+    each row, s the driver values (complex where they depend on a parameter, e.g. a roll
+    travel on the track).
 
     dq = -J_q^-1 (J_p + dF/ds ds/dp) from Im F / h at the real poses; returns the complex
     poses Rc = (I + i h [dq_w]x) R, tc = t + i h dq_t and the instant screw there,
     tau = -J^-1 dF/ds (complex: tau + i h dtau/dp, its derivative along that motion).
     """
-    mech = lanes[0].mechanism.Mechanism(lanes, hold, swept)
-    F, J, _ = mech.evaluate(R, t, s)
+    mech = designs[0].mechanism.Mechanism(designs, hold, swept)
+    F, J, _ = mech.evaluate(R, t, s, lane)
     dq = -np.linalg.solve(J.real, F.imag[..., None] / STEP)[..., 0]
     Rc = R + 1j * STEP * np.cross(dq[:, None, :3], R.transpose(0, 2, 1)).transpose(0, 2, 1)
     tc = t + 1j * STEP * dq[:, 3:]
-    _, Jc, dFds = mech.evaluate(Rc, tc, s)
+    _, Jc, dFds = mech.evaluate(Rc, tc, s, lane)
     return Rc, tc, np.linalg.solve(Jc, -dFds[..., None])[..., 0]
 
 
@@ -181,22 +182,24 @@ class TravelMotion:
         wanted = np.union1d(self.travels, np.r_[z, -z])
         R, t = _poses([design], hold, "travel", [wanted], "wheel travel")
         at = lambda x: int(np.searchsorted(wanted, x))  # noqa: E731
-        lanes = moved * len(self.travels)                                 # lane i * n + j
+        designs = moved + ([d.mirrored() for d in moved] if roll else [])
+        own, other = np.arange(n), np.arange(n, 2 * n)
+        lane = [own] * len(self.travels)                                  # row i * n + j
         rows = [at(x) for x in self.travels for _ in range(n)]
         s, Rl, tl = list(np.repeat(self.travels, n)), [R[i] for i in rows], [t[i] for i in rows]
         if roll:
             half = np.array([d.side * d.points_iso["hp21"][1] for d in moved])   # complex: T/2 moves
-            mirrored = [d.mirrored() for d in moved]
             for wheel in (-1.0, 1.0):                                     # left wheel (-z), right (+z)
                 mine = wheel * design.side < 0                            # the design's own side
                 for x, tn in zip(wheel * z, tan):
                     i = at(x)
-                    lanes += moved if mine else mirrored
+                    lane.append(own if mine else other)
                     s += list(wheel * half * tn)
                     Rl += [R[i] if mine else _MIRROR[:, None] * R[i] * _MIRROR] * n
                     tl += [t[i] if mine else _MIRROR * t[i]] * n
-        self.lanes = lanes
-        self.Rc, self.tc, self.tau = complex_motion(lanes, hold, "travel", np.array(s), np.array(Rl), np.array(tl))
+        self.lanes = [designs[j] for j in np.concatenate(lane)]
+        self.Rc, self.tc, self.tau = complex_motion(designs, np.concatenate(lane), hold, "travel", np.array(s),
+                                                    np.array(Rl), np.array(tl))
 
     def _points(self, rows):
         lanes = self.lanes[rows]
@@ -241,9 +244,10 @@ def steering_derivatives(design, names, mode="ground", moved=None):
     hold, n = STEER_MODES[mode], len(names)
     racks = np.array([0.0, -s.rack_travel_mm, s.rack_travel_mm]) if s.rack_travel_mm > 0 else np.zeros(1)
     R, t = _poses([design], hold, "rack", [racks], "rack travel")
-    lanes = (moved or [complex_step_design(design, name) for name in names]) * len(racks)
-    Rc, _, tau = complex_motion(lanes, hold, "rack", np.repeat(racks, n), np.repeat(R, n, 0), np.repeat(t, n, 0))
-    wheels = ch.Wheels.of(lanes, [1] * len(lanes))
+    moved = moved or [complex_step_design(design, name) for name in names]
+    Rc, _, tau = complex_motion(moved, np.tile(np.arange(n), len(racks)), hold, "rack", np.repeat(racks, n),
+                                np.repeat(R, n, 0), np.repeat(t, n, 0))
+    wheels = ch.Wheels.of(moved * len(racks), [1] * (n * len(racks)))
     gain = degrees(ch.heading_rate(wheels.spin0[:n], tau[:n, :3]))
     out = {"rack_gain_deg_per_mm": gain}
     if s.rack_travel_per_rev_mm is not None:
