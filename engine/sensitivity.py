@@ -1,4 +1,9 @@
-"""Sensitivity: how each hardpoint coordinate moves every vertical characteristic and gain.
+"""Sensitivity: how each hardpoint coordinate moves every characteristic and gain.
+
+Tables (SensitivityResult.tables): "design" - the vertical characteristics at design
+(travel 0); "gains" - the vertical gains (+-10 mm secants, anti-dive/lift); "roll" -
+engine.roll's coefficients per degree; "steering" - engine.steering's summary (rack gain
+at centre, steering ratio, the lock values).
 
 Parameters ("coordinates"): every hardpoint coordinate the design gives, named "hp3.x",
 "hp3.y", "hp3.z", ..., in the design's own frame (CEVT or ISO), per mm; and the static
@@ -6,13 +11,16 @@ settings ``static_camber_deg`` and ``static_toe_deg``, per deg. Moving a paramet
 the design with that one value changed and everything derived from it re-derived as
 load_design does (engine.design.derive_points): hp20 and hp21 follow hp9 and the static
 camber/toe, so moving hp9 z moves the ground (the contact centre's height at design) and
-the zero of wheel travel with it; the links keep the lengths of the moved design.
+the zero of wheel travel with it; the links keep the lengths of the moved design. In the
+roll table a coordinate moves on both wheels of the axle (the design and its mirror).
 
 Exact derivatives by implicit differentiation through the constraint Jacobian. At each
-needed pose q = (R, t) (wheel travel -10, 0, +10 mm, or the travels asked for) the
-constraints F(q, p, s) = 0 give dq/dp = -J_q^-1 J_p. The instant screw
-tau = -J_q^-1 dF/ds (roll centre, anti-dive/lift, installation ratio) is differentiated
-along the exact first-order motion (q + dq, p + dp); so are the characteristics.
+needed pose q = (R, t) (wheel travel -10, 0, +10 mm, +-1 deg of roll, the rack ends, or
+the travels asked for) the constraints F(q, p, s) = 0 give dq/dp = -J_q^-1 (J_p + dF/ds
+ds/dp) (ds/dp: a roll travel (T/2) tan(phi) moves with the contact track T). The instant
+screw tau = -J_q^-1 dF/ds (roll centre, anti-dive/lift, installation ratio, rack gain) is
+differentiated along the exact first-order motion (q + dq, p + dp); so are the
+characteristics.
 
 J_p and the derivatives along that motion come from the complex-step method (Squire &
 Trapp 1998; Martins, Sturdza & Alonso 2003): the derived points, the mechanism's
@@ -20,12 +28,12 @@ equations and the characteristics are evaluated at p + i h e_j with h = 1e-30, a
 Im f / h = df/dp_j to round-off - there is no subtraction, so no step-size error (the
 error is O(h^2) = 1e-60 relative) and no cancellation. A finite difference of evaluate
 could not be exact; an analytic J_p would be one more hand derivation per suspension
-type. The engine's geometry is complex-step safe for this (engine.rotation.norm and
-atan2, complex-preserving dtypes in the mechanisms' evaluate); tests check every
-registered mechanism against central differences of full sweeps.
+type. The engine's geometry is complex-step safe for this (engine.rotation.norm, atan2
+and degrees, complex-preserving dtypes in the mechanisms' evaluate); tests check every
+bundled example design against central differences of full runs.
 
-Cost: one continuation of the design to the needed travels, then two evaluations of all
-(travel x parameter) lanes at once - no perturbed sweeps.
+Cost: one continuation of the design to the travels (gains and roll) and one to the rack
+ends, then two vectorised evaluations of all (pose x parameter) rows - no perturbed runs.
 """
 from dataclasses import dataclass, replace
 
