@@ -30,6 +30,7 @@ import numpy as np
 from . import characteristics as ch
 from .continuation import tangent
 from .results import ROLL_EVEN_KEYS, ROLL_GAIN_DEG, ROLL_KEYS, Outcome, _json, json_scalars
+from .rotation import degrees
 from .settings import check_roll
 from .sweeps import mechanism_points, points_in_input_frame, solve_poses, travel_hold
 
@@ -90,7 +91,7 @@ def axle_characteristics(wheels, core, axis, t, tau, m):
     pose = ch.pose_characteristics(wheels, core, axis)
     normal = ch.ground_normal(c[:m], c[m:])
     to_ground = ch.camber_to_ground(axis, np.concatenate([normal, normal]))
-    steer = np.degrees(ch.heading(wheels.side, axis) - ch.heading(wheels.side, wheels.spin0))
+    steer = degrees(ch.heading(wheels.side, axis) - ch.heading(wheels.side, wheels.spin0))
     wc = core["hp9"]
     for i, side in enumerate(SIDES):
         rows = slice(i * m, (i + 1) * m)
@@ -104,7 +105,9 @@ def axle_characteristics(wheels, core, axis, t, tau, m):
     return {k: out[k] for k in ROLL_KEYS}
 
 
-def _gains(c, ok, lo, mid, hi):
+def roll_coefficients(c, ok, lo, mid, hi):
+    """The roll coefficients (ROLL_GAINS) from characteristics c at rows lo, mid, hi (roll
+    -1, 0, +1 deg); None where a needed row is not ok. Rows may be arrays (derivatives)."""
     gains = {}
     for k in ROLL_KEYS:
         if k in ROLL_EVEN_KEYS:
@@ -154,7 +157,7 @@ def roll(design, roll_deg=None, steps=None):
     chars = axle_characteristics(wheels, core, axis, t, tau, count)
     residual = sol.mech.residual_mm(R, t, sol.s, sol.lane)
     ok = sol.ok[:count] & sol.ok[count:]
-    gains = _gains(chars, ok, m, int(np.flatnonzero(grid == 0)[0]), m + 1)
+    gains = roll_coefficients(chars, ok, m, int(np.flatnonzero(grid == 0)[0]), m + 1)
     keep = np.flatnonzero(ok[:m])
     points = {}
     for i, (side, d) in enumerate(zip(SIDES, pair)):

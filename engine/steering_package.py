@@ -25,6 +25,7 @@ kerb-to-kerb diameter the design contact-centre track (where the tyre meets the 
 import numpy as np
 
 STRAIGHT_RAD = 1e-6  # a wheel steered less than this (rad) counts as straight ahead
+_RAD = np.pi / 180.0
 
 
 def ideal_outer_deg(inner_deg, track_mm, wheelbase_mm):
@@ -47,8 +48,8 @@ def ackermann_pct(inner_deg, outer_deg, track_mm, wheelbase_mm):
 
 def turning_radius_mm(inner_deg, outer_deg, wheelbase_mm):
     """R = L (cot ti + cot to) / 2, mm; NaN where a wheel is straight ahead."""
-    ti, to = np.radians(inner_deg), np.radians(outer_deg)
-    steered = (ti > STRAIGHT_RAD) & (to > STRAIGHT_RAD)
+    ti, to = np.asarray(inner_deg) * _RAD, np.asarray(outer_deg) * _RAD   # complex-step safe
+    steered = (np.real(ti) > STRAIGHT_RAD) & (np.real(to) > STRAIGHT_RAD)
     with np.errstate(divide="ignore", invalid="ignore"):
         r = wheelbase_mm * (1.0 / np.tan(ti) + 1.0 / np.tan(to)) / 2.0
     return np.where(steered, r, np.nan)
@@ -56,7 +57,7 @@ def turning_radius_mm(inner_deg, outer_deg, wheelbase_mm):
 
 def kerb_diameter_mm(radius_mm, wheelbase_mm, track_mm, tyre_width_mm=0.0):
     """Outer front wheel's kerb-to-kerb diameter 2 sqrt(L^2 + (R + t/2)^2) + tyre width."""
-    return 2.0 * np.hypot(wheelbase_mm, radius_mm + track_mm / 2.0) + tyre_width_mm
+    return 2.0 * np.sqrt(wheelbase_mm ** 2 + (radius_mm + track_mm / 2.0) ** 2) + tyre_width_mm
 
 
 def ackermann_radius_pct(inner_deg, outer_deg, radius_mm, track_mm, wheelbase_mm):
@@ -68,9 +69,9 @@ def ackermann_radius_pct(inner_deg, outer_deg, radius_mm, track_mm, wheelbase_mm
 
 def steering_ratio(rack_gain_deg_per_mm, rack_travel_per_rev_mm):
     """Overall steering ratio 360 / (c |gain|); None without c or without rack gain."""
-    if rack_travel_per_rev_mm is None or not rack_gain_deg_per_mm:
+    if rack_travel_per_rev_mm is None or not np.all(rack_gain_deg_per_mm):
         return None
-    return 360.0 / (rack_travel_per_rev_mm * abs(rack_gain_deg_per_mm))
+    return 360.0 / (rack_travel_per_rev_mm * rack_gain_deg_per_mm * np.sign(np.real(rack_gain_deg_per_mm)))
 
 
 def _at(values, i):
