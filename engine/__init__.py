@@ -7,6 +7,8 @@
     res = engine.roll(design)                       # opposite wheel travel, both wheels
     res = engine.bump_steer_map(design)             # wheel travel x rack positions
     res.to_dict()                                   # the JSON of `suskin solve --json`
+    engine.sensitivity(design)                      # d(characteristic, gain)/d(hardpoint coordinate)
+    engine.solve_targets(design, targets, free)     # move free coordinates to meet targets
 
 ISO 8855 axes inside (X forward, Y left, Z up), mm and degrees; results give points in the
 design's own frame. Where things are: design.py (hardpoints, derived hp20/hp21),
@@ -17,7 +19,8 @@ solver, for any type), characteristics.py
 (camber, toe, KPI, caster, scrub, trail, roll centre, anti-dive, Ackermann ...),
 sweeps.py (vertical, steering, batch), roll.py (the axle in roll), bump_steer.py (the
 bump-steer map), steering_package.py (turning circle, Ackermann, steering ratio),
-results.py (keys, units, JSON).
+results.py (keys, units, JSON), sensitivity.py (exact derivatives, tolerance stack),
+targets.py (inverse design; scipy imported there only).
 """
 from .design import Design, load_design
 from .errors import DesignError
@@ -26,10 +29,13 @@ from .results import (CHARACTERISTICS, GAIN_UNITS, MAP_KEYS, ROLL_GAIN_UNITS, RO
                       STEERING_KEYS, STEERING_SUMMARY, VERTICAL_KEYS, Characteristic, SweepResult,
                       vertical_keys)
 from .roll import RollResult, roll
+from .sensitivity import SensitivityResult, ToleranceStack, sensitivity
 from .settings import Settings
 from .sweeps import STEER_MODES, batch_vertical, steering, sweep, vertical
+from .targets import TargetResult, solve_targets
 
 __all__ = ["CHARACTERISTICS", "Characteristic", "Design", "DesignError", "GAIN_UNITS", "MAP_KEYS", "MapResult",
            "ROLL_GAIN_UNITS", "ROLL_GAINS", "ROLL_KEYS", "RUN_CHARTS", "RollResult", "STEERING_KEYS",
-           "STEERING_SUMMARY", "STEER_MODES", "Settings", "SweepResult", "VERTICAL_KEYS", "batch_vertical",
-           "bump_steer_map", "load_design", "roll", "steering", "sweep", "vertical", "vertical_keys"]
+           "STEERING_SUMMARY", "STEER_MODES", "SensitivityResult", "Settings", "SweepResult", "TargetResult",
+           "ToleranceStack", "VERTICAL_KEYS", "batch_vertical", "bump_steer_map", "load_design", "roll",
+           "sensitivity", "solve_targets", "steering", "sweep", "vertical", "vertical_keys"]

@@ -96,7 +96,7 @@ def solve_poses(designs, hold, swept, values, fixed=None, starts=None):
     fixed = fixed or [(0.0, 0.0)] * n
     lanes, targets = [], []
     for d, v, f in zip(designs, values, fixed):
-        _refuse_rack(d, v if swept == "rack" else f[1])
+        check_steered(d, v if swept == "rack" else f[1])
         lanes += [d, d]
         targets += [np.unique(v[v > 0]), np.unique(v[v < 0])[::-1]]
     mech = mechanism_type(designs).Mechanism(lanes, hold, swept, np.repeat([f[0] for f in fixed], 2),
@@ -122,7 +122,7 @@ def _own_codes(mech):
     return {*mech.KNUCKLE_CODES, *mech.CHASSIS_CODES, *mech.CARRIED_CODES, mech.RACK_CODE, "hp21"}
 
 
-def _refuse_rack(design, rack=None):
+def check_steered(design, rack=None):
     """A design that is not steered (toe link fixed to the body) has no rack travel
     (rack: the travel asked for; None: any)."""
     if not design.steered and (rack is None or np.any(np.asarray(rack, float) != 0)):
@@ -301,7 +301,7 @@ def steering(design, mode="ground"):
     overall steering ratio (with rack_travel_per_rev_mm) and the lock values."""
     if mode not in STEER_MODES:
         raise DesignError(f"steering mode {mode!r} is not one of {', '.join(STEER_MODES)}")
-    _refuse_rack(design)
+    check_steered(design)
     s = design.settings
     rack = _grid(-s.rack_travel_mm, s.rack_travel_mm, s.steps)
     sol = solve_poses([design], STEER_MODES[mode], "rack", [rack])

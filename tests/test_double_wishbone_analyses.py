@@ -1,6 +1,9 @@
 """The analyses built for any mechanism, on the double wishbone: roll (both wheels), the
-bump-steer map, the steering package and travel measured at the contact patch - each
-checked against physics (links, symmetry, a closed-form roll centre, finite differences)."""
+bump-steer map, the steering package, travel measured at the contact patch, sensitivity
+and target solving - each checked against physics (links, symmetry, a closed-form roll
+centre, finite differences) or by recovering a known design."""
+import json
+
 import numpy as np
 import pytest
 
@@ -99,3 +102,50 @@ def test_travel_at_the_contact_patch():
     fine = engine.vertical(d, travel_mm=[-h, h])
     dlen = np.diff(dist(fine.points, "hp94", "hp57"))[0] / (2 * h)
     assert engine.vertical(d, travel_mm=[0.0]).characteristics["ir"][0] == pytest.approx(-1 / dlen, rel=1e-6)
+
+
+def test_sensitivity_covers_the_double_wishbones_own_keys():
+    """(Every bundled example, the double wishbones too, is checked against central
+    differences in test_sensitivity.py.) Here: its tables hold ir_spring and, for the rear
+    axle, anti-squat; a toe-link axle has no steering table and that is no failure."""
+    front, rear = (engine.sensitivity(engine.load_design(example(w))) for w in ("front", "rear"))
+    assert front.success and rear.success, rear.message
+    assert "ir_spring" in front.design and "ir_spring" in front.gains and "anti_squat_tan" not in front.gains
+    assert {"anti_squat_tan", "anti_squat_pct"} <= set(rear.gains) and "anti_dive_pct" not in rear.gains
+    assert front.steering and not rear.steering
+    i = rear.coordinates.index
+    # anti-squat grows when the lower wishbone's front pivot rises (its side-view line
+    # tilts up towards the front; CEVT z is up)
+    assert rear.gains["anti_squat_tan"][i("hp3.z")] > 0
+
+
+def test_target_solve_recovers_a_rear_double_wishbones_upper_pivots():
+    """Upper-wishbone pivots off in z; the original anti-squat and roll-centre height as
+    targets bring them back, and the proposal loads back as the same kind of design."""
+    raw = example("rear")
+    want = engine.vertical(engine.load_design(raw))
+    moved = json.loads(json.dumps(raw))
+    moved["hardpoints"]["upper_front"][2] += 4.0
+    moved["hardpoints"]["upper_rear"][2] -= 3.0
+    design = engine.load_design(moved)
+    targets = [{"key": "anti_squat_pct", "of": "gain", "value": want.gains["anti_squat_pct"]},
+               {"key": "rch_mm", "of": "design", "value": float(want.characteristics["rch_mm"][18])}]
+    assert want.travel[18] == 0
+    res = engine.solve_targets(design, targets, {"hp53.z": [-10, 10], "hp54.z": [-10, 10]})
+    assert res.success, res.message
+    assert res.changes["hp53.z"] == pytest.approx(-4.0, abs=1e-3)
+    assert res.changes["hp54.z"] == pytest.approx(3.0, abs=1e-3)
+    back = engine.load_design(res.design.to_dict())
+    assert (back.suspension, back.axle, back.steered, back.options) == \
+        ("double_wishbone", "rear", False, {"damper_on": "knuckle", "spring_on": "lower"})
+
+
+@pytest.mark.parametrize("which,target,words", [
+    ("standin", {"key": "ir_spring", "of": "design", "value": 1.0}, "front macpherson design has no design 'ir_spring'"),
+    ("rear", {"key": "anti_dive_pct", "of": "gain", "value": 10.0}, "rear double_wishbone design has no gain"),
+    ("front", {"key": "anti_squat_tan", "of": "gain", "value": 0.1}, "front double_wishbone design has no gain"),
+])
+def test_a_target_the_design_does_not_have_is_named(standin_raw, which, target, words):
+    design = engine.load_design(standin_raw if which == "standin" else example(which))
+    with pytest.raises(engine.DesignError, match=words):
+        engine.solve_targets(design, [target], {"hp12.z": [-5, 5]})
