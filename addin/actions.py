@@ -22,12 +22,18 @@ import engine
 from engine.frames import from_iso, to_iso
 from addin.errors import WorkbookError
 from addin.templateio.export import check_complete, hardpoint_columns
-from addin.sheets.figures import FIGURE_SHEETS, RUNS_ROW, Figure, RunEntry, figure_spec, plotted_copy, read_figure
-from addin.sheets.runsheet import DERIVED_NAMES, Run, run_sheet_name, run_sheet_spec
-from addin.sheets.spec import SheetSpec
-from addin.sheets.tables import GainsTable, Grid, read_data_tables, read_gains_table
+from addin.sheets.figures import (FIGURE_SHEETS, PLOT_COL, RUNS_ROW, Figure, RunEntry, figure_spec,
+                                  plotted_copy, read_figure, run_summary)
+from addin.sheets.runsheet import (DERIVED_NAMES, Run, describe_changes, previous_run, read_run_inputs,
+                                   run_sheet_name, run_sheet_spec)
+from addin.sheets.spec import SheetSpec, cell
+from addin.sheets.tables import Grid, read_data_tables
 from addin.templateio.template import HardpointTable, hardpoints_from_grid
 from addin.sheets.toolbook import INPUT, SETTINGS, cover_spec, input_spec, raw_settings, read_input
+
+#: How each run kind is solved: kind -> f(design, steering mode) -> engine result.
+SOLVERS = {"vertical": lambda design, mode: engine.vertical(design),
+           "steering": lambda design, mode: engine.steering(design, mode=mode)}
 
 
 @dataclass
@@ -78,36 +84,62 @@ def read_specs(table: HardpointTable, cells: Cells, source: str) -> list[SheetSp
         specs = [input_spec(kept, table.rows, source=source)]
     else:
         specs = [cover_spec(), input_spec({}, table.rows, source=source)]
-    return specs + [figure_spec(Figure(kind, [], [], None)) for kind, sheet in FIGURE_SHEETS.items()
+    return specs + [figure_spec(Figure(kind, [], [])) for kind, sheet in FIGURE_SHEETS.items()
                     if sheet not in cells.grids]
 
 
-def run_outcome(kind: str, comment: str, cells: Cells, finished: datetime, mode: str = "ground") -> RunOutcome:
-    """Vertical or Steering: solve Input's design; its run sheet and the updated figure sheet."""
+def _changes(kind: str, cells: Cells, figure: Figure, frame: str, settings: dict,
+             points: dict) -> tuple[str | None, list[str]]:
+    """(previous run of ``kind``, what changed since it): the last run in the figure's
+    run list (else in workbook order) whose sheet still exists."""
+    names = [r.name for r in figure.runs] + [n for n in cells.names if n not in
+                                             {r.name for r in figure.runs}]
+    previous = previous_run(cells.grids, names, kind)
+    if previous is None:
+        return None, []
+    before = read_run_inputs(cells.grids[previous])
+    old_frame = str(before[0].get("frame") or frame)
+
+    def to_now(xyz):
+        return tuple(float(v) for v in from_iso(to_iso(xyz, old_frame), frame))
+    return previous, describe_changes(before, (settings, points),
+                                      to_now if old_frame != frame else None)
+
+
+def run_outcome(kind: str, comment: str, cells: Cells, finished: datetime,
+                mode: str | None = None) -> RunOutcome:
+    """Vertical or Steering: solve Input's design; its run sheet and the updated figure sheet.
+
+    ``mode``: the steering mode (default: Input's ``steer_mode``). An empty ``comment``
+    becomes the list of changes since the previous run of the same kind.
+    """
     data = read_input(cells.grid(INPUT))
+    mode = mode or data.steer_mode
     figure = read_figure(kind, cells.grids.get(FIGURE_SHEETS[kind], []))  # a deleted one comes back
     try:
         design = engine.load_design(data.design_dict())
         start = time.perf_counter()
-        res = engine.vertical(design) if kind == "vertical" else engine.steering(design, mode=mode)
+        res = SOLVERS[kind](design, mode)
         seconds = time.perf_counter() - start
     except engine.DesignError as exc:
         raise WorkbookError(f"{INPUT}: {exc}") from None
     result = res.to_dict()
     names = {row.code: row.name for row in data.table.rows}
+    words = {"frame": data.frame, "steer_mode": mode}
+    settings = [(s.label, words.get(s.key, data.settings.get(s.key)), s.unit, s.key) for s in SETTINGS]
+    previous, changes = _changes(kind, cells, figure, data.frame,
+                                 {key: value for _, value, _, key in settings}, data.table.points())
+    if not comment.strip():
+        comment = ("; ".join(changes) or "no change") if previous else f"first {kind} run"
     run = Run(
         name=run_sheet_name(finished, kind, cells.names),
         kind=kind, comment=comment, finished=finished, frame=data.frame,
-        side=f"{design.side_name} wheel",
-        settings=[(s.label, data.settings.get(s.key, data.frame if s.key == "frame" else None),
-                   s.unit, s.key) for s in SETTINGS],
+        side=design.side_name, settings=settings,
         hardpoints=[(names.get(code) or DERIVED_NAMES.get(code, code), code, *xyz)
                     for code, xyz in design.input_points.items()],
-        result=result,
-        labels={k: f"{c.label} [{c.unit}]" for k, c in engine.CHARACTERISTICS.items()},
-        gain_units=dict(engine.GAIN_UNITS),
+        result=result, previous=previous, changes=changes,
     )
-    figure.runs.append(RunEntry(run.name, comment, False))
+    figure.runs.append(RunEntry(run.name, comment, False, f"{finished:%Y-%m-%d}"))
     steps = len(result["residual_mm"])
     stopped = result.get("stopped")
     summary = f"{run.name}: {kind} run, {steps} steps" + (f"; stopped early: {stopped['reason']}" if stopped else "")
@@ -130,30 +162,26 @@ def plot_spec(kind: str, cells: Cells, names: list[str] | None = None) -> SheetS
     sheet = FIGURE_SHEETS[kind]
     figure = read_figure(kind, cells.grid(sheet))
     if names is not None:
-        figure.runs = [RunEntry(r.name, r.comment, r.name in names) for r in figure.runs]
+        figure.runs = [RunEntry(r.name, r.comment, r.name in names, r.date) for r in figure.runs]
     copies = {t.run: t for t in figure.tables}
-    tables, gains = [], GainsTable([], [], {})
+    tables, summaries = [], {}
     for i, entry in enumerate(figure.runs):
         if not entry.plot:
             continue
-        table, run_gains = None, None
+        table, summary = None, None
         if entry.name in cells.grids:
             grid = cells.grids[entry.name]
             table = next((t for t, _, _ in read_data_tables(grid) if t.kind == kind), None)
-            run_gains = read_gains_table(grid)
+            summary = run_summary(grid)
         if table is None:
             table = copies.get(entry.name)
-            run_gains = figure.gains if figure.gains and entry.name in figure.gains.runs else None
+            summary = figure.summaries.get(entry.name)
         if table is None:
-            raise WorkbookError(f"{sheet}!C{RUNS_ROW + 2 + i}: run '{entry.name}' is flagged but "
-                                "neither its sheet nor a copy of its data exists")
+            raise WorkbookError(f"{sheet}!{cell(RUNS_ROW + 2 + i, PLOT_COL)}: run '{entry.name}' is "
+                                "flagged but neither its sheet nor a copy of its data exists")
         tables.append(plotted_copy(table))
-        if run_gains is not None and entry.name in run_gains.values:
-            gains.runs.append(entry.name)
-            gains.values[entry.name] = run_gains.values[entry.name]
-            gains.rows = gains.rows or run_gains.rows
-    figure.tables = tables
-    figure.gains = gains if gains.runs else None
+        summaries[entry.name] = summary or {}
+    figure.tables, figure.summaries = tables, summaries
     return figure_spec(figure)
 
 

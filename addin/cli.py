@@ -4,7 +4,7 @@
     suskin read TEMPLATE TOOL
     suskin vertical TOOL [--comment TEXT]
     suskin steering TOOL [--comment TEXT] [--steer-mode ground|thesis]
-    suskin plot TOOL [--runs NAME ...] [--delete]
+    suskin plot TOOL [--figure vertical|steering] [--runs NAME ...] [--delete]
     suskin export TOOL TEMPLATE [--comment TEXT]
     suskin solve DESIGN.json --analysis vertical|steering [--steer-mode ...] --json
 
@@ -24,6 +24,7 @@ from pathlib import Path
 import engine
 from addin import commands
 from addin.errors import WorkbookError
+from addin.sheets.kinds import FIGURE_SHEETS as FIGURE_KINDS
 
 EXIT_BAD_INPUT = 2
 
@@ -67,7 +68,7 @@ def _cmd_steering(args) -> None:
 
 def _cmd_plot(args) -> None:
     runs = [] if args.delete else args.runs
-    plotted = commands.plot_command(args.tool, runs)
+    plotted = commands.plot_command(args.tool, runs, [args.figure] if args.figure else None)
     for kind, names in plotted.items():
         _say(f"{kind} figure: " + (", ".join(names) if names else
                                    "nothing plotted (set a run's Plot cell to 1, or pass --runs NAME ...)"))
@@ -83,7 +84,7 @@ def _cmd_solve(args) -> None:
     try:
         design = engine.load_design(args.design)
         res = (engine.vertical(design) if args.analysis == "vertical"
-               else engine.steering(design, mode=args.steer_mode))
+               else engine.steering(design, mode=args.steer_mode or "ground"))
     except engine.DesignError as exc:
         raise WorkbookError(f"{args.design}: {exc}") from None
     if args.json:
@@ -103,9 +104,9 @@ def build_parser() -> argparse.ArgumentParser:
         p.add_argument("--comment", default="", help="comment shown with the run / export")
 
     def steer_mode(p):
-        p.add_argument("--steer-mode", choices=commands.STEER_MODES, default="ground",
-                       help="ground: contact centre held at ground height (default); "
-                            "thesis: the thesis's constraint set")
+        p.add_argument("--steer-mode", choices=commands.STEER_MODES, default=None,
+                       help="ground: contact centre held at ground height; thesis: the "
+                            "thesis's constraint set (default: Input's steer_mode, ground)")
 
     p = sub.add_parser("run", help="read + vertical + steering + figures into a new workbook")
     p.add_argument("template", nargs="?", type=Path,
@@ -133,7 +134,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("tool", type=Path)
     p.add_argument("--runs", nargs="+", metavar="NAME",
                    help="plot exactly these runs (sets the Plot flags), e.g. '13 05 01 v'")
-    p.add_argument("--delete", action="store_true", help="clear every Plot flag and figure")
+    p.add_argument("--figure", choices=tuple(FIGURE_KINDS),
+                   help="redraw only this figure sheet (default: both, or those listing --runs)")
+    p.add_argument("--delete", action="store_true",
+                   help="clear the Plot flags and figures (of --figure, else of both)")
     p.set_defaults(func=_cmd_plot)
 
     p = sub.add_parser("export", help="Input hardpoints into the template's next free columns")

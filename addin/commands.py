@@ -34,9 +34,9 @@ from addin import actions
 from addin.errors import WorkbookError
 from addin.templateio.export import ExportResult, export_hardpoints
 from addin.sheets.figures import FIGURE_SHEETS, Figure, figure_spec, read_figure
-from addin.sheets.render_openpyxl import render_sheet, restore_charts, write_blocks
+from addin.sheets.render_openpyxl import render_sheet, restore_charts
 from addin.templateio.template import HardpointTable, read_template, sheet_grid
-from addin.sheets.toolbook import (BODY_COL, HARDPOINTS_COL, HARDPOINTS_ROW, INPUT, cover_spec, input_spec, raw_settings, read_input)
+from addin.sheets.toolbook import INPUT, cover_spec, input_spec, raw_settings, read_input
 
 EXAMPLE_TEMPLATE = Path(__file__).resolve().parent.parent / "templates" / "example_template.xlsx"
 STEER_MODES = tuple(engine.STEER_MODES)   # "ground", "thesis"
@@ -68,7 +68,7 @@ def new_tool_workbook() -> Workbook:
     render_sheet(wb, cover_spec())
     render_sheet(wb, input_spec({}, []))
     for kind in FIGURE_SHEETS:
-        render_sheet(wb, figure_spec(Figure(kind, [], [], None)))
+        render_sheet(wb, figure_spec(Figure(kind, [], [])))
     return wb
 
 
@@ -124,14 +124,9 @@ def save_workbook(wb: Workbook, path: Path) -> None:
 # --- in-memory operations ---------------------------------------------------------------
 
 def apply_template(wb: Workbook, table: HardpointTable, source: str) -> None:
-    """Put a template's hardpoints into Input, keeping the settings typed there."""
-    ws = wb[INPUT]
-    kept = {key: value for key, (value, _) in raw_settings(sheet_grid(ws)).items()}
-    for row in ws.iter_rows(min_row=HARDPOINTS_ROW + 1, max_row=max(ws.max_row, HARDPOINTS_ROW + 1),
-                            min_col=HARDPOINTS_COL, max_col=BODY_COL):
-        for c in row:
-            c.value = None
-    write_blocks(ws, input_spec(kept, table.rows, source=source).blocks)
+    """Put a template's hardpoints into Input (redrawn), keeping the settings typed there."""
+    kept = {key: value for key, (value, _) in raw_settings(sheet_grid(wb[INPUT])).items()}
+    render_sheet(wb, input_spec(kept, table.rows, source=source))
 
 
 def snapshot(wb: Workbook) -> actions.Cells:
@@ -139,29 +134,36 @@ def snapshot(wb: Workbook) -> actions.Cells:
     return actions.Cells({ws.title: sheet_grid(ws) for ws in wb.worksheets})
 
 
-def add_run(wb: Workbook, kind: str, comment: str = "", mode: str = "ground",
+def add_run(wb: Workbook, kind: str, comment: str = "", mode: str | None = None,
             clock: Callable[[], datetime] = datetime.now) -> RunResult:
     """Solve Input's design (``kind`` vertical or steering), add its run sheet and list it
-    on its figure sheet - the same layouts as the Vertical/Steering buttons draw."""
+    on its figure sheet - the same layouts as the Vertical/Steering buttons draw.
+    ``mode``: steering mode (default: Input's steer_mode setting)."""
     outcome = actions.run_outcome(kind, comment, snapshot(wb), clock(), mode)
     for spec in outcome.specs:
         render_sheet(wb, spec)
     return RunResult(outcome.name, kind, outcome.seconds, outcome.steps, outcome.stopped)
 
 
-def plot_runs(wb: Workbook, names: list[str] | None = None) -> dict[str, list[str]]:
-    """Redraw both figure sheets for their flagged runs; returns kind -> plotted runs.
+def plot_runs(wb: Workbook, names: list[str] | None = None,
+              kinds: list[str] | None = None) -> dict[str, list[str]]:
+    """Redraw figure sheets for their flagged runs; returns kind -> plotted runs.
 
     ``names``: set the Plot flags to exactly these runs first (``[]`` clears every flag,
-    the thesis's Delete).
+    the thesis's Delete); only the figure sheets that list one of them are redrawn, so
+    plotting steering runs leaves the Vertical figure as it was. ``kinds``: redraw only
+    these figure sheets.
     """
-    kinds = [kind for kind, sheet in FIGURE_SHEETS.items() if sheet in wb.sheetnames]
-    if names is not None:
-        listed = {r.name for kind in kinds for r in read_figure(kind, sheet_grid(wb[FIGURE_SHEETS[kind]])).runs}
-        unknown = [n for n in names if n not in listed]
+    kinds = [kind for kind, sheet in FIGURE_SHEETS.items()
+             if sheet in wb.sheetnames and (kinds is None or kind in kinds)]
+    listed = {kind: {r.name for r in read_figure(kind, sheet_grid(wb[FIGURE_SHEETS[kind]])).runs}
+              for kind in kinds}
+    if names:
+        unknown = [n for n in names if not any(n in runs for runs in listed.values())]
         if unknown:
             raise WorkbookError(f"run '{unknown[0]}' is not in the run list of "
                                 f"{' or '.join(FIGURE_SHEETS[k] for k in kinds)}")
+        kinds = [kind for kind in kinds if listed[kind] & set(names)]
     cells = snapshot(wb)
     plotted = {}
     for kind in kinds:
@@ -190,7 +192,7 @@ def vertical_command(tool: Path, comment: str = "",
     return result
 
 
-def steering_command(tool: Path, comment: str = "", mode: str = "ground",
+def steering_command(tool: Path, comment: str = "", mode: str | None = None,
                      clock: Callable[[], datetime] = datetime.now) -> RunResult:
     """``suskin steering``: a steering run of Input's design onto a new run sheet."""
     wb = load_tool_workbook(tool)
@@ -199,10 +201,12 @@ def steering_command(tool: Path, comment: str = "", mode: str = "ground",
     return result
 
 
-def plot_command(tool: Path, runs: list[str] | None = None) -> dict[str, list[str]]:
-    """``suskin plot``: redraw the figure sheets (``runs`` sets the Plot flags first)."""
+def plot_command(tool: Path, runs: list[str] | None = None,
+                 kinds: list[str] | None = None) -> dict[str, list[str]]:
+    """``suskin plot``: redraw the figure sheets (``runs`` sets the Plot flags first;
+    ``kinds``: only these figures)."""
     wb = load_tool_workbook(tool)
-    plotted = plot_runs(wb, runs)
+    plotted = plot_runs(wb, runs, kinds)
     save_workbook(wb, tool)
     return plotted
 
@@ -216,7 +220,7 @@ def export_command(tool: Path, template: Path, comment: str = "",
 
 
 def run_command(template: Path | None, output: Path, comment: str = "",
-                mode: str = "ground", progress: Progress = _quiet,
+                mode: str | None = None, progress: Progress = _quiet,
                 clock: Callable[[], datetime] = datetime.now) -> list[RunResult]:
     """``suskin run``: read + vertical + steering + figures into a new results workbook."""
     template = Path(template) if template else EXAMPLE_TEMPLATE

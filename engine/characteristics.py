@@ -145,14 +145,23 @@ def arm_angle(lower, upper, outer, inner):
     return np.degrees(np.arccos(np.clip(cos, -1, 1)))
 
 
+def ideal_inner_deg(outer_deg, track_mm, wheelbase_mm):
+    """Ideal (Ackermann) inner-wheel angle, deg, for the outer angle (deg, magnitude):
+    cot(to) - cot(ti) = track/wheelbase; 0 at straight ahead."""
+    to = np.radians(outer_deg)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ideal = np.arctan2(1.0, 1.0 / np.tan(to) - track_mm / wheelbase_mm)
+    return np.degrees(np.where(to > 1e-12, ideal, 0.0))
+
+
 def ackermann_pct(inner_deg, outer_deg, track_mm, wheelbase_mm):
     """K = (ti - to)/(ti_ideal - to) * 100, ideal from cot(to) - cot(ti) = track/wheelbase.
 
     NaN where the outer wheel is not steered (K undefined at straight ahead).
     """
     ti, to = np.radians(inner_deg), np.radians(outer_deg)
+    ideal = np.radians(ideal_inner_deg(outer_deg, track_mm, wheelbase_mm))
     with np.errstate(divide="ignore", invalid="ignore"):
-        ideal = np.arctan2(1.0, 1.0 / np.tan(to) - track_mm / wheelbase_mm)
         k = (ti - to) / (ideal - to) * 100.0
     return np.where(to > 1e-6, k, np.nan)
 
@@ -162,7 +171,8 @@ def steering_characteristics(wheels, points, axis):
 
     The other wheel is the mirror image at the mirrored rack travel, so the modelled
     wheel's sweep gives both: steer_left/right (+ to the left, ISO yaw), inner/outer
-    (magnitudes, inner = the wheel on the inside of the turn), Ackermann on the design
+    (magnitudes, inner = the wheel on the inside of the turn), the ideal (Ackermann)
+    inner angle for the outer angle, Ackermann on the design
     wheel-centre track and the wheelbase. One design per call (wheels rows alike).
     """
     side = wheels.side
@@ -175,6 +185,7 @@ def steering_characteristics(wheels, points, axis):
     track0 = 2 * side * wheels.wc0[:, 1]
     out = {"steer_left_deg": left, "steer_right_deg": right,
            "steer_inner_deg": inner, "steer_outer_deg": outer,
+           "steer_inner_ideal_deg": ideal_inner_deg(outer, track0, wheels.wheelbase),
            "ackermann_pct": ackermann_pct(inner, outer, track0, wheels.wheelbase),
            "arm_angle_deg": arm_angle(*(wheels.at(points, role) for role in
                                         ("kingpin_lower", "kingpin_upper", "tierod_outer", "tierod_inner")))}

@@ -29,6 +29,8 @@ CHARACTERISTICS = {
     "steer_right_deg": Characteristic("Steer angle, right wheel", "deg", "+ to the left (ISO yaw)"),
     "steer_inner_deg": Characteristic("Steer angle, inner wheel", "deg", "magnitude, wheel on the inside of the turn"),
     "steer_outer_deg": Characteristic("Steer angle, outer wheel", "deg", "magnitude, wheel on the outside of the turn"),
+    "steer_inner_ideal_deg": Characteristic("Ideal inner steer angle (Ackermann)", "deg",
+                                            "inner angle of exact Ackermann for the outer angle: cot to - cot ti = track / wheelbase"),
     "ackermann_pct": Characteristic("Percent Ackermann", "%", "(ti - to)/(ti,ideal - to) x 100, design track and wheelbase"),
     "arm_angle_deg": Characteristic("Track rod to steering arm angle", "deg", "hp14->hp12 vs kingpin-axis foot -> hp12"),
     "residual_mm": Characteristic("Constraint residual", "mm", "largest constraint error of the step"),
@@ -36,7 +38,7 @@ CHARACTERISTICS = {
 VERTICAL_KEYS = ("camber_deg", "toe_deg", "track_mm", "wc_x_mm", "rch_mm", "kpi_deg", "caster_deg",
                  "scrub_mm", "trail_mm", "ir", "anti_dive_tan", "anti_lift_tan")
 STEERING_KEYS = ("steer_left_deg", "steer_right_deg", "steer_inner_deg", "steer_outer_deg",
-                 "ackermann_pct", "arm_angle_deg", "camber_deg", "toe_deg", "track_mm", "wc_x_mm",
+                 "steer_inner_ideal_deg", "ackermann_pct", "arm_angle_deg", "camber_deg", "toe_deg", "track_mm", "wc_x_mm",
                  "kpi_deg", "caster_deg")
 GAIN_KEYS = ("camber_deg", "toe_deg", "track_mm", "wc_x_mm", "rch_mm", "kpi_deg", "caster_deg",
              "scrub_mm", "trail_mm", "ir")

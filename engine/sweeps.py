@@ -158,7 +158,17 @@ def _stop_info(key, upper, lower):
 
 
 def _grid(lo, hi, steps):
-    return np.linspace(lo, hi, steps + 1)
+    """The sweep grid: ``steps`` equal intervals from lo to hi, plus the design position 0.
+
+    0 is always a row, so every sweep gives its values at design: it is inserted when it
+    is not a grid point (then the sweep has steps + 2 rows), and a grid point within
+    1e-9 of the range's span from 0 is snapped to exactly 0.
+    """
+    grid = np.linspace(lo, hi, steps + 1)
+    grid[np.abs(grid) <= 1e-9 * max(hi - lo, 1.0)] = 0.0
+    if not np.any(grid == 0.0):
+        grid = np.insert(grid, np.searchsorted(grid, 0.0), 0.0)
+    return grid
 
 
 def _anti_pct(tan, fraction, s):
@@ -223,6 +233,9 @@ def batch_vertical(designs, rack_mm=0.0, travel_mm=None):
 def vertical(design, rack_mm=0.0, travel_mm=None):
     """Vertical (parallel wheel travel) sweep of one design; engine.SweepResult.
 
+    Default grid: ``steps`` intervals from rebound to bump, plus travel 0 (the design
+    position) when it is not one of them.
+
     travel_mm: wheel travels (mm, any order) to solve instead of the settings' grid;
     the gains are still the secants between -10 and +10 mm.
     """
@@ -230,7 +243,7 @@ def vertical(design, rack_mm=0.0, travel_mm=None):
 
 
 def steering(design, mode="ground"):
-    """Steering sweep over rack travel -T..+T; mode "ground" (contact centre held at
+    """Steering sweep over rack travel -T..+T (``steps`` intervals, plus rack 0); mode "ground" (contact centre held at
     ground height) or "thesis" (ball-joint z held, as the thesis did)."""
     if mode not in STEER_MODES:
         raise DesignError(f"steering mode {mode!r} is not one of {', '.join(STEER_MODES)}")

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import engine
-from engine.characteristics import ackermann_pct, arm_angle, kingpin, wheel_angles
+from engine.characteristics import ackermann_pct, arm_angle, ideal_inner_deg, kingpin, wheel_angles
 
 
 def test_ackermann_percent_ideal_parallel_and_undefined():
@@ -16,6 +16,18 @@ def test_ackermann_percent_ideal_parallel_and_undefined():
     assert k[0] == pytest.approx(100.0)
     assert k[1] == pytest.approx(0.0)
     assert np.isnan(k[2])  # straight ahead: undefined
+
+
+def test_ideal_inner_angle_is_exact_ackermann():
+    track, wheelbase = 1560.0, 2730.0
+    outer = np.array([0.0, 5.0, 20.0, 35.0])
+    inner = ideal_inner_deg(outer, track, wheelbase)
+    assert inner[0] == 0.0                       # straight ahead
+    to, ti = np.radians(outer[1:]), np.radians(inner[1:])
+    np.testing.assert_allclose(1 / np.tan(to) - 1 / np.tan(ti), track / wheelbase, rtol=1e-12)
+    assert np.all(inner[1:] > outer[1:])         # the inner wheel steers more
+    # the ideal inner angle gives exactly 100 % Ackermann
+    np.testing.assert_allclose(ackermann_pct(inner[1:], outer[1:], track, wheelbase), 100.0)
 
 
 def test_wheel_angle_signs_for_both_sides():

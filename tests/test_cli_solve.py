@@ -27,7 +27,8 @@ def test_solve_prints_one_json_object(analysis, extra, travel_key):
     for key in ("characteristics", "gains", "points", "residual_mm", travel_key):
         assert key in obj
     n = len(obj[travel_key])
-    assert n == 51
+    assert n == (52 if analysis == "vertical" else 51)   # 50 steps + 1, and travel 0 added
+    assert 0.0 in obj[travel_key]
     keys = engine.VERTICAL_KEYS if analysis == "vertical" else engine.STEERING_KEYS
     assert set(keys) <= set(obj["characteristics"])
     assert all(len(v) == n for v in obj["characteristics"].values())

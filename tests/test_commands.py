@@ -13,13 +13,15 @@ import pytest
 
 from addin import commands
 from addin.cli import main
-from addin.templateio.template import TEMPLATE_SHEET, read_template
+from addin.sheets.figures import read_figure
+from addin.templateio.template import TEMPLATE_SHEET, read_template, sheet_grid
 from addin.sheets.toolbook import INPUT, SETTINGS
 from test_template import TEMPLATE
 from xlsx_inspect import charts_by_sheet
 
 STANDIN = Path(__file__).resolve().parent.parent.parent / "shared" / "reference" / "thesis_standin.json"
-VERTICAL_CHARTS, STEERING_CHARTS = 11, 8
+VERTICAL_CHARTS, STEERING_CHARTS = 10, 9
+STEERING_SERIES = [2, 2] + [1] * (STEERING_CHARTS - 2)   # inner/outer; inner/ideal
 FIXED_SHEETS = ["Cover", "Input", "Vertical figure", "Steering figure"]
 
 
@@ -84,23 +86,23 @@ def test_two_headless_commands_in_a_row_keep_every_chart(tool, capsys):
     assert v.endswith(" v") and s.endswith(" s")
     counts = series_counts(tool)
     assert counts[v] == [1] * VERTICAL_CHARTS
-    assert counts[s] == [2] + [1] * (STEERING_CHARTS - 1)
+    assert counts[s] == STEERING_SERIES
     assert counts["Vertical figure"] == [] and counts["Cover"] == [] and counts["Input"] == []
 
     assert main(["plot", str(tool), "--runs", v, s]) == 0
     assert main(["vertical", str(tool), "--comment", "again"]) == 0
     counts = series_counts(tool)
     assert counts[v] == [1] * VERTICAL_CHARTS
-    assert counts[s] == [2] + [1] * (STEERING_CHARTS - 1)
+    assert counts[s] == STEERING_SERIES
     assert counts["Vertical figure"] == [1] * VERTICAL_CHARTS
-    assert counts["Steering figure"] == [2] + [1] * (STEERING_CHARTS - 1)
+    assert counts["Steering figure"] == STEERING_SERIES
     assert len(run_sheets(tool)) == 3
     # every drawing holds charts only of its own sheet
     for sheet, charts in charts_by_sheet(tool).items():
         for chart in charts:
             assert all(ref.startswith(f"'{sheet}'!") for ref in chart.refs)
     err = capsys.readouterr().err
-    assert "vertical run" in err and "51 steps" in err
+    assert "vertical run" in err and "52 steps" in err   # 50 intervals + travel 0
 
 
 def test_plot_flags_from_the_sheet_and_delete(tool):
@@ -108,15 +110,15 @@ def test_plot_flags_from_the_sheet_and_delete(tool):
         assert main(["vertical", str(tool)]) == 0
     wb = openpyxl.load_workbook(tool)
     fig = wb["Vertical figure"]
-    assert [fig.cell(row=r, column=1).value for r in (6, 7)] == run_sheets(tool)
-    fig["C6"].value = 1
-    fig["C7"].value = 1
+    assert [fig.cell(row=r, column=1).value for r in (7, 8)] == run_sheets(tool)
+    fig["B7"].value = 1
+    fig["B8"].value = 1
     wb.save(tool)
     assert main(["plot", str(tool)]) == 0
     assert series_counts(tool)["Vertical figure"] == [2] * VERTICAL_CHARTS
     assert main(["plot", str(tool), "--delete"]) == 0
     assert series_counts(tool)["Vertical figure"] == []
-    assert openpyxl.load_workbook(tool)["Vertical figure"]["C6"].value is None
+    assert openpyxl.load_workbook(tool)["Vertical figure"]["B7"].value is None
 
 
 def test_figure_stays_whole_when_the_run_sheet_is_deleted(tool):
@@ -129,8 +131,8 @@ def test_figure_stays_whole_when_the_run_sheet_is_deleted(tool):
     assert main(["plot", str(tool)]) == 0
     charts = charts_by_sheet(tool)["Vertical figure"]
     assert [c.series for c in charts] == [1] * VERTICAL_CHARTS
-    wb = openpyxl.load_workbook(tool)
-    assert wb["Vertical figure"]["AD6"].value is not None   # gains kept from the copy
+    kept = read_figure("vertical", sheet_grid(openpyxl.load_workbook(tool)["Vertical figure"]))
+    assert kept.summaries[run]["camber_deg@gain"] == pytest.approx(-14.5, abs=1.5)   # from the copy
 
 
 def test_runs_finishing_in_the_same_second_get_unique_names(tool):
@@ -147,11 +149,11 @@ def test_run_is_the_main_job(tmp_path, capsys):
     v, s = run_sheets(out)
     counts = series_counts(out)
     assert counts[v] == counts["Vertical figure"] == [1] * VERTICAL_CHARTS
-    assert counts[s] == counts["Steering figure"] == [2] + [1] * (STEERING_CHARTS - 1)
+    assert counts[s] == counts["Steering figure"] == STEERING_SERIES
     err = capsys.readouterr().err.splitlines()
     assert err[0] == "[1/5] reading example_template.xlsx"
     assert err[-1].startswith(f"done: 2 runs, figures plotted, {out} written in ")
-    assert openpyxl.load_workbook(out)["Vertical figure"]["C6"].value == 1
+    assert openpyxl.load_workbook(out)["Vertical figure"]["B7"].value == 1
 
 
 def test_run_with_a_template_and_export_round_trip(tmp_path, template):
@@ -269,7 +271,7 @@ def test_deleted_figure_sheet_comes_back_with_the_next_run(tool):
     wb.save(tool)
     assert main(["vertical", str(tool), "--comment", "after delete"]) == 0
     figure = openpyxl.load_workbook(tool)["Vertical figure"]
-    assert (figure["A6"].value, figure["B6"].value) == (run_sheets(tool)[0], "after delete")
+    assert (figure["A7"].value, figure["D7"].value) == (run_sheets(tool)[0], "after delete")
 
 
 def test_tool_that_is_not_a_tool_workbook(template, capsys):
@@ -306,12 +308,13 @@ def test_run_that_stops_keeps_what_converged(tool, capsys):
     assert "STOPPED: bump: the mechanism locks" in capsys.readouterr().err
     [run] = run_sheets(tool)
     ws = openpyxl.load_workbook(tool)[run]
-    assert ws["B9"].value.startswith("stopped at travel_mm = ")
+    assert ws["A3"].value.startswith("STOPPED: bump: the mechanism locks")
     charts = charts_by_sheet(tool)[run]
     assert len(charts) == VERTICAL_CHARTS
-    last_row = int(charts[0].refs[0].rsplit("$", 1)[1])
-    assert ws.cell(row=last_row, column=1).value > 80   # beyond the design bump, below 600
-    assert ws.cell(row=last_row + 1, column=1).value is None
+    column, last_row = re.search(r"\$([A-Z]+)\$(\d+)$", charts[0].refs[0]).groups()
+    x = openpyxl.utils.column_index_from_string(column)
+    assert ws.cell(row=int(last_row), column=x).value > 80   # beyond the design bump, below 600
+    assert ws.cell(row=int(last_row) + 1, column=x).value is None
 
 
 def test_tool_open_in_excel_is_not_overwritten(tool, capsys):

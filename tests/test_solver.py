@@ -42,7 +42,10 @@ def test_vertical_sweep_keeps_every_constraint(standin_raw):
     res = engine.vertical(d)
     s = d.settings
     assert res.stopped is None
-    np.testing.assert_allclose(res.travel, np.linspace(s.rebound_mm, s.bump_mm, s.steps + 1))
+    # the settings' grid (steps intervals from rebound to bump) plus the design position 0
+    grid = np.linspace(s.rebound_mm, s.bump_mm, s.steps + 1)
+    assert 0.0 not in grid   # -110..80 in 50 steps: 0 is not a grid point of the stand-in
+    np.testing.assert_allclose(res.travel, np.sort(np.r_[grid, 0.0]))
     _check_mechanism(d, res)
     # the driver: wheel-centre z = design z + travel
     np.testing.assert_allclose(res.points["hp9"][:, 2] - d.input_points["hp9"][2], res.travel, atol=1e-9)
@@ -104,13 +107,40 @@ def test_max_time_stops_the_sweep(standin_raw):
     assert res.stopped is not None and "max time" in res.stopped["reason"]
 
 
+@pytest.mark.parametrize("rebound, bump, steps", [(-110.0, 80.0, 50), (-100.0, 80.0, 45), (-50.0, 70.0, 7)])
+def test_vertical_grid_is_the_settings_grid_plus_the_design_position(standin_raw, rebound, bump, steps):
+    standin_raw["settings"].update(rebound_mm=rebound, bump_mm=bump, steps=steps)
+    res = engine.vertical(engine.load_design(standin_raw))
+    grid = np.linspace(rebound, bump, steps + 1)
+    on_grid = np.isclose(grid, 0.0, atol=1e-9).any()
+    assert len(res.travel) == steps + (1 if on_grid else 2)
+    assert np.count_nonzero(res.travel == 0.0) == 1 and np.all(np.diff(res.travel) > 0)
+    for t in grid:   # every grid point of the settings is a row
+        assert np.isclose(res.travel, t, atol=1e-9).any()
+    # at 0 the wheel is at its design position
+    i = int(np.flatnonzero(res.travel == 0.0)[0])
+    np.testing.assert_allclose(res.points["hp9"][i], engine.load_design(standin_raw).input_points["hp9"],
+                               atol=1e-9)
+
+
+def test_steering_grid_holds_rack_zero_and_stays_symmetric(standin_raw):
+    standin_raw["settings"]["steps"] = 7           # odd: 0 is not a grid point
+    res = engine.steering(engine.load_design(standin_raw))
+    assert len(res.travel) == 9 and res.travel[4] == 0.0
+    np.testing.assert_allclose(res.travel, -res.travel[::-1])
+    c = res.characteristics
+    assert c["steer_left_deg"][4] == pytest.approx(0.0, abs=1e-9)
+    assert c["steer_right_deg"][4] == pytest.approx(0.0, abs=1e-9)
+    np.testing.assert_allclose(c["steer_inner_ideal_deg"][[0, -1]], c["steer_inner_ideal_deg"][[-1, 0]])
+
+
 def test_iteration_limit_forces_subdivision_not_failure(standin_raw):
     # two Newton iterations per attempt are too few for the long first steps: the
     # solver must cut them and still reach every target
     standin_raw["settings"]["max_iterations"] = 2
     d = engine.load_design(standin_raw)
     res = engine.vertical(d)
-    assert res.stopped is None and len(res.travel) == d.settings.steps + 1
+    assert res.stopped is None and len(res.travel) == d.settings.steps + 2   # + travel 0
     assert res.residual_mm.max() <= d.settings.tolerance
 
 

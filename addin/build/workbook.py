@@ -124,8 +124,8 @@ def _vba_project(xlsx: bytes, names: tuple[str, ...]) -> tuple[bytes, list[vbapr
 
 def tool_buttons() -> list[xlsm.FormButton]:
     """The form buttons of the tool workbook, from the sheet specs that lay it out."""
-    specs = [input_spec({}, [])] + [figure_spec(Figure(kind, [], [], None)) for kind in FIGURE_SHEETS]
-    return [xlsm.FormButton(spec.name, b.anchor, b.label, BUTTON_MACROS[b.command])
+    specs = [input_spec({}, [])] + [figure_spec(Figure(kind, [], [])) for kind in FIGURE_SHEETS]
+    return [xlsm.FormButton(spec.name, b.anchor, b.label, BUTTON_MACROS[b.command], dx_px=b.dx_px)
             for spec in specs for b in spec.buttons]
 
 

@@ -10,7 +10,12 @@ What changes in the zip (everything else is copied byte for byte):
 * form buttons: each sheet with buttons gets them as VML shapes with a macro
   (``<x:FmlaMacro>``, the same Excel 2007 form-button markup XlsxWriter's
   ``insert_button`` writes). A sheet's comments already live in one VML drawing, and a
-  sheet may have only one, so buttons are added to it when it exists;
+  sheet may have only one, so buttons are added to it when it exists. Shape ids stay
+  in contiguous blocks of 1024 (``o:idmap``): buttons join the last block of an
+  existing drawing (numbered from :data:`BUTTON_ID_OFFSET` in it, clear of the comment
+  shapes openpyxl numbers from 1026), a new drawing takes the next free block. Each
+  button's ``margin-left``/``margin-top`` and its ``x:Anchor`` cell and offset come from
+  the same pixel position (Excel's column-width-to-pixel rule);
 * ``.xlam`` only: the ``customUI/customUI.xml`` ribbon part and its relationship.
 """
 
@@ -24,6 +29,7 @@ import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from xml.sax.saxutils import escape
 
+from addin.sheets.layout import column_pixels
 from addin.sheets.spec import parse_cell
 
 WORKBOOK_CODE_NAME = "ThisWorkbook"
@@ -53,6 +59,8 @@ _COLUMN_PIXELS = 64   # Excel's default column, 8.43 characters of Calibri 11
 _ROW_PIXELS = 20      # Excel's default row, 15 pt
 BUTTON_WIDTH = 120
 _BUTTON_GAP = 6
+BLOCK = 1024          # VML shape ids come in blocks of 1024 (o:idmap lists the blocks)
+BUTTON_ID_OFFSET = 1000
 
 
 class PackageError(ValueError):
@@ -61,7 +69,8 @@ class PackageError(ValueError):
 
 @dataclass(frozen=True)
 class FormButton:
-    """A form button on ``sheet`` whose top-left corner is the cell ``anchor``.
+    """A form button on ``sheet`` whose top-left corner is ``dx_px`` pixels right of the
+    top-left corner of the cell ``anchor``.
 
     ``width_px`` None: as wide as the space up to the next button in its row allows,
     at most :data:`BUTTON_WIDTH` pixels.
@@ -73,6 +82,7 @@ class FormButton:
     macro: str
     width_px: int | None = None
     height_px: int = 30
+    dx_px: int = 0
 
 
 def sheet_names(xlsx: bytes) -> list[str]:
@@ -115,7 +125,7 @@ def package(xlsx: bytes, vba_project: bytes, kind: str, buttons: list[FormButton
         parts[part] = xml.encode()
         on_sheet = [b for b in buttons if b.sheet == name]
         if on_sheet:
-            _add_buttons(parts, part, on_sheet, block=index + 2)
+            _add_buttons(parts, part, on_sheet)
     if ribbon_xml is not None:
         ET.fromstring(ribbon_xml)  # refuse malformed ribbon XML here, not in Excel
         parts[RIBBON_PART] = ribbon_xml.encode()
@@ -194,7 +204,17 @@ def _set_code_name(xml: str, element: str, code_name: str) -> str:
 
 # --- form buttons -------------------------------------------------------------------
 
-def _add_buttons(parts: dict[str, bytes], sheet_part: str, buttons: list[FormButton], block: int) -> None:
+def used_blocks(parts: dict[str, bytes]) -> set[int]:
+    """Every VML shape-id block (``o:idmap`` data) used by a drawing of the package."""
+    blocks = set()
+    for name, data in parts.items():
+        if name.endswith(".vml"):
+            for found in re.findall(rb'<o:idmap\b[^>]*\bdata="([^"]*)"', data):
+                blocks |= {int(b) for b in found.decode().split(",") if b.strip().isdigit()}
+    return blocks
+
+
+def _add_buttons(parts: dict[str, bytes], sheet_part: str, buttons: list[FormButton]) -> None:
     """Put ``buttons`` into the sheet's VML drawing, creating the drawing if needed."""
     rels_part = posixpath.join(posixpath.dirname(sheet_part), "_rels",
                                posixpath.basename(sheet_part) + ".rels")
@@ -215,7 +235,8 @@ def _add_buttons(parts: dict[str, bytes], sheet_part: str, buttons: list[FormBut
                                 "</Relationships>")
         tag = f'<legacyDrawing xmlns:r="{_REL_NS}" r:id="{rel_id}"/>'
         sheet_xml = _insert_legacy_drawing(sheet_xml, tag)
-    _add_button_shapes(vml, buttons, block, _column_pixels(sheet_xml), _row_pixels(sheet_xml))
+    _add_button_shapes(vml, buttons, max(used_blocks(parts), default=0) + 1,
+                       _column_pixels(sheet_xml), _row_pixels(sheet_xml))
     parts[vml_part] = ET.tostring(vml, encoding="utf-8", xml_declaration=False)
     parts[rels_part] = rels_xml.encode()
     parts[sheet_part] = sheet_xml.encode()
@@ -237,14 +258,13 @@ def _insert_legacy_drawing(sheet_xml: str, tag: str) -> str:
 
 
 def _column_pixels(sheet_xml: str) -> dict[int, int]:
-    """0-based column index -> width in pixels, for columns with a set width."""
+    """0-based column index -> width in pixels (Excel's rule), for columns with a set width."""
     widths = {}
     for col in re.finditer(r"<col\b([^>]*)/?>", sheet_xml):
         attributes = dict(re.findall(r'(\w+)="([^"]*)"', col.group(1)))
         if "width" not in attributes:
             continue
-        width = float(attributes["width"])
-        pixels = int(width * 7 + 0.5) + 5 if width >= 1 else int(width * 12 + 0.5)
+        pixels = column_pixels(float(attributes["width"]))
         for index in range(int(attributes["min"]) - 1, min(int(attributes["max"]), 16384)):
             widths[index] = pixels
     return widths
@@ -256,62 +276,79 @@ def _row_pixels(sheet_xml: str) -> dict[int, int]:
     for row in re.finditer(r"<row\b([^>]*)>", sheet_xml):
         attributes = dict(re.findall(r'(\w+)="([^"]*)"', row.group(1)))
         if "ht" in attributes:
-            heights[int(attributes["r"]) - 1] = int(float(attributes["ht"]) * 4 / 3)
+            heights[int(attributes["r"]) - 1] = int(round(float(attributes["ht"]) * 4 / 3))
     return heights
 
 
-def _span(start: int, size: int, sizes: dict[int, int], default: int) -> tuple[int, int]:
-    """(index, offset) of the far edge of ``size`` pixels starting at cell index ``start``."""
-    index = start
-    while size >= sizes.get(index, default):
-        size -= sizes.get(index, default)
+def _cell_at(position: int, sizes: dict[int, int], default: int) -> tuple[int, int]:
+    """(0-based index, offset in pixels) of the cell holding pixel ``position``."""
+    index = 0
+    while position >= sizes.get(index, default):
+        position -= sizes.get(index, default)
         index += 1
-    return index, size
+    return index, position
 
 
-def _add_button_shapes(vml: ET.Element, buttons: list[FormButton], block: int,
-                       columns: dict[int, int], rows: dict[int, int]) -> None:
-    """Append the button shape type and one VML shape per button (XlsxWriter's insert_button markup)."""
+def _start(sizes: dict[int, int], default: int, index: int) -> int:
+    """Pixel position of the left (top) edge of column (row) ``index``."""
+    return sum(sizes.get(i, default) for i in range(index))
+
+
+def _shape_ids(vml: ET.Element, block: int) -> tuple[int, ET.Element]:
+    """(first free shape number, idmap element): the drawing's last block when it has
+    one, else ``block``; the idmap lists every block its shapes use."""
     layout = vml.find(f"{{{_O}}}shapelayout")
     if layout is None:
         layout = ET.Element(f"{{{_O}}}shapelayout", {f"{{{_V}}}ext": "edit"})
         ET.SubElement(layout, f"{{{_O}}}idmap", {f"{{{_V}}}ext": "edit", "data": str(block)})
         vml.insert(0, layout)
-    else:
-        idmap = layout.find(f"{{{_O}}}idmap")
-        idmap.set("data", f'{idmap.get("data")},{block}')
+        return block * BLOCK + 1, layout.find(f"{{{_O}}}idmap")
+    idmap = layout.find(f"{{{_O}}}idmap")
+    last = max(int(b) for b in idmap.get("data").split(","))
+    taken = [int(m) for shape in vml.iter(f"{{{_V}}}shape")
+             for m in re.findall(r"_x0000_s(\d+)", shape.get("id", ""))]
+    return max([last * BLOCK + BUTTON_ID_OFFSET] + [t + 1 for t in taken]), idmap
+
+
+def _add_button_shapes(vml: ET.Element, buttons: list[FormButton], block: int,
+                       columns: dict[int, int], rows: dict[int, int]) -> None:
+    """Append the button shape type and one VML shape per button (XlsxWriter's insert_button markup)."""
+    first_id, idmap = _shape_ids(vml, block)
     vml.append(ET.fromstring(
         f'<v:shapetype xmlns:v="{_V}" xmlns:o="{_O}" id="_x0000_t201" coordsize="21600,21600" '
         'o:spt="201" path="m,l,21600r21600,l21600,xe"><v:stroke joinstyle="miter"/>'
         '<v:path shadowok="f" o:extrusionok="f" strokeok="f" fillok="f" o:connecttype="rect"/>'
         '<o:lock v:ext="edit" shapetype="t"/></v:shapetype>'))
-    def left_px(col: int) -> int:
-        return sum(columns.get(i, _COLUMN_PIXELS) for i in range(col))
-
-    cells = [tuple(i - 1 for i in parse_cell(b.anchor)) for b in buttons]
-    for number, (button, (row, col)) in enumerate(zip(buttons, cells), start=1):
+    corners = []
+    for b in buttons:
+        row, col = (i - 1 for i in parse_cell(b.anchor))
+        corners.append((_start(columns, _COLUMN_PIXELS, col) + b.dx_px, row))
+    for number, (button, (x, row)) in enumerate(zip(buttons, corners)):
         width = button.width_px
         if width is None:
-            following = [left_px(c) for r, c in cells if r == row and c > col]
-            width = min([BUTTON_WIDTH] + [x - left_px(col) - _BUTTON_GAP for x in following])
-        right, right_offset = _span(col, width, columns, _COLUMN_PIXELS)
-        bottom, bottom_offset = _span(row, button.height_px, rows, _ROW_PIXELS)
-        left_pt = 0.75 * left_px(col)
-        top_pt = 0.75 * sum(rows.get(i, _ROW_PIXELS) for i in range(row))
+            following = [other for other, r in corners if r == row and other > x]
+            width = min([BUTTON_WIDTH] + [other - x - _BUTTON_GAP for other in following])
+        col, col_offset = _cell_at(x, columns, _COLUMN_PIXELS)
+        right, right_offset = _cell_at(x + width, columns, _COLUMN_PIXELS)
+        top = _start(rows, _ROW_PIXELS, row)
+        bottom, bottom_offset = _cell_at(top + button.height_px, rows, _ROW_PIXELS)
+        shape_id = first_id + number
         vml.append(ET.fromstring(
             f'<v:shape xmlns:v="{_V}" xmlns:o="{_O}" xmlns:x="{_X}" '
-            f'id="_x0000_s{block * 1024 + number}" type="#_x0000_t201" '
-            f'style="position:absolute;margin-left:{left_pt:g}pt;margin-top:{top_pt:g}pt;'
+            f'id="_x0000_s{shape_id}" type="#_x0000_t201" '
+            f'style="position:absolute;margin-left:{0.75 * x:g}pt;margin-top:{0.75 * top:g}pt;'
             f'width:{0.75 * width:g}pt;height:{0.75 * button.height_px:g}pt;'
-            f'z-index:{number};mso-wrap-style:tight" o:button="t" fillcolor="buttonFace [67]" '
+            f'z-index:{number + 1};mso-wrap-style:tight" o:button="t" fillcolor="buttonFace [67]" '
             'strokecolor="windowText [64]" o:insetmode="auto">'
             '<v:fill color2="buttonFace [67]" o:detectmouseclick="t"/><o:lock v:ext="edit" rotation="t"/>'
             '<v:textbox style="mso-direction-alt:auto" o:singleclick="f"><div style="text-align:center">'
             f'<font face="Calibri" size="220" color="#000000">{escape(button.label)}</font></div></v:textbox>'
             '<x:ClientData ObjectType="Button">'
-            f'<x:Anchor>{col}, 0, {row}, 0, {right}, {right_offset}, {bottom}, {bottom_offset}</x:Anchor>'
+            f'<x:Anchor>{col}, {col_offset}, {row}, 0, {right}, {right_offset}, {bottom}, {bottom_offset}</x:Anchor>'
             '<x:PrintObject>False</x:PrintObject><x:AutoFill>False</x:AutoFill>'
             f'<x:FmlaMacro>{escape("[0]!" + button.macro)}</x:FmlaMacro>'
             '<x:TextHAlign>Center</x:TextHAlign><x:TextVAlign>Center</x:TextVAlign>'
             '</x:ClientData></v:shape>'))
-
+    blocks = sorted({int(b) for b in idmap.get("data").split(",")}
+                    | {(first_id + i) // BLOCK for i in range(len(buttons))})
+    idmap.set("data", ",".join(str(b) for b in blocks))

@@ -29,8 +29,8 @@ import numpy as np
 import xlwings as xw
 
 import engine
-from addin.sheets.tables import X_KEYS
-from addin.sheets.toolbook import FRAMES, SETTINGS
+from addin.sheets.kinds import X_KEYS
+from addin.sheets.toolbook import FRAMES, SETTINGS, STEER_MODES
 
 CACHE_SIZE = 64
 ANALYSES = ("vertical", "steering")
@@ -38,7 +38,7 @@ ANALYSES = ("vertical", "steering")
 _CODE = re.compile(r"^\s*(hp\d+)\s*$", re.IGNORECASE)
 _AXIS = re.compile(r"^\s*([xyz])(\s*\[.*\])?\s*$", re.IGNORECASE)
 _SETTING_KEYS = {s.key for s in SETTINGS}
-_REQUIRED_SETTINGS = [s.key for s in SETTINGS if s.required and s.key != "frame"]
+_REQUIRED_SETTINGS = [s.key for s in SETTINGS if s.required and s.engine]
 _INTEGER_SETTINGS = ("steps", "max_iterations")
 
 
@@ -107,8 +107,8 @@ def parse_hardpoints(values) -> tuple[dict[str, list[float]], dict[str, str]]:
     return points, bodies
 
 
-def parse_settings(values) -> tuple[str, dict[str, float | int]]:
-    """(frame, settings for the engine) from a settings range."""
+def parse_settings(values) -> tuple[str, dict[str, float | int], str]:
+    """(frame, settings for the engine, steering mode) from a settings range."""
     raw: dict[str, object] = {}
     for row in _rows(values):
         key = next((v.strip() for v in row if isinstance(v, str) and v.strip() in _SETTING_KEYS), None)
@@ -117,6 +117,9 @@ def parse_settings(values) -> tuple[str, dict[str, float | int]]:
     frame = str(raw.pop("frame", None) or "cevt").strip().lower()
     if frame not in FRAMES:
         raise UdfInputError(f"frame: {frame!r} is not one of {', '.join(FRAMES)}")
+    mode = str(raw.pop("steer_mode", None) or "ground").strip().lower()
+    if mode not in STEER_MODES:
+        raise UdfInputError(f"steer_mode: {mode!r} is not one of {', '.join(STEER_MODES)}")
     missing = [key for key in _REQUIRED_SETTINGS if key not in raw]
     if missing:
         raise UdfInputError(f"settings: {', '.join(missing)} not in the range")
@@ -128,7 +131,7 @@ def parse_settings(values) -> tuple[str, dict[str, float | int]]:
             continue
         number = _number(value, f"setting {key}")
         settings[key] = int(number) if key in _INTEGER_SETTINGS and number == int(number) else number
-    return frame, settings
+    return frame, settings, mode
 
 
 # --- solving, with the cache ----------------------------------------------------------
@@ -169,12 +172,13 @@ def solved(hardpoints, settings, analysis: str = "vertical") -> Solved:
         _cache.move_to_end(key)
         return hit
     points, bodies = parse_hardpoints(hardpoints)
-    frame, values = parse_settings(settings)
+    frame, values, mode = parse_settings(settings)
     design = {"frame": frame, "hardpoints": points, "settings": values}
     if bodies:
         design["bodies"] = bodies
     design = engine.load_design(design)
-    result = (engine.vertical if analysis == "vertical" else engine.steering)(design)
+    result = (engine.vertical(design) if analysis == "vertical"
+              else engine.steering(design, mode=mode))
     entry = Solved(analysis, design, np.asarray(result.travel, dtype=float),
                    {k: np.asarray(v, dtype=float) for k, v in result.characteristics.items()},
                    dict(result.gains), result.stopped)

@@ -1,149 +1,186 @@
-"""Which graphs a run or figure sheet shows (the thesis's graphs) and where they sit.
+"""The charts of run and figure sheets: the graphs of each run kind (``addin.sheets.kinds``)
+drawn from the per-step tables on the same sheet, and where they sit.
 
-Charts are built only from :class:`addin.sheets.tables.DataTable` s located on the same sheet,
-so a sheet's charts can always be rebuilt from its cells (``charts_for_grid``).
+Charts are built only from :class:`addin.sheets.tables.DataTable` s located on the same
+sheet, so a sheet's charts can always be rebuilt from its cells (``charts_for_grid``).
 
-Layout: a grid of charts, :data:`CHARTS_PER_ROW` across, below the ``"Charts"`` heading
-cell; each chart occupies :data:`CHART_COLUMNS` columns by :data:`CHART_ROWS` rows. A
-sheet with charts gives the grid's columns the width :data:`CHART_COLUMN_WIDTH`
-(``chart_area_widths``), so a 13 cm x 8 cm chart fits its cell: 6 columns of width 12
-are 14.1 cm in Excel, 16 default-height rows (15 pt) are 8.5 cm.
+Axes: the travel (rack) axis runs exactly over the range the runs were asked for
+(rebound..bump, -T..+T) with a round major unit and the design position 0 drawn as the
+y axis; value axes fit the data (never forced to include 0); both with gridlines.
+
+Layout: a grid of charts below the ``"Charts"`` heading cell, :attr:`ChartGrid.per_row`
+across; each chart covers ``span_cols`` columns of width ``column_width`` and
+``span_rows`` rows of 15 pt, and moves and sizes with those cells.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from addin.sheets.spec import ChartSpec, SeriesSpec, cell, column_letter, column_range
-from addin.sheets.tables import CHARTS_MARKER, DataTable, Grid, find_marker, read_data_tables
-
-CHARTS_PER_ROW = 3
-CHART_COLUMNS = 6
-CHART_COLUMN_WIDTH = 12.0
-CHART_ROWS = 16
+from addin.sheets.kinds import RUN_KINDS, Graph, RunKind, quantity, gain_format
+from addin.sheets.layout import Axis, exact_axis, fitted_axis, format_number, merge_axes
+from addin.sheets.spec import AxisSpec, ChartSpec, SeriesSpec, cell, column_letter, column_range
+from addin.sheets.tables import (CHARTS_MARKER, DESIGN_MARKER, RUNS_MARKER, DataTable, Grid,
+                                 find_marker, read_data_tables, read_keyed_table)
 
 
 @dataclass(frozen=True)
-class Graph:
-    """One chart: its title and the characteristic keys drawn against the x key."""
+class ChartGrid:
+    """Charts ``per_row`` across, each ``span_cols`` columns of ``column_width`` by
+    ``span_rows`` rows."""
 
-    title: str
-    keys: tuple[str, ...]
-    axis: str = ""  # y-axis name when several keys share the chart (unit is appended)
+    per_row: int
+    span_rows: int = 14
+    span_cols: int = 1
+    column_width: float = 59.0
 
+    def anchor(self, heading_row: int, heading_col: int, index: int) -> tuple[str, str]:
+        """(top-left cell, cell after the bottom-right corner) of chart ``index``."""
+        row = heading_row + 1 + (index // self.per_row) * self.span_rows
+        col = heading_col + (index % self.per_row) * self.span_cols
+        return cell(row, col), cell(row + self.span_rows, col + self.span_cols)
 
-#: Vertical: the ten characteristics of the thesis plus the constraint residual.
-VERTICAL_GRAPHS = (
-    Graph("Camber angle", ("camber_deg",)),
-    Graph("Toe angle", ("toe_deg",)),
-    Graph("Track width", ("track_mm",)),
-    Graph("Wheel centre longitudinal displacement", ("wc_x_mm",)),
-    Graph("Roll centre height", ("rch_mm",)),
-    Graph("Kingpin inclination angle", ("kpi_deg",)),
-    Graph("Caster angle", ("caster_deg",)),
-    Graph("Scrub radius", ("scrub_mm",)),
-    Graph("Caster trail", ("trail_mm",)),
-    Graph("Installation ratio", ("ir",)),
-    Graph("Constraint residual", ("residual_mm",)),
-)
+    def rows(self, count: int) -> int:
+        """Rows the grid of ``count`` charts occupies below its heading."""
+        return -(-count // self.per_row) * self.span_rows
 
-#: Steering: the thesis's steering graphs plus the constraint residual.
-STEERING_GRAPHS = (
-    Graph("Steer angle, inner and outer wheel", ("steer_inner_deg", "steer_outer_deg"),
-          axis="Steer angle"),
-    Graph("Ackermann", ("ackermann_pct",)),
-    Graph("Track rod to steering arm angle", ("arm_angle_deg",)),
-    Graph("Camber angle", ("camber_deg",)),
-    Graph("Toe angle", ("toe_deg",)),
-    Graph("Track width", ("track_mm",)),
-    Graph("Wheel centre longitudinal displacement", ("wc_x_mm",)),
-    Graph("Constraint residual", ("residual_mm",)),
-)
-
-GRAPHS = {"vertical": VERTICAL_GRAPHS, "steering": STEERING_GRAPHS}
-
-#: Short legend words for graphs that draw more than one key per run.
-KEY_LEGEND = {"steer_inner_deg": "inner", "steer_outer_deg": "outer"}
+    def widths(self, heading_col: int) -> dict[str, float]:
+        """Column widths of the grid whose heading is in column ``heading_col``."""
+        last = heading_col + self.per_row * self.span_cols
+        return {column_letter(c): self.column_width for c in range(heading_col, last)}
 
 
-def graph_keys(kind: str) -> list[str]:
-    """Every characteristic key the graphs of ``kind`` draw, in graph order."""
-    return [key for graph in GRAPHS[kind] for key in graph.keys]
-
-
-def chart_anchor(heading_row: int, heading_col: int, index: int) -> str:
-    """Top-left cell of chart number ``index`` of the grid below a "Charts" heading."""
-    row = heading_row + 1 + (index // CHARTS_PER_ROW) * CHART_ROWS
-    col = heading_col + (index % CHARTS_PER_ROW) * CHART_COLUMNS
-    return cell(row, col)
-
-
-def chart_area_widths(heading_col: int) -> dict[str, float]:
-    """Column widths of the chart grid whose heading is in column ``heading_col``."""
-    last = heading_col + CHARTS_PER_ROW * CHART_COLUMNS
-    return {column_letter(c): CHART_COLUMN_WIDTH for c in range(heading_col, last)}
-
-
-def chart_area_rows(kind: str) -> int:
-    """Rows the chart grid of ``kind`` occupies below its heading."""
-    n = len(GRAPHS[kind])
-    return -(-n // CHARTS_PER_ROW) * CHART_ROWS
-
-
-def chart_specs(sheet: str, kind: str, tables: list[tuple[DataTable, int, int]],
-                heading: tuple[int, int]) -> list[ChartSpec]:
-    """Charts of ``kind`` for ``tables`` (each with its marker row/col) on ``sheet``.
-
-    One chart per graph; each table adds one series per key of the graph. With a single
-    table and a single key, the legend is hidden (the title says it all).
-    """
-    specs = []
-    for index, graph in enumerate(GRAPHS[kind]):
-        series = []
-        y_title = ""
-        x_title = ""
-        for table, row, col in tables:
-            first, last = row + 3, row + 2 + max(len(table.rows), 1)
-            x_title = table.labels[0]
-            x_ref = column_range(col, first, last)
-            for key in graph.keys:
-                if key not in table.keys:
-                    continue
-                y_ref = column_range(col + table.column_offset(key), first, last)
-                if len(graph.keys) == 1:
-                    y_title = table.label_of[key]
-                    name = _run_legend(table)
-                else:
-                    y_title = f"{graph.axis} [{unit_of(table.label_of[key])}]"
-                    name = KEY_LEGEND.get(key, key)
-                    if len(tables) > 1:
-                        name = f"{_run_legend(table)} {name}"
-                series.append(SeriesSpec(name, sheet, x_ref, y_ref))
-        if series:
-            specs.append(ChartSpec(graph.title, x_title, y_title,
-                                   chart_anchor(*heading, index), series,
-                                   show_legend=len(series) > 1))
-    return specs
+RUN_GRID = ChartGrid(per_row=3)
+FIGURE_GRID = ChartGrid(per_row=2)
 
 
 def _run_legend(table: DataTable) -> str:
     return f"{table.run} {table.comment}".strip()
 
 
-def unit_of(label: str) -> str:
-    """"Camber angle [deg]" -> "deg"; "" when the label names no unit."""
-    head, bracket, unit = label.rpartition("[")
-    return unit.rstrip("]") if bracket else ""
+def _numbers(values) -> list[float]:
+    return [float(v) for v in values if isinstance(v, (int, float)) and not isinstance(v, bool)]
+
+
+def axis_title(key: str, frame: str, axis_name: str = "") -> str:
+    """"Camber [deg], + top outward": label (or ``axis_name``), unit and sign."""
+    q = quantity(key)
+    head = f"{axis_name} [{q.unit}]" if axis_name else q.heading
+    short = q.short_in(frame)
+    return f"{head}, + {short}" if short else head
+
+
+def graph_title(graph: Graph, table: DataTable | None) -> str:
+    """The chart title; a graph of the design wheel's values names the wheel."""
+    if graph.wheel and table is not None and table.side:
+        return f"{graph.title}, {table.side} wheel"
+    return graph.title
+
+
+def design_line(graph: Graph, table: DataTable, gains: dict[str, object] | None) -> str:
+    """Second title line of a run sheet's chart: the value at design and the gain."""
+    if len(graph.keys) != 1 or graph.x:
+        return ""
+    key = graph.keys[0]
+    q = quantity(key)
+    value = table.at_x(key, 0.0)
+    if not isinstance(value, (int, float)):
+        return ""
+    unit = "" if q.unit == "-" else f" {q.unit}"
+    text = f"{format_number(value, q.fmt)}{unit} at design"
+    gain = (gains or {}).get(key)
+    if isinstance(gain, (int, float)):
+        text += f", gain {format_number(gain, gain_format(gain))}{unit}/m"
+    return text
+
+
+def _x_axis(kind: RunKind, graph: Graph, tables: list[DataTable], frame: str) -> tuple[AxisSpec, float | None]:
+    if graph.x:
+        axis = fitted_axis([v for t in tables if graph.x in t.keys for v in t.column(graph.x)])
+        return _axis_spec(axis_title(graph.x, frame, "Outer wheel angle" if "outer" in graph.x else ""),
+                          axis), None
+    ranges = []
+    for t in tables:
+        xs = _numbers(t.column(t.keys[0]))
+        lo, hi = t.x_range if t.x_range else ((min(xs), max(xs)) if xs else (None, None))
+        ranges.append(exact_axis(lo, hi) if lo is not None else None)
+    axis = merge_axes(ranges)
+    design = 0.0 if axis is not None and axis.lo <= 0.0 <= axis.hi else None
+    return _axis_spec(axis_title(kind.x_key, frame), axis), design
+
+
+def _axis_spec(title: str, axis: Axis | None) -> AxisSpec:
+    if axis is None:
+        return AxisSpec(title)
+    return AxisSpec(title, axis.lo, axis.hi, axis.major, axis.number_format)
+
+
+def chart_specs(sheet: str, kind: str, tables: list[tuple[DataTable, int, int]],
+                heading: tuple[int, int], grid: ChartGrid = RUN_GRID,
+                gains: dict[str, object] | None = None, always_legend: bool = False) -> list[ChartSpec]:
+    """Charts of ``kind`` for ``tables`` (each with its marker row/col) on ``sheet``.
+
+    One chart per graph of the kind that has a line; each table adds one line per key
+    of the graph (no tables: no charts).
+    ``gains`` (a run sheet's): the title's second line gives the value at design and the
+    gain. ``always_legend``: show the legend even for a single line (figure sheets, so a
+    single plotted run is still named); else only when a chart has several lines.
+    """
+    run_kind = RUN_KINDS[kind]
+    frame = tables[0][0].frame if tables else "iso"
+    specs = []
+    for index, graph in enumerate(run_kind.graphs):
+        series = []
+        for table, row, col in tables:
+            first, last = row + 3, row + 2 + max(len(table.rows), 1)
+            x_key = graph.x or table.keys[0]
+            if x_key not in table.keys:
+                continue
+            x_ref = column_range(col + table.column_offset(x_key), first, last)
+            for i, key in enumerate(graph.keys):
+                if key not in table.keys:
+                    continue
+                if len(graph.keys) == 1:
+                    name = _run_legend(table)
+                else:
+                    name = graph.legend[i] if i < len(graph.legend) else key
+                    if len(tables) > 1 or always_legend:
+                        name = f"{_run_legend(table)} {name}"
+                y_ref = column_range(col + table.column_offset(key), first, last)
+                series.append(SeriesSpec(name, sheet, x_ref, y_ref, key in graph.dashed))
+        if not series:
+            continue
+        data = [t for t, _, _ in tables]
+        x_axis, design_x = _x_axis(run_kind, graph, data, frame)
+        y_values = [v for t in data for key in graph.keys if key in t.keys for v in t.column(key)]
+        y_axis = _axis_spec(axis_title(graph.keys[0], frame, graph.axis), fitted_axis(y_values))
+        title = graph_title(graph, data[0])
+        if gains is not None and len(data) == 1:
+            line = design_line(graph, data[0], gains)
+            title = f"{title}\n{line}" if line else title
+        anchor, end = grid.anchor(*heading, index)
+        specs.append(ChartSpec(title, x_axis, y_axis, anchor, end, series,
+                               show_legend=len(series) > 1 or (always_legend and bool(series)),
+                               design_x=design_x))
+    return specs
 
 
 def charts_for_grid(sheet: str, grid: Grid) -> list[ChartSpec]:
     """Rebuild a sheet's charts from its cells: its tables and its "Charts" heading.
 
     Returns [] for a sheet with no tables or no chart heading (Cover, Input, a figure
-    sheet with nothing flagged). Tables of both kinds never share a sheet.
+    sheet with nothing flagged). Tables of different kinds never share a sheet; a
+    figure sheet (one with a run list) uses the figure grid and always shows legends; a
+    run sheet's titles give the value at design and the gain (its design-value table).
     """
     headings = find_marker(grid, CHARTS_MARKER)
     tables = read_data_tables(grid)
     if not headings or not tables:
         return []
-    return chart_specs(sheet, tables[0][0].kind, tables, headings[0])
+    if find_marker(grid, RUNS_MARKER):
+        return chart_specs(sheet, tables[0][0].kind, tables, headings[0], FIGURE_GRID,
+                           always_legend=True)
+    summary = read_keyed_table(grid, DESIGN_MARKER)
+    gains = summary.values.get("gain", {}) if summary else {}
+    return chart_specs(sheet, tables[0][0].kind, tables, headings[0], RUN_GRID, gains)
+

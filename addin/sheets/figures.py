@@ -1,34 +1,50 @@
 """Figure sheets ("Vertical figure", "Steering figure"): compare runs on overlaid charts.
 
-Layout (thesis section 3.3.6)::
+Layout (thesis section 3.3.6; rows 1-6 stay in view)::
 
-    A1   title, A2 how to use it; buttons Plot and Delete
-    A4   "Runs": A5 header Run | Comment | Plot, one run per row from A6. Plot = 1 means
-         "draw this run" (blank or 0: not drawn)
-    E4   "Charts": the graphs of the kind, one series (legend entry) per plotted run
-    AD4  "Gains" of the plotted runs side by side (vertical figure only)
-    then, right of the gains, from row 4: "Plotted data", a copy of each plotted run's
-         per-step table (x and the charted characteristics), side by side; the charts read
-         these copies, so the sheet stays whole when run sheets are deleted or copied.
-    The print area is the run list, the charts and the gains, on one landscape page.
+    A1   title, A2 how to use it, row 3 the buttons Plot and Delete, A4 the frame of every
+         number on the sheet and where the signs are
+    A5   "Runs": A6 header Run | Plot | Date | Comment, one run per row from A7. Plot = 1
+         means "draw this run" (blank or 0: not drawn); a long comment runs on to the right
+    F6   "Charts": the graphs of the kind (``addin.sheets.kinds``), 2 across, one line
+         (legend entry: run and comment) per plotted run and key
+    I4   "Comparison of the plotted runs": per characteristic its value at design and
+         its gain (steering: at design and at both rack ends), one column per run
+         (headed by its name and comment), then the difference of each run to the first
+         plotted run, the key and what + means
+    then, right of it from row 4: a copy of each plotted run's per-step table (x and the
+         charted characteristics), side by side; the charts read these copies, so the
+         sheet stays whole when run sheets are deleted or copied.
+
+The frame of the sheet is that of the first plotted run; the other runs are shown in it.
+The print area (run list, charts, comparison) prints on one landscape page.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
-from addin.sheets.charts import (CHART_COLUMNS, CHARTS_PER_ROW, chart_area_rows, chart_area_widths,
-                          chart_specs, graph_keys)
+import engine
+
 from addin.errors import WorkbookError
+from addin.sheets.charts import FIGURE_GRID, chart_specs
+from addin.sheets.kinds import (FIGURE_SHEETS, FRAME_NAMES, MISSING, RUN_KINDS, WHOLE_RUN, gain_format,
+                                quantity)
+from addin.sheets.layout import fit
 from addin.sheets.spec import Block, ButtonSpec, SheetSpec, Value, cell, column_letter
-from addin.sheets.tables import (CHARTS_MARKER, DataTable, GainsTable, Grid, find_marker,
-                          read_data_tables, read_gains_table)
+from addin.sheets.tables import (CHARTS_MARKER, COMPARISON_MARKER, DESIGN_MARKER, RUNS_MARKER,
+                                 DataTable, Grid, KeyedTable, find_marker, read_data_tables,
+                                 read_keyed_table)
 
-FIGURE_SHEETS = {"vertical": "Vertical figure", "steering": "Steering figure"}
-RUNS_MARKER = "Runs"
-RUNS_ROW = 4            # "Runs" heading; header below, entries from RUNS_ROW + 2
-CHARTS_CELL = (4, 5)    # "Charts" heading at E4
-GAINS_COL = CHARTS_CELL[1] + CHARTS_PER_ROW * CHART_COLUMNS + 1
+HEAD_ROWS = 6
+RUNS_ROW = 5            # "Runs" heading; header below, entries from RUNS_ROW + 2
+RUN_COLUMNS = ("Run", "Plot", "Date", "Comment")
+PLOT_COL = 2            # column B: the Plot flags
+COMMENT_WIDTH = 40.0
+CHARTS_CELL = (HEAD_ROWS, 6)     # "Charts" heading at F6
+COMPARISON_ROW = 4
+BUTTON_GAP_PX = 126
+DIFF = "diff:"          # key prefix of a difference column
 
 
 @dataclass(frozen=True)
@@ -38,64 +54,155 @@ class RunEntry:
     name: str
     comment: str
     plot: bool
+    date: str = ""
 
 
 @dataclass
 class Figure:
-    """What a figure sheet holds: its run list, data copies and gains of plotted runs."""
+    """What a figure sheet holds: its run list, the data copies of the plotted runs and
+    their design values (``summaries[run][row key]``, row keys as ``comparison_rows``
+    gives them, in the frame of the run's copy)."""
 
     kind: str
     runs: list[RunEntry]
     tables: list[DataTable]
-    gains: GainsTable | None
+    summaries: dict[str, dict[str, Value]] = field(default_factory=dict)
+
+
+def comparison_rows(kind: str) -> list[tuple[str, str, str, str]]:
+    """(row key, label, unit, key) of every row of the comparison table of ``kind``."""
+    run_kind = RUN_KINDS[kind]
+    rows = []
+    for key in run_kind.summary_keys:
+        q = quantity(key)
+        if key in WHOLE_RUN:
+            rows.append((f"{key}@{run_kind.columns[0].key}", f"{q.label}{WHOLE_RUN[key][0]}", q.unit, key))
+            continue
+        for column in run_kind.columns:
+            if column.source == "gain" and not engine.GAIN_UNITS.get(key, "").endswith("/m"):
+                continue
+            unit = f"{q.unit}/m" if column.source == "gain" else q.unit
+            rows.append((f"{key}@{column.key}", f"{q.label} {column.short}", unit, key))
+    return rows
+
+
+def summary_of(design: KeyedTable) -> dict[str, Value]:
+    """A run's design values as comparison rows: row key -> value (or the reason text)."""
+    return {f"{key}@{column}": value for column, by_key in design.values.items()
+            for key, value in by_key.items()}
+
+
+def _summary_in_frame(kind: str, values: dict[str, Value], frame: str, source: str) -> dict[str, Value]:
+    """Design values of a run given in frame ``source``, in ``frame``: X/Y components turn
+    sign, and the rack ends swap places when the rack axis does."""
+    if frame == source:
+        return values
+    swap = quantity(RUN_KINDS[kind].x_key).axis in ("x", "y")
+    out = {}
+    for row_key, value in values.items():
+        key, _, where = row_key.partition("@")
+        if swap and where in ("min", "max"):
+            where = "max" if where == "min" else "min"
+        out[f"{key}@{where}"] = quantity(key).in_frame(value, frame, source)
+    return out
+
+
+def _header(entry: RunEntry | None, name: str) -> str:
+    comment = entry.comment if entry else ""
+    return f"{name}\n{comment}" if comment else name
+
+
+def comparison(figure: Figure, frame: str) -> tuple[KeyedTable, dict[tuple[str, str], str]]:
+    """The comparison table of the plotted runs (in ``frame``) and its cell formats."""
+    entries = {r.name: r for r in figure.runs}
+    runs = [t.run for t in figure.tables]
+    frames = {t.run: t.frame for t in figure.tables}
+    values = {run: _summary_in_frame(figure.kind, figure.summaries.get(run, {}), frame, frames[run])
+              for run in runs}
+    rows = comparison_rows(figure.kind)
+    present = [r for r in rows if any(values[run].get(r[0]) not in (None, "") for run in runs)
+               or r[3] in MISSING]
+    columns = [(run, _header(entries.get(run), run)) for run in runs]
+    columns += [(DIFF + run, f"{run}\nminus {runs[0]}") for run in runs[1:]]
+    table_values: dict[str, dict[str, Value]] = {run: dict(values[run]) for run in runs}
+    formats = {}
+    for row_key, _, _, key in present:
+        gain = row_key.endswith("@gain")
+        fmt = quantity(key).fmt
+        for run in runs:
+            v = values[run].get(row_key)
+            if v is None and key in MISSING and not gain:
+                table_values[run][row_key] = MISSING[key]
+            formats[(row_key, run)] = gain_format(v) if gain and isinstance(v, (int, float)) else fmt
+        base = values[runs[0]].get(row_key) if runs else None
+        for run in runs[1:]:
+            v = values[run].get(row_key)
+            d = v - base if isinstance(v, (int, float)) and isinstance(base, (int, float)) else None
+            table_values.setdefault(DIFF + run, {})[row_key] = d
+            formats[(row_key, DIFF + run)] = gain_format(d) if gain and d else fmt
+    plus = {row_key: quantity(key).plus_in(frame) for row_key, _, _, key in present}
+    table = KeyedTable(COMPARISON_MARKER, ("Characteristic", "Unit"),
+                       [(rk, [label, unit]) for rk, label, unit, _ in present], columns,
+                       table_values, plus)
+    return table, formats
 
 
 def figure_spec(figure: Figure) -> SheetSpec:
     """The figure sheet of ``figure`` (charts for every table in ``figure.tables``)."""
     kind, name = figure.kind, FIGURE_SHEETS[figure.kind]
+    frame = figure.tables[0].frame if figure.tables else ""
+    tables = [t.in_frame(frame) for t in figure.tables]
+    shown = Figure(kind, figure.runs, tables, figure.summaries)
+    where = (f"Frame of every number on this sheet: {frame} ({FRAME_NAMES.get(frame, frame)}), "
+             "mm and deg. What + means: column '+ means' of the comparison and the axis titles."
+             if frame else "Nothing plotted yet.")
     blocks = [
-        Block("A1", [[name]], "title"),
+        Block("A1", [[name]], "title", fit=False),
         Block("A2", [["Type 1 in the Plot column of the runs to compare, then Plot "
-                      "(suskin plot). Delete removes the figures."]]),
-        Block(cell(RUNS_ROW, 1), [[RUNS_MARKER]], "heading"),
-        Block(cell(RUNS_ROW + 1, 1), [["Run", "Comment", "Plot"]], "header"),
-        Block(cell(RUNS_ROW + 2, 1),
-              [[r.name, r.comment, 1 if r.plot else None] for r in figure.runs]),
-        Block(cell(*CHARTS_CELL), [[CHARTS_MARKER]], "heading"),
+                      "(suskin plot). Delete removes the figures."]], fit=False),
+        Block("A4", [[where]], "note", fit=False),
+        Block(cell(RUNS_ROW, 1), [[RUNS_MARKER]], "heading", fit=False),
+        Block(cell(RUNS_ROW + 1, 1), [list(RUN_COLUMNS)], "header"),
+        Block(cell(RUNS_ROW + 2, 1), [[r.name] for r in figure.runs]),
+        Block(cell(RUNS_ROW + 2, PLOT_COL), [[1 if r.plot else None] for r in figure.runs], "input"),
+        Block(cell(RUNS_ROW + 2, PLOT_COL + 1), [[r.date] for r in figure.runs]),
+        Block(cell(RUNS_ROW + 2, PLOT_COL + 2), [[r.comment] for r in figure.runs], fit=False),
+        Block(cell(*CHARTS_CELL), [[CHARTS_MARKER]], "heading", fit=False),
     ]
-    formats = {}
-    if figure.gains is not None and figure.gains.runs:
-        blocks += figure.gains.blocks(CHARTS_CELL[0], GAINS_COL)
-        first, last = CHARTS_CELL[0] + 2, CHARTS_CELL[0] + 1 + len(figure.gains.rows)
-        formats[f"{column_letter(GAINS_COL + 3)}{first}:"
-                f"{column_letter(GAINS_COL + 2 + len(figure.gains.runs))}{last}"] = "0.0000"
-    col = GAINS_COL
-    if figure.gains is not None and figure.gains.runs:
-        col += 3 + len(figure.gains.runs) + 1
+    grid_end_col = CHARTS_CELL[1] + FIGURE_GRID.per_row
+    col = grid_end_col + 1
+    formats: dict[str, str] = {}
+    last_col = grid_end_col - 1
+    if tables:
+        table, cell_fmts = comparison(shown, frame)
+        blocks += table.blocks(COMPARISON_ROW, col)
+        for i, (row_key, _) in enumerate(table.rows):
+            for column_key, _ in table.columns:
+                formats[cell(COMPARISON_ROW + 3 + i, table.value_col(col, column_key))] = \
+                    cell_fmts[(row_key, column_key)]
+        last_col = col + table.width - 1
+        col = last_col + 2
+        blocks.append(Block(cell(1, col), [["Plotted data (copies of the run sheets; the charts "
+                                            "use these)"]], "heading", fit=False))
     placed = []
-    if figure.tables:
-        blocks.append(Block(cell(CHARTS_CELL[0] - 1, col), [["Plotted data (copies of the run "
-                                                             "sheets; the charts use these)"]],
-                            "heading"))
-    widths = {"A": 14, "B": 30, "C": 6, "D": 3, **chart_area_widths(CHARTS_CELL[1]),
-              column_letter(GAINS_COL): 34,
-              column_letter(GAINS_COL + 1): 7, column_letter(GAINS_COL + 2): 14}
-    if figure.gains is not None:
-        widths.update({column_letter(GAINS_COL + 3 + i): 12
-                       for i in range(len(figure.gains.runs))})
-    for table in figure.tables:
-        blocks += table.blocks(CHARTS_CELL[0], col)
-        placed.append((table, CHARTS_CELL[0], col))
-        widths.update({column_letter(c): 12 for c in range(col, col + len(table.keys))})
-        col += len(table.keys) + 1
-    buttons = [ButtonSpec("Plot", "plot", "A3"), ButtonSpec("Delete", "delete", "B3")]
-    last_row = CHARTS_CELL[0] + chart_area_rows(kind)
-    last_col = CHARTS_CELL[1] + CHARTS_PER_ROW * CHART_COLUMNS - 1
-    if figure.gains is not None and figure.gains.runs:
-        last_col = GAINS_COL + 2 + len(figure.gains.runs)
-    return SheetSpec(name, blocks, formats, {}, widths,
-                     chart_specs(name, kind, placed, CHARTS_CELL), buttons,
-                     print_area=f"A1:{cell(last_row, last_col)}")
+    for t in tables:
+        blocks += t.blocks(COMPARISON_ROW, col)
+        placed.append((t, COMPARISON_ROW, col))
+        body0, body1 = COMPARISON_ROW + 3, COMPARISON_ROW + 2 + max(len(t.rows), 1)
+        for i, key in enumerate(t.keys):
+            letter = column_letter(col + i)
+            formats[f"{letter}{body0}:{letter}{body1}"] = quantity(key).fmt
+        col += len(t.keys) + 1
+    charts = chart_specs(name, kind, placed, CHARTS_CELL, FIGURE_GRID, always_legend=True)
+    last_row = max(CHARTS_CELL[0] + FIGURE_GRID.rows(len(charts)), RUNS_ROW + 2 + len(figure.runs),
+                   COMPARISON_ROW + 3 + (len(table.rows) if tables else 0))
+    widths = {**FIGURE_GRID.widths(CHARTS_CELL[1]), column_letter(PLOT_COL + 2): COMMENT_WIDTH,
+              column_letter(CHARTS_CELL[1] - 1): 2.0, column_letter(grid_end_col): 2.0}
+    buttons = [ButtonSpec("Plot", "plot", "A3"), ButtonSpec("Delete", "delete", "A3", BUTTON_GAP_PX)]
+    spec = SheetSpec(name, blocks, formats, {}, widths, charts, buttons,
+                     print_areas=[f"A1:{cell(last_row, last_col)}"], row_heights={3: 27.0},
+                     freeze=cell(HEAD_ROWS + 1, 1))
+    return fit(spec)
 
 
 def _flag(value: Value, where: str) -> bool:
@@ -107,7 +214,7 @@ def _flag(value: Value, where: str) -> bool:
 
 
 def read_figure(kind: str, grid: Grid) -> Figure:
-    """The run list, data copies and gains found on a figure sheet's cells."""
+    """The run list, data copies and design values found on a figure sheet's cells."""
     name = FIGURE_SHEETS[kind]
     runs = []
     markers = find_marker(grid, RUNS_MARKER)
@@ -115,15 +222,26 @@ def read_figure(kind: str, grid: Grid) -> Figure:
         row, col = markers[0]
         r = row + 2
         while r <= len(grid) and len(grid[r - 1]) >= col and grid[r - 1][col - 1] not in (None, ""):
-            values = grid[r - 1] + [None, None, None]
-            runs.append(RunEntry(str(values[col - 1]).strip(),
-                                 "" if values[col] is None else str(values[col]),
-                                 _flag(values[col + 1], f"{name}!{cell(r, col + 2)}")))
+            name_, flag, date, comment = (list(grid[r - 1]) + [None] * 4)[col - 1:col + 3]
+            runs.append(RunEntry(str(name_).strip(), "" if comment is None else str(comment),
+                                 _flag(flag, f"{name}!{cell(r, col + 1)}"),
+                                 "" if date is None else str(date)))
             r += 1
     tables = [t for t, _, _ in read_data_tables(grid) if t.kind == kind]
-    return Figure(kind, runs, tables, read_gains_table(grid))
+    found = read_keyed_table(grid, COMPARISON_MARKER)
+    summaries = {}
+    if found is not None:
+        summaries = {run: dict(values) for run, values in found.values.items()
+                     if not run.startswith(DIFF)}
+    return Figure(kind, runs, tables, summaries)
+
+
+def run_summary(grid: Grid) -> dict[str, Value] | None:
+    """A run sheet's design values as comparison rows, or None when it has none."""
+    design = read_keyed_table(grid, DESIGN_MARKER)
+    return summary_of(design) if design is not None else None
 
 
 def plotted_copy(table: DataTable) -> DataTable:
     """The part of a run's per-step table a figure sheet keeps: x and charted keys."""
-    return table.subset(graph_keys(table.kind))
+    return table.subset(RUN_KINDS[table.kind].graph_keys())

@@ -4,9 +4,9 @@ Used by the LibreOffice import test and to make docs/figure_vertical.png::
 
     python -m addin.sheets.libreoffice RESULTS.xlsx "Vertical figure" docs/figure_vertical.png
 
-Needs ``soffice`` (Debian: libreoffice-calc-nogui) and, for PNG, ``pdftoppm``
-(Debian: poppler-utils). The sheet is rendered through its print area (one landscape
-page, see ``addin.sheets.figures``).
+Needs ``soffice`` (Debian: libreoffice-calc-nogui) and, for PNG, ``pdftoppm`` and
+``pdfinfo`` (Debian: poppler-utils). A sheet is rendered as it prints: through its print
+areas, landscape, one PNG per page (``render_sheet_pngs``).
 """
 
 from __future__ import annotations
@@ -47,15 +47,17 @@ def convert(source: Path, fmt: str, outdir: Path, timeout_s: float = 180) -> Pat
     return target
 
 
-def render_sheet_png(workbook: Path, sheet: str, png: Path, dpi: int = 150) -> Path:
-    """PNG of one sheet of ``workbook`` as LibreOffice prints it (first page), cropped to
-    its content."""
+def render_sheet_pngs(workbook: Path, sheet: str, stem: Path, dpi: int = 150) -> list[Path]:
+    """PNGs of one sheet of ``workbook`` as LibreOffice prints it, one per page
+    (``<stem>-1.png``, ``<stem>-2.png``, ...), each cropped to its content."""
     import openpyxl
 
     from addin.sheets.render_openpyxl import restore_charts
 
     if shutil.which("pdftoppm") is None:
         raise WorkbookError("pdftoppm (poppler-utils) is not installed")
+    stem = Path(stem)
+    out = []
     with tempfile.TemporaryDirectory() as tmp:
         wb = openpyxl.load_workbook(workbook)
         if sheet not in wb.sheetnames:
@@ -67,23 +69,43 @@ def render_sheet_png(workbook: Path, sheet: str, png: Path, dpi: int = 150) -> P
         single = Path(tmp) / "sheet.xlsx"
         wb.save(single)
         pdf = convert(single, "pdf", Path(tmp))
-        x, y, w, h = _content_box(pdf, Path(tmp), dpi)
-        stem = Path(tmp) / "page"
-        subprocess.run(["pdftoppm", "-png", "-r", str(dpi), "-f", "1", "-l", "1",
-                        "-x", str(x), "-y", str(y), "-W", str(w), "-H", str(h),
-                        "-singlefile", str(pdf), str(stem)], check=True, timeout=120)
-        shutil.move(str(stem) + ".png", png)
-    return Path(png)
+        for page in range(1, pdf_pages(pdf) + 1):
+            x, y, w, h = _content_box(pdf, Path(tmp), dpi, page)
+            part = Path(tmp) / f"page{page}"
+            subprocess.run(["pdftoppm", "-png", "-r", str(dpi), "-f", str(page), "-l", str(page),
+                            "-x", str(x), "-y", str(y), "-W", str(w), "-H", str(h),
+                            "-singlefile", str(pdf), str(part)], check=True, timeout=120)
+            target = stem.with_name(f"{stem.name}-{page}.png")
+            shutil.move(str(part) + ".png", target)
+            out.append(target)
+    return out
 
 
-def _content_box(pdf: Path, tmp: Path, dpi: int, margin: int = 12) -> tuple[int, int, int, int]:
-    """Pixel box (x, y, width, height) at ``dpi`` around everything not white on page 1.
+def render_sheet_png(workbook: Path, sheet: str, png: Path, dpi: int = 150) -> Path:
+    """PNG of the first printed page of one sheet of ``workbook``, cropped to its content."""
+    png = Path(png)
+    pages = render_sheet_pngs(workbook, sheet, png.with_suffix(""), dpi)
+    shutil.move(str(pages[0]), png)
+    for extra in pages[1:]:
+        extra.unlink()
+    return png
+
+
+def pdf_pages(pdf: Path) -> int:
+    """Number of pages of ``pdf`` (poppler's pdfinfo)."""
+    done = subprocess.run(["pdfinfo", str(pdf)], capture_output=True, text=True, timeout=60, check=True)
+    return int(re.search(r"^Pages:\s+(\d+)", done.stdout, re.MULTILINE).group(1))
+
+
+def _content_box(pdf: Path, tmp: Path, dpi: int, page: int = 1,
+                 margin: int = 12) -> tuple[int, int, int, int]:
+    """Pixel box (x, y, width, height) at ``dpi`` around everything not white on ``page``.
 
     Found on a greyscale PGM rendering (a header line, then one byte per pixel).
     """
     stem = tmp / "probe"
-    subprocess.run(["pdftoppm", "-gray", "-r", str(dpi), "-f", "1", "-l", "1", "-singlefile",
-                    str(pdf), str(stem)], check=True, timeout=120)
+    subprocess.run(["pdftoppm", "-gray", "-r", str(dpi), "-f", str(page), "-l", str(page),
+                    "-singlefile", str(pdf), str(stem)], check=True, timeout=120)
     data = (tmp / "probe.pgm").read_bytes()
     header = re.match(rb"P5\s+(\d+)\s+(\d+)\s+\d+\s", data)
     width, height = int(header.group(1)), int(header.group(2))

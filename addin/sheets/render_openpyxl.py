@@ -1,9 +1,12 @@
 """The headless renderer: draw a :class:`addin.sheets.spec.SheetSpec` with openpyxl.
 
-Charts become native Excel XY scatter charts (``openpyxl.chart.ScatterChart``), lines
-without markers, axes titled with units and crossing at the lower-left corner of the
-plot so negative travel does not put the axis labels into the middle of the chart; axis
-numbers in the General format (not the cells' fixed decimals).
+Follows the conventions of ``addin.sheets.spec``: cell styles (``input`` is Excel's
+built-in "Input" cell style), number formats, notes, column widths and row heights,
+frozen panes, print areas (landscape, fitted to pages), data validation, and native
+XY scatter charts (``openpyxl.chart.ScatterChart``): lines without markers, two-cell
+anchored so they move and size with their cells, axes with the spec's limits, major
+units and label formats, gridlines both ways, the y axis drawn as a dark line at the
+design position, the x axis at the bottom and the axis labels at the low edges.
 
 openpyxl does not keep charts faithfully when it loads a file (depending on the version
 it drops them or reads back an approximation), so ``restore_charts`` replaces every chart
@@ -14,14 +17,22 @@ of the tool's run and figure sheets with charts rebuilt from the sheets' own tab
 from __future__ import annotations
 
 from openpyxl.chart import ScatterChart, Series
+from openpyxl.chart.axis import ChartLines
 from openpyxl.chart.data_source import NumFmt
+from openpyxl.chart.shapes import GraphicalProperties
+from openpyxl.chart.text import RichText, Text
+from openpyxl.chart.title import Title
 from openpyxl.comments import Comment
-from openpyxl.styles import Border, Font, PatternFill, Side
+from openpyxl.drawing.line import LineProperties
+from openpyxl.drawing.spreadsheet_drawing import AnchorMarker, TwoCellAnchor
+from openpyxl.drawing.text import CharacterProperties, Paragraph, ParagraphProperties, RegularTextRun
+from openpyxl.styles import Alignment, Border, Font, PatternFill, Side
 from openpyxl.workbook import Workbook
+from openpyxl.worksheet.datavalidation import DataValidation
 from openpyxl.worksheet.worksheet import Worksheet
 
 from addin.sheets.charts import charts_for_grid
-from addin.sheets.spec import Block, ChartSpec, SheetSpec, parse_cell
+from addin.sheets.spec import WRAPPED, AxisSpec, Block, ChartSpec, SheetSpec, Validation, parse_cell
 from addin.sheets.tables import CHARTS_MARKER, find_marker
 from addin.templateio.template import sheet_grid
 
@@ -31,9 +42,15 @@ _FONTS = {
     "header": Font(bold=True),
     "key": Font(size=8, color="808080"),
     "warning": Font(bold=True, color="C00000"),
+    "note": Font(italic=True, color="595959"),
+    "good": Font(bold=True, color="006100"),
 }
 _HEADER_FILL = PatternFill("solid", fgColor="D9E1F2")
 _HEADER_BORDER = Border(bottom=Side(style="thin"))
+_WRAP = Alignment(wrap_text=True)
+_INDENT = Alignment(indent=1)
+_AXIS_LINE = "404040"
+_GRID_LINE = "D9D9D9"
 
 
 def render_sheet(wb: Workbook, spec: SheetSpec) -> Worksheet:
@@ -51,6 +68,8 @@ def render_sheet(wb: Workbook, spec: SheetSpec) -> Worksheet:
     # name ties it to its document module in the VBA project: keep both with the sheet.
     ws.legacy_drawing = legacy_drawing
     ws.sheet_properties.codeName = code_name
+    ws.sheet_format.defaultRowHeight = 15
+    ws.sheet_format.customHeight = True
     write_blocks(ws, spec.blocks)
     for ref, fmt in spec.number_formats.items():
         for row in ws[ref] if ":" in ref else ((ws[ref],),):
@@ -62,11 +81,13 @@ def render_sheet(wb: Workbook, spec: SheetSpec) -> Worksheet:
         ws[ref].comment = note
     for letter, width in spec.column_widths.items():
         ws.column_dimensions[letter].width = width
-    if spec.print_area:
-        ws.print_area = spec.print_area
-        ws.page_setup.orientation = "landscape"
-        ws.page_setup.fitToWidth = ws.page_setup.fitToHeight = 1
-        ws.sheet_properties.pageSetUpPr.fitToPage = True
+    for row, height in spec.row_heights.items():
+        ws.row_dimensions[row].height = height
+    if spec.freeze:
+        ws.freeze_panes = spec.freeze
+    for rule in spec.validations:
+        ws.add_data_validation(_validation(rule))
+    _page_setup(ws, spec)
     render_charts(ws, spec.charts)
     return ws
 
@@ -81,27 +102,89 @@ def write_blocks(ws: Worksheet, blocks: list[Block]) -> None:
                 c.value = value
                 if isinstance(value, str) and value.startswith("="):
                     c.data_type = "s"
+                if block.style == "input":
+                    c.style = "Input"
                 if block.style in _FONTS:
                     c.font = _FONTS[block.style]
                 if block.style == "header":
                     c.fill, c.border = _HEADER_FILL, _HEADER_BORDER
+                if block.style in WRAPPED:
+                    c.alignment = _WRAP
+                elif block.style == "note":
+                    c.alignment = _INDENT
+
+
+def _validation(rule: Validation) -> DataValidation:
+    if rule.kind == "list":
+        dv = DataValidation(type="list", formula1='"' + ",".join(rule.choices) + '"')
+    else:
+        lo, hi = rule.minimum, rule.maximum
+        if lo is not None and hi is not None:
+            dv = DataValidation(type=rule.kind, operator="between", formula1=f"{lo:.15g}",
+                                formula2=f"{hi:.15g}")
+        elif lo is not None:
+            dv = DataValidation(type=rule.kind, operator="greaterThanOrEqual", formula1=f"{lo:.15g}")
+        else:
+            dv = DataValidation(type=rule.kind, operator="lessThanOrEqual", formula1=f"{hi:.15g}")
+    dv.allow_blank = True
+    dv.showErrorMessage = dv.showInputMessage = True
+    dv.errorStyle = "stop"
+    dv.promptTitle, dv.prompt = rule.title[:32], rule.prompt[:255]
+    dv.errorTitle, dv.error = rule.title[:32], rule.error[:255]
+    dv.add(rule.ref)
+    return dv
+
+
+def _page_setup(ws: Worksheet, spec: SheetSpec) -> None:
+    if not spec.print_areas:
+        return
+    ws.print_area = spec.print_areas
+    ws.page_setup.orientation = "landscape"
+    ws.page_setup.fitToWidth, ws.page_setup.fitToHeight = spec.fit_pages
+    ws.sheet_properties.pageSetUpPr.fitToPage = True
+    ws.print_options.horizontalCentered = True
+    ws.page_margins.left = ws.page_margins.right = 0.5
+    ws.page_margins.top = ws.page_margins.bottom = 0.6
+
+
+def _title(text: str, size: int = 11) -> Title:
+    """A chart or axis title: the first line bold at ``size`` pt, further lines 9 pt."""
+    paragraphs = []
+    for i, line in enumerate(text.split("\n")):
+        props = CharacterProperties(sz=(size if i == 0 else 9) * 100, b=(i == 0))
+        paragraphs.append(Paragraph(pPr=ParagraphProperties(defRPr=props),
+                                    r=[RegularTextRun(rPr=props, t=line)]))
+    return Title(tx=Text(rich=RichText(p=paragraphs)), overlay=False)
+
+
+def _axis(axis, spec: AxisSpec, title_size: int = 9) -> None:
+    axis.title = _title(spec.title, title_size)
+    axis.delete = False
+    axis.numFmt = NumFmt(formatCode=spec.number_format, sourceLinked=False)
+    axis.majorGridlines = ChartLines(spPr=GraphicalProperties(ln=LineProperties(solidFill=_GRID_LINE)))
+    axis.tickLblPos = "low"
+    if spec.lo is not None:
+        axis.scaling.min, axis.scaling.max = spec.lo, spec.hi
+        axis.majorUnit = spec.major
+    text = CharacterProperties(sz=800)
+    axis.txPr = RichText(p=[Paragraph(pPr=ParagraphProperties(defRPr=text), endParaRPr=text)])
 
 
 def render_charts(ws: Worksheet, charts: list[ChartSpec]) -> None:
     """Add every chart of ``charts`` to ``ws``."""
     for spec in charts:
         chart = ScatterChart()
-        chart.title = spec.title
+        chart.title = _title(spec.title)
         chart.style = 2
-        chart.width, chart.height = spec.width_cm, spec.height_cm
-        chart.x_axis.title = spec.x_title
-        chart.y_axis.title = spec.y_title
-        for axis in (chart.x_axis, chart.y_axis):
-            axis.delete = False
-            axis.crosses = "min"
-            axis.numFmt = NumFmt(formatCode="General", sourceLinked=False)
-        chart.x_axis.axPos = "b"
-        chart.x_axis.majorGridlines = None
+        _axis(chart.x_axis, spec.x)
+        _axis(chart.y_axis, spec.y)
+        chart.x_axis.axPos, chart.y_axis.axPos = "b", "l"
+        chart.x_axis.crosses = "min"           # the x axis at the bottom of the plot
+        if spec.design_x is not None:          # the y axis at the design position
+            chart.y_axis.crossesAt = spec.design_x
+            chart.y_axis.spPr = GraphicalProperties(ln=LineProperties(solidFill=_AXIS_LINE, w=15875))
+        else:
+            chart.y_axis.crosses = "min"
         if not spec.show_legend:
             chart.legend = None
         else:
@@ -111,8 +194,13 @@ def render_charts(ws: Worksheet, charts: list[ChartSpec]) -> None:
             series.marker.symbol = "none"
             series.smooth = False
             series.graphicalProperties.line.width = 19050  # 1.5 pt in EMU
+            if s.dashed:
+                series.graphicalProperties.line.dashStyle = "dash"
             chart.series.append(series)
-        ws.add_chart(chart, spec.anchor)
+        (r0, c0), (r1, c1) = parse_cell(spec.anchor), parse_cell(spec.end)
+        chart.anchor = TwoCellAnchor(editAs="twoCell", _from=AnchorMarker(col=c0 - 1, row=r0 - 1),
+                                     to=AnchorMarker(col=c1 - 1, row=r1 - 1))
+        ws.add_chart(chart)
 
 
 def restore_charts(wb: Workbook) -> int:

@@ -3,48 +3,62 @@
 Name: finish time and kind, ``"13 05 01 v"`` (vertical) / ``"13 05 01 s"`` (steering),
 ``"13 05 01 v2"``, ``"... v3"`` when that name is taken (two runs in the same second).
 
-Layout (rows grow with the content, the markers of ``addin.sheets.tables`` find it again)::
+Layout (rows 1-6 stay in view; the markers of ``addin.sheets.tables`` find it again)::
 
-    A1   title
-    A3   run summary: run, kind, finished, comment, frame, side, result, largest residual
-    A12  "Settings" (setting, value, unit, key)    F12 "Input hardpoints" (name, code,
-         X, Y, Z in the input frame, incl. the derived hp20/hp21/hp46)   L12 "Gains"
-    Q1   "Charts": the thesis's graphs of this run (``addin.sheets.charts``), right of the above
-    ...  below both, "Per-step results": travel, every characteristic, residual, every
-         solved hardpoint (x, y, z per code, input frame, mm); one row per step
+    A1 title | A2 date, time and comment | A3 result: complete / stopped, largest residual
+    against the tolerance | A4 the sheet's frame and where the signs are | A5 what changed
+    since the previous run of the same kind
+    A6   "Charts": the graphs of the run kind (``addin.sheets.kinds``), 3 across; each
+         title gives the value at design and the gain
+    E4   "Design values and signs": per characteristic (key, name, unit) its value at
+         design next to its gain (steering: at design and at both ends of the rack), and
+         what + means; below it the settings (key, name, value, unit), the input
+         hardpoints (code, name, x, y, z) and the list of changes
+    then "Per-step results" (header in rows 4-6): x, every characteristic, residual,
+         every solved hardpoint (x, y, z per code, mm); one row per step, x = 0 included
 
-Quantities and units are the engine's (``engine.CHARACTERISTICS``, ``engine.GAIN_UNITS``):
-ISO 8855 signs for characteristics, points in the frame the design was given in.
+Every number on the sheet is in the frame of the hardpoints (``Run.frame``): a
+characteristic that is a component along X or Y (wheel-centre X, rack travel) is turned
+from the engine's ISO value into that frame (``addin.sheets.kinds``). Printing: the title
+and charts on one landscape page, the design values and the per-step table (without the
+solved hardpoint coordinates) on a second.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from datetime import datetime
 
-from addin.sheets.charts import chart_area_rows, chart_area_widths, chart_specs
-from addin.sheets.spec import Block, SheetSpec, Value, cell, column_letter
-from addin.sheets.tables import CHARTS_MARKER, X_KEYS, DataTable, GainsTable
+import engine
 
-KIND_LETTER = {"vertical": "v", "steering": "s"}
-X_LABELS = {"travel_mm": "Wheel travel [mm]", "rack_mm": "Rack travel [mm]"}
+from addin.sheets.charts import RUN_GRID, chart_specs
+from addin.sheets.kinds import (FRAME_NAMES, MISSING, RUN_KINDS, WHOLE_RUN, RunKind, gain_format,
+                                quantity)
+from addin.sheets.layout import fit
+from addin.sheets.spec import Block, SheetSpec, Value, cell, column_letter
+from addin.sheets.tables import (CHARTS_MARKER, DESIGN_MARKER, DataTable, Grid, KeyedTable,
+                                 read_data_tables)
+
+KIND_LETTER = {name: kind.letter for name, kind in RUN_KINDS.items()}
 DERIVED_NAMES = {"hp20": "Spindle axis point (derived)", "hp21": "Tyre contact point (derived)",
                  "hp46": "Auxiliary point (derived)"}
-FRAME_TEXT = {"cevt": "cevt: CEVT design axes, X rearward, Y right, Z up (mm)",
-              "iso": "iso: ISO 8855, X forward, Y left, Z up (mm)"}
-TOP_ROW = 12
-CHARTS_CELL = (1, 17)   # "Charts" heading at Q1, the chart grid right of the summary
-#: Gains the engine gives that are not characteristics of their own.
-GAIN_LABELS = {"anti_dive_pct": "Anti-dive", "anti_lift_pct": "Anti-lift"}
+SETTINGS_MARKER = "Settings"
+HARDPOINTS_MARKER = "Input hardpoints"
+CHANGES_MARKER = "Changes since the previous run"
+HEAD_ROWS = 6              # rows 1-6 stay in view (frozen)
+TABLE_ROW = 4              # marker row of the design-value and per-step tables
+CHARTS_CELL = (HEAD_ROWS, 1)
+STACK_COL = 5              # column E: design values, settings, hardpoints, changes
 
 
 @dataclass(frozen=True)
 class Run:
     """Everything a run sheet shows, as plain values.
 
-    ``settings``: rows (label, value, unit, key); ``hardpoints``: rows (name, code, x, y, z)
-    in the input frame; ``result``: the engine result's ``to_dict()``; ``labels``: key ->
-    "Label [unit]" for every characteristic; ``gain_units``: gain key -> unit.
+    ``settings``: rows (label, value, unit, key); ``hardpoints``: rows (name, code, x, y,
+    z) in the input frame; ``result``: the engine result's ``to_dict()`` (ISO signs);
+    ``side``: "left" or "right" (the design wheel); ``previous``: the run the changes
+    are counted from (None for the first run of its kind); ``changes``: what changed.
     """
 
     name: str
@@ -56,8 +70,12 @@ class Run:
     settings: list[tuple[str, Value, str, str]]
     hardpoints: list[tuple[str, str, float, float, float]]
     result: dict
-    labels: dict[str, str]
-    gain_units: dict[str, str]
+    previous: str | None = None
+    changes: list[str] = field(default_factory=list)
+
+    @property
+    def setting(self) -> dict[str, Value]:
+        return {key: value for _, value, _, key in self.settings}
 
 
 def run_sheet_name(finished: datetime, kind: str, taken) -> str:
@@ -75,85 +93,244 @@ def _float(value) -> float | None:
     return None if value is None else float(value)
 
 
+def x_range(kind: RunKind, settings: dict[str, Value], frame: str) -> tuple[float, float]:
+    """The run's x axis range in the sheet's frame."""
+    q = quantity(kind.x_key)
+    lo, hi = (q.in_frame(v, frame) for v in kind.x_range(settings))
+    return min(lo, hi), max(lo, hi)
+
+
 def results_table(run: Run) -> DataTable:
-    """The per-step table: x, every characteristic, residual, every solved point."""
-    res = run.result
-    x_key = X_KEYS[run.kind]
-    keys, labels, columns = [x_key], [X_LABELS[x_key]], [res[x_key]]
-    for key, values in res["characteristics"].items():
-        keys.append(key)
-        labels.append(run.labels.get(key, key))
-        columns.append(values)
-    keys.append("residual_mm")
-    labels.append("Constraint residual [mm]")
-    columns.append(res["residual_mm"])
-    for code, xyz in res["points"].items():
+    """The per-step table in the run's frame: x, every characteristic, residual, every
+    solved point; rows in increasing x."""
+    res, kind = run.result, RUN_KINDS[run.kind]
+    columns = [(kind.x_key, res[kind.x_key])]         # ISO signs: turned into the frame
+    columns += list(res["characteristics"].items())
+    columns.append(("residual_mm", res["residual_mm"]))
+    iso = len(columns)
+    for code, xyz in res["points"].items():           # already in the input frame
         for i, axis in enumerate("xyz"):
-            keys.append(f"{code}_{axis}")
-            labels.append(f"{code} {axis.upper()} [mm]")
-            columns.append([p[i] for p in xyz])
-    n = len(res[x_key])
-    rows = [[_float(col[i]) if i < len(col) else None for col in columns] for i in range(n)]
-    return DataTable(run.name, run.kind, run.comment, keys, labels, rows)
+            columns.append((f"{code}_{axis}", [p[i] for p in xyz]))
+    keys = [k for k, _ in columns]
+    labels = [quantity(k).heading for k in keys]
+    n = len(res[kind.x_key])
+    rows = [[quantity(k).in_frame(_float(col[i]) if i < len(col) else None,
+                                  run.frame if j < iso else "iso")
+             for j, (k, col) in enumerate(columns)] for i in range(n)]
+    rows.sort(key=lambda r: r[0])
+    return DataTable(run.name, run.kind, run.comment, keys, labels, rows, run.frame, run.side,
+                     x_range(kind, run.setting, run.frame))
 
 
-def gains_table(run: Run) -> GainsTable:
-    """The run's gains with labels and units (empty for steering)."""
-    rows, values = [], {}
-    for key, value in run.result.get("gains", {}).items():
-        unit = run.gain_units.get(key, "-")
-        label = GAIN_LABELS.get(key) or run.labels.get(key, key).rpartition(" [")[0] or key
-        if unit.endswith("/m"):
-            label += " gain"
-        rows.append((key, label, unit))
-        values[key] = _float(value)
-    return GainsTable([run.name], rows, {run.name: values})
+def design_table(run: Run, table: DataTable) -> tuple[KeyedTable, dict, dict[str, str]]:
+    """The design-value table: (table, shown text of missing values, cell formats by
+    (row key, column key))."""
+    kind = RUN_KINDS[run.kind]
+    gains = run.result.get("gains", {})
+    lo, hi = table.x_range or (None, None)
+    rows, values, missing, formats = [], {c.key: {} for c in kind.columns}, {}, {}
+    for key in kind.summary_keys:
+        if key not in table.keys and key not in gains:
+            continue
+        q = quantity(key)
+        if key in WHOLE_RUN:
+            words, summed = WHOLE_RUN[key]
+            numbers = [v for v in table.column(key) if isinstance(v, (int, float))]
+            first = kind.columns[0].key
+            rows.append((key, [f"{q.label}{words}", q.unit]))
+            values[first][key] = summed(numbers) if numbers else None
+            formats[(key, first)] = q.fmt
+            continue
+        rows.append((key, [q.label, q.unit]))
+        for column in kind.columns:
+            value = None
+            if column.source == "design":
+                value = table.at_x(key, 0.0) if key in table.keys else gains.get(key)
+            elif column.source in ("min", "max") and key in table.keys and table.rows:
+                value = table.column(key)[0 if column.source == "min" else -1]
+            elif column.source == "gain" and engine.GAIN_UNITS.get(key, "").endswith("/m"):
+                value = gains.get(key)
+                formats[(key, column.key)] = gain_format(value)
+            else:
+                continue
+            value = q.in_frame(_float(value), run.frame)
+            values[column.key][key] = value
+            formats.setdefault((key, column.key), q.fmt)
+            if value is None and column.source == "design" and key in MISSING:
+                missing[(key, column.key)] = MISSING[key]
+    headers = [(c.key, c.header(lo, hi) + (" [unit/m]" if c.source == "gain" else ""))
+               for c in kind.columns]
+    plus = {key: quantity(key).plus_in(run.frame) for key, _ in rows}
+    return (KeyedTable(DESIGN_MARKER, ("Characteristic", "Unit"), rows, headers, values, plus),
+            missing, formats)
 
 
-def _summary(run: Run) -> list[list[Value]]:
-    res = run.result
-    stopped = res.get("stopped")
-    if stopped:
-        where = next((f"{k} = {v:g}" for k, v in stopped.items() if k != "reason"), "")
-        outcome = f"stopped at {where}: {stopped['reason']}"
-    else:
-        outcome = "complete"
+def result_line(run: Run, table: DataTable) -> tuple[str, bool]:
+    """(text, passed): complete or where it stopped, and the largest residual against
+    the tolerance ("largest residual 1.8E-13 mm <= tolerance 1E-06 mm")."""
+    res, kind = run.result, RUN_KINDS[run.kind]
     residuals = [r for r in res["residual_mm"] if r is not None]
-    return [["Run", run.name], ["Kind", run.kind],
-            ["Finished", f"{run.finished:%Y-%m-%d %H:%M:%S}"], ["Comment", run.comment],
-            ["Frame", FRAME_TEXT.get(run.frame, run.frame)], ["Side", run.side],
-            ["Result", outcome],
-            ["Largest residual [mm]", max(residuals) if residuals else None]]
+    tol = run.setting.get("tolerance")
+    worst = max(residuals) if residuals else None
+    x = quantity(kind.x_key)
+    lo, hi = table.x_range or (0, 0)
+    steps = f"{len(table.rows)} steps over {x.label.lower()} {lo:g} .. {hi:g} {x.unit} (0 = design)"
+    stopped = res.get("stopped")
+    head = f"STOPPED: {stopped['reason']}; {steps}" if stopped else f"Complete: {steps}"
+    if worst is None:
+        return f"{head}. No step solved.", False
+    ok = tol is None or worst <= float(tol)
+    check = (f"largest residual {worst:.1E} mm {'<=' if ok else '>'} tolerance "
+             f"{float(tol):.0E} mm" if tol is not None else f"largest residual {worst:.1E} mm")
+    return f"{head}. {check}: {'pass' if ok else 'FAIL'}.", ok and not stopped
+
+
+def frame_line(frame: str) -> str:
+    return (f"Frame of every coordinate, displacement and travel on this sheet: {frame} "
+            f"({FRAME_NAMES.get(frame, frame)}), mm and deg. What + means: column '+ means' of "
+            "the design values and the axis titles.")
+
+
+def changes_line(run: Run) -> str:
+    if run.previous is None:
+        return f"First {run.kind} run: no earlier {run.kind} run to compare with."
+    return f"Changes since {run.previous}: " + ("; ".join(run.changes) or "none")
 
 
 def run_sheet_spec(run: Run) -> SheetSpec:
     """The complete run sheet of ``run``."""
     table = results_table(run)
-    blocks = [Block("A1", [[f"{run.kind.capitalize()} run {run.name}"]], "title"),
-              Block("A3", _summary(run)),
-              Block(cell(TOP_ROW, 1), [["Settings"]], "heading"),
-              Block(cell(TOP_ROW + 1, 1), [["Setting", "Value", "Unit", "Key"]], "header"),
-              Block(cell(TOP_ROW + 2, 1), [list(s) for s in run.settings]),
-              Block(cell(TOP_ROW, 6), [["Input hardpoints"]], "heading"),
-              Block(cell(TOP_ROW + 1, 6), [["Name", "Code", "X", "Y", "Z"]], "header"),
-              Block(cell(TOP_ROW + 2, 6), [list(h) for h in run.hardpoints])]
-    gains = gains_table(run)
-    if gains.rows:
-        blocks += gains.blocks(TOP_ROW, 12)
-    top_end = TOP_ROW + 2 + max(len(run.settings), len(run.hardpoints), len(gains.rows))
-    table_row = max(top_end, CHARTS_CELL[0] + chart_area_rows(run.kind)) + 3
-    blocks.append(Block(cell(*CHARTS_CELL), [[CHARTS_MARKER]], "heading"))
-    blocks += table.blocks(table_row, 1)
-    first, last = table_row + 3, table_row + 2 + max(len(table.rows), 1)
-    residual_col = column_letter(1 + table.column_offset("residual_mm"))
-    last_col = column_letter(len(table.keys))
-    formats = {f"A{first}:{last_col}{last}": "0.000", f"A{first}:A{last}": "0.00",
-               f"{residual_col}{first}:{residual_col}{last}": "0.00E+00",
-               f"H{TOP_ROW + 2}:J{TOP_ROW + 1 + len(run.hardpoints)}": "0.0"}
-    if gains.rows:
-        formats[f"O{TOP_ROW + 2}:O{TOP_ROW + 1 + len(gains.rows)}"] = "0.0000"
-    widths = {column_letter(c): 12.0 for c in range(1, len(table.keys) + 1)}
-    widths.update({"A": 24, "B": 16, "D": 22, "E": 3, "F": 28, "K": 3, "L": 40, "N": 16,
-                   "P": 3, **chart_area_widths(CHARTS_CELL[1])})
-    return SheetSpec(run.name, blocks, formats, {}, widths,
-                     chart_specs(run.name, run.kind, [(table, table_row, 1)], CHARTS_CELL))
+    summary, missing, cell_fmts = design_table(run, table)
+    text, ok = result_line(run, table)
+    comment = f" Comment: {run.comment}" if run.comment else ""
+    blocks = [Block("A1", [[f"{run.kind.capitalize()} run {run.name}"]], "title", fit=False),
+              Block("A2", [[f"Finished {run.finished:%Y-%m-%d %H:%M:%S}, {run.side} wheel."
+                            f"{comment}"]], fit=False),
+              Block("A3", [[text]], "good" if ok else "warning", fit=False),
+              Block("A4", [[frame_line(run.frame)]], "note", fit=False),
+              Block("A5", [[changes_line(run)]], fit=False),
+              Block(cell(*CHARTS_CELL), [[CHARTS_MARKER]], "heading", fit=False),
+              Block(cell(1, STACK_COL), [[f"{run.name}: design values and per-step results"]],
+                    "heading", fit=False)]
+    formats: dict[str, str] = {}
+    blocks += summary.blocks(TABLE_ROW, STACK_COL, missing)
+    first = TABLE_ROW + 3
+    for i, (key, _) in enumerate(summary.rows):
+        for column_key, _ in summary.columns:
+            fmt = cell_fmts.get((key, column_key))
+            if fmt:
+                formats[cell(first + i, summary.value_col(STACK_COL, column_key))] = fmt
+    row = first + len(summary.rows) + 1
+    blocks += [Block(cell(row, STACK_COL), [[SETTINGS_MARKER]], "heading", fit=False),
+               Block(cell(row + 1, STACK_COL), [["Key", "Setting", "Value", "Unit"]], "header"),
+               Block(cell(row + 2, STACK_COL), [[key] for _, _, _, key in run.settings], "key"),
+               Block(cell(row + 2, STACK_COL + 1),
+                     [[label, value, unit] for label, value, unit, _ in run.settings])]
+    row += 3 + len(run.settings)
+    blocks += [Block(cell(row, STACK_COL), [[HARDPOINTS_MARKER + f" [mm], {run.frame}"]], "heading",
+                     fit=False),
+               Block(cell(row + 1, STACK_COL), [["Code", "Name", "X", "Y", "Z"]], "header"),
+               Block(cell(row + 2, STACK_COL), [[code, name, x, y, z]
+                                                for name, code, x, y, z in run.hardpoints])]
+    xyz = f"{column_letter(STACK_COL + 2)}{row + 2}:{column_letter(STACK_COL + 4)}{row + 1 + len(run.hardpoints)}"
+    formats[xyz] = "0.0"
+    row += 3 + len(run.hardpoints)
+    blocks += [Block(cell(row, STACK_COL), [[CHANGES_MARKER]], "heading", fit=False),
+               Block(cell(row + 1, STACK_COL), [[changes_line(run)]] +
+                     [[f"  {c}"] for c in run.changes], fit=False)]
+    stack_end = row + 1 + len(run.changes)
+
+    step_col = STACK_COL + summary.width + 1
+    blocks += table.blocks(TABLE_ROW, step_col)
+    body0, body1 = TABLE_ROW + 3, TABLE_ROW + 2 + max(len(table.rows), 1)
+    for i, key in enumerate(table.keys):
+        letter = column_letter(step_col + i)
+        formats[f"{letter}{body0}:{letter}{body1}"] = quantity(key).fmt
+    last_char = step_col + table.keys.index("residual_mm")
+    widths = {**RUN_GRID.widths(CHARTS_CELL[1]), column_letter(STACK_COL - 1): 2.0,
+              column_letter(step_col - 1): 2.0}
+    charts = chart_specs(run.name, run.kind, [(table, TABLE_ROW, step_col)], CHARTS_CELL, RUN_GRID,
+                         summary.values.get("gain", {}))
+    chart_end = CHARTS_CELL[0] + RUN_GRID.rows(len(charts))
+    spec = SheetSpec(run.name, blocks, formats, {}, widths, charts,
+                     print_areas=[f"A1:{cell(chart_end, CHARTS_CELL[1] + RUN_GRID.per_row - 1)}",
+                                  f"{cell(1, STACK_COL)}:{cell(max(body1, stack_end), last_char)}"],
+                     freeze=cell(HEAD_ROWS + 1, 1))
+    return fit(spec)
+
+
+# --- reading a run sheet back: its inputs, for the changes of the next run ----------------
+
+def _table_below(grid: Grid, marker: str, width: int) -> list[list[Value]]:
+    """Rows of the table whose heading starts with ``marker`` (header skipped), up to
+    the first row with a blank first cell."""
+    found = [(r, c) for r, values in enumerate(grid, start=1) for c, v in enumerate(values, start=1)
+             if isinstance(v, str) and v.startswith(marker)]
+    if not found:
+        return []
+    row, col = found[0]
+    out = []
+    for values in grid[row + 1:]:
+        cells = (list(values) + [None] * (col + width))[col - 1:col - 1 + width]
+        if cells[0] in (None, ""):
+            break
+        out.append(cells)
+    return out
+
+
+def read_run_inputs(grid: Grid) -> tuple[dict[str, Value], dict[str, tuple[float, float, float]]]:
+    """(settings key -> value, code -> (x, y, z) in the run's frame) of a run sheet;
+    the derived points (hp20, hp21, hp46) are left out."""
+    settings = {str(row[0]): row[2] for row in _table_below(grid, SETTINGS_MARKER, 4)}
+    points = {}
+    for code, name, x, y, z in _table_below(grid, HARDPOINTS_MARKER, 5):
+        if isinstance(code, str) and code not in DERIVED_NAMES and all(
+                isinstance(v, (int, float)) for v in (x, y, z)):
+            points[code] = (float(x), float(y), float(z))
+    return settings, points
+
+
+def _show(value: Value) -> str:
+    if value is None or value == "":
+        return "blank"
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+def describe_changes(before: tuple[dict, dict], after: tuple[dict, dict],
+                     to_after_frame=None) -> list[str]:
+    """What changed from one run's inputs to the next: hardpoint moves ("hp12 z +10.0
+    mm"), added or removed points, settings ("static_toe_deg 0.04 -> 0.1").
+
+    ``before`` / ``after``: (settings, points) as ``read_run_inputs`` gives them;
+    ``to_after_frame(xyz)``: turns a point of ``before`` into the frame of ``after``
+    (when the frame setting changed).
+    """
+    (s0, p0), (s1, p1) = before, after
+    out = []
+    for code in sorted(set(p0) | set(p1), key=lambda c: (len(c), c)):
+        if code not in p0:
+            out.append(f"{code} added")
+        elif code not in p1:
+            out.append(f"{code} removed")
+        else:
+            old = to_after_frame(p0[code]) if to_after_frame else p0[code]
+            for axis, a, b in zip("xyz", old, p1[code]):
+                d = b - a
+                if abs(d) > 1e-9:
+                    shown = f"{d:+.1f}" if abs(d) >= 0.05 else f"{d:+.3g}"
+                    out.append(f"{code} {axis} {shown} mm")
+    for key in list(s1) + [k for k in s0 if k not in s1]:
+        a, b = s0.get(key), s1.get(key)
+        same = a == b or (isinstance(a, (int, float)) and isinstance(b, (int, float))
+                          and abs(float(a) - float(b)) <= 1e-12 * max(1.0, abs(float(a))))
+        if not same and not (a in (None, "") and b in (None, "")):
+            out.append(f"{key} {_show(a)} -> {_show(b)}")
+    return out
+
+
+def previous_run(grids: dict[str, Grid], names: list[str], kind: str) -> str | None:
+    """The last of ``names`` (in run order) that is a run sheet of ``kind`` in ``grids``."""
+    for name in reversed(names):
+        if name in grids and any(t.kind == kind for t, _, _ in read_data_tables(grids[name])):
+            return name
+    return None

@@ -5,7 +5,7 @@ built as a :class:`SheetSpec` by a pure function (``addin.sheets.toolbook``, ``a
 ``addin.sheets.figures``), then drawn by a renderer:
 
 * ``addin.sheets.render_openpyxl`` writes a spec into an openpyxl workbook (headless, CI);
-* the Excel side (xlwings, another module) draws the same spec into live Excel.
+* ``addin.excel.render`` (xlwings) draws the same spec into live Excel.
 
 A spec holds only plain data, so any renderer can draw it without knowing the domain:
 
@@ -13,22 +13,33 @@ A spec holds only plain data, so any renderer can draw it without knowing the do
 * cell values are ``str``, ``int``, ``float``, ``bool`` or ``None`` (blank). A spec never
   holds formulas: a string that starts with ``=`` is text and a renderer must write it
   as text (openpyxl: data_type ``"s"``; Excel: a leading apostrophe);
-* sizes of charts are centimetres; column widths are Excel character widths;
+* column widths are Excel character widths, row heights points;
 * ``Block.style`` is one name of :data:`STYLES`; how a style looks is up to the renderer.
 
 Conventions a renderer must follow:
 
 * every chart is an XY scatter chart drawn with straight lines and no markers, one line
-  per :class:`SeriesSpec`; x values from ``x_ref``, y values from ``y_ref``, both on
-  ``SeriesSpec.sheet``; the series' legend entry is ``SeriesSpec.name``;
-* axis titles are ``ChartSpec.x_title`` / ``ChartSpec.y_title`` (they carry the unit,
-  e.g. ``"Camber angle [deg]"``); the legend is shown when ``ChartSpec.show_legend``
-  (below the plot); axes cross at the lower-left corner (negative travel must not put
-  the axis into the middle), axis numbers in the General format;
-* ``ChartSpec.anchor`` is the cell under the chart's top-left corner;
-* ``ButtonSpec`` describes a form button of the Excel tool workbook (label, anchor and
-  the headless command it stands for, see ``addin.commands``); a headless renderer
-  leaves buttons out, since a file without VBA cannot run them.
+  per :class:`SeriesSpec` (dashed when ``SeriesSpec.dashed``); x values from ``x_ref``,
+  y values from ``y_ref``, both on ``SeriesSpec.sheet``; the legend entry is
+  ``SeriesSpec.name``; the legend is shown (below the plot) when ``ChartSpec.show_legend``;
+* each axis (:class:`AxisSpec`) has its title (with the unit, e.g. ``"Camber [deg]"``),
+  and, when given, exact limits, major unit and label number format; a value axis
+  without limits is scaled by the application. Vertical and horizontal major gridlines
+  are drawn. The x axis sits at the bottom of the plot; the y axis crosses the x axis
+  at ``ChartSpec.design_x`` (the design position, drawn as a dark line) when given,
+  else at the left edge; axis labels stay at the bottom and left edges;
+* a chart covers the cells from ``ChartSpec.anchor`` (its top-left cell) up to the
+  top-left corner of ``ChartSpec.end`` and moves and sizes with them;
+* ``SheetSpec.row_heights`` are points; ``header`` and ``wrap`` cells wrap their text;
+* ``SheetSpec.freeze``: the top-left cell of the scrolling pane (rows above and columns
+  left of it stay in view);
+* ``SheetSpec.print_areas`` print landscape, each area on its own page(s), the whole
+  sheet scaled to ``SheetSpec.fit_pages`` (pages wide, pages tall) per area;
+* ``SheetSpec.validations``: data validation of cells (:class:`Validation`);
+* ``ButtonSpec`` describes a form button of the Excel tool workbook (label, anchor, a
+  pixel offset right of the anchor's left edge, and the headless command it stands for,
+  see ``addin.commands``); a headless renderer leaves buttons out, since a file without
+  VBA cannot run them.
 """
 
 from __future__ import annotations
@@ -40,10 +51,16 @@ Value = str | int | float | bool | None
 
 #: Cell styles a :class:`Block` may ask for.
 #: ``title``: sheet title (large, bold); ``heading``: section heading (bold);
-#: ``header``: table header row (bold, shaded, bottom border); ``body``: plain;
+#: ``header``: table header row (bold, shaded, bottom border, wrapped); ``body``: plain;
 #: ``key``: machine key row of a data table (small, grey) - read back by the tool, so
-#: users should leave it alone; ``warning``: text that must stand out (bold, red).
-STYLES = ("title", "heading", "header", "body", "key", "warning")
+#: users should leave it alone; ``warning``: text that must stand out (bold, red);
+#: ``input``: a cell the user edits (Excel's built-in "Input" style); ``wrap``: plain
+#: text wrapped in its cell; ``note``: explanation (italic, grey, indented by one
+#: level); ``good``: a passed
+#: check (bold, green).
+STYLES = ("title", "heading", "header", "body", "key", "warning", "input", "wrap", "note", "good")
+#: Styles whose text wraps inside the cell.
+WRAPPED = ("header", "wrap")
 
 
 @dataclass(frozen=True)
@@ -51,16 +68,23 @@ class Block:
     """A rectangle of cell values whose top-left cell is ``anchor``.
 
     ``rows`` is a list of rows, each a list of values; rows may differ in length.
+    ``fit``: its cells set the widths of their columns (``addin.sheets.layout.fit``);
+    False for text that may run on over empty cells to its right (titles, notes).
     """
 
     anchor: str
     rows: list[list[Value]]
     style: str = "body"
+    fit: bool = True
 
     def __post_init__(self) -> None:
         if self.style not in STYLES:
             raise ValueError(f"unknown block style {self.style!r}; expected one of {STYLES}")
         parse_cell(self.anchor)
+
+    @property
+    def wraps(self) -> bool:
+        return self.style in WRAPPED
 
 
 @dataclass(frozen=True)
@@ -71,6 +95,7 @@ class SeriesSpec:
     sheet: str
     x_ref: str
     y_ref: str
+    dashed: bool = False
 
     @property
     def x_formula(self) -> str:
@@ -84,26 +109,70 @@ class SeriesSpec:
 
 
 @dataclass(frozen=True)
-class ChartSpec:
-    """A native XY scatter chart with titled axes (titles carry the units)."""
+class AxisSpec:
+    """A chart axis: title (with unit); limits, major unit and label format, or None
+    for the application's own scaling."""
 
     title: str
-    x_title: str
-    y_title: str
+    lo: float | None = None
+    hi: float | None = None
+    major: float | None = None
+    number_format: str = "General"
+
+
+@dataclass(frozen=True)
+class ChartSpec:
+    """A native XY scatter chart over the cells ``anchor`` .. (top-left of) ``end``."""
+
+    title: str
+    x: AxisSpec
+    y: AxisSpec
     anchor: str
+    end: str
     series: list[SeriesSpec]
-    width_cm: float = 13.0
-    height_cm: float = 8.0
     show_legend: bool = True
+    design_x: float | None = None
+
+    @property
+    def x_title(self) -> str:
+        return self.x.title
+
+    @property
+    def y_title(self) -> str:
+        return self.y.title
 
 
 @dataclass(frozen=True)
 class ButtonSpec:
-    """A form button of the Excel tool workbook running the headless command ``command``."""
+    """A form button of the Excel tool workbook running the headless command ``command``;
+    its left edge is ``dx_px`` pixels right of the left edge of the cell ``anchor``."""
 
     label: str
     command: str
     anchor: str
+    dx_px: int = 0
+
+
+@dataclass(frozen=True)
+class Validation:
+    """Data validation of the cells ``ref``: ``kind`` "list" (one of ``choices``),
+    "decimal" or "whole" (between ``minimum`` and ``maximum``, either may be None);
+    ``prompt`` is shown when the cell is selected, ``error`` when a value is refused."""
+
+    ref: str
+    kind: str
+    choices: tuple[str, ...] = ()
+    minimum: float | None = None
+    maximum: float | None = None
+    title: str = ""
+    prompt: str = ""
+    error: str = ""
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("list", "decimal", "whole"):
+            raise ValueError(f"unknown validation kind {self.kind!r}")
+        if self.kind == "list" and not self.choices:
+            raise ValueError("a list validation needs choices")
 
 
 @dataclass
@@ -113,7 +182,11 @@ class SheetSpec:
     ``number_formats`` maps A1 ranges to Excel number formats (``"0.000"``);
     ``notes`` maps cells to the text of a cell note (comment);
     ``column_widths`` maps column letters to widths in Excel character units;
-    ``print_area`` (A1 range or None) is printed fitted onto one landscape page.
+    ``row_heights`` maps 1-based rows to heights in points;
+    ``freeze``: top-left cell of the scrolling pane, or None;
+    ``print_areas``: A1 ranges printed landscape, each on its own page(s), scaled to
+    ``fit_pages`` = (pages wide, pages tall);
+    ``validations``: data validation rules.
     """
 
     name: str
@@ -123,7 +196,11 @@ class SheetSpec:
     column_widths: dict[str, float] = field(default_factory=dict)
     charts: list[ChartSpec] = field(default_factory=list)
     buttons: list[ButtonSpec] = field(default_factory=list)
-    print_area: str | None = None
+    print_areas: list[str] = field(default_factory=list)
+    row_heights: dict[int, float] = field(default_factory=dict)
+    freeze: str | None = None
+    fit_pages: tuple[int, int] = (1, 1)
+    validations: list[Validation] = field(default_factory=list)
 
 
 # --- A1 helpers (1-based rows and columns) -------------------------------------------

@@ -5,41 +5,50 @@ whose charts openpyxl has forgotten) can rebuild every chart from the cells alon
 
 Per-step results table (:class:`DataTable`), anchored at its marker cell (row r, col c)::
 
-    r     | "Per-step results" | <run name> | <kind> | <comment>
+    r     | "Per-step results" | | | run | kind | frame | side | x from | x to | comment
     r+1   | key row:   travel_mm | camber_deg | ...      (machine keys, style "key")
-    r+2   | label row: Wheel travel [mm] | Camber angle [deg] | ...   (style "header")
+    r+2   | label row: Wheel travel [mm] | Camber [deg] | ...   (style "header")
     r+3.. | one row per step; the table ends at the first blank cell in column c
 
-The first key is the x quantity: ``travel_mm`` (vertical, mm, + bump) or ``rack_mm``
-(steering, mm, + towards vehicle left). Units are those of ``engine.CHARACTERISTICS``.
+The first key is the x quantity of the run kind (``addin.sheets.kinds``); every number
+is in the table's frame (``cevt`` or ``iso``); "x from" / "x to" is the travel range
+the run was asked for (the charts' x axis). ``side`` is the design wheel ("left").
 
-Gains table (:class:`GainsTable`), anchored at its marker cell::
+Keyed table (:class:`KeyedTable`: the design-value table of a run sheet, the comparison
+table of a figure sheet), anchored at its marker cell::
 
-    r     | "Gains"
-    r+1   | "Gain" | "Unit" | "Key" | <run 1> | <run 2> ...
-    r+2.. | label | unit | key | value | value ...   (ends at the first blank label)
+    r     | <marker>
+    r+1   | key row: #key | #label | #unit | <column key> ... | #plus
+    r+2   | header:  Key | Characteristic | Unit | <column header> ... | + means
+    r+3.. | row key | label | unit | value ... | sign text   (ends at the first blank row key)
 
-The marker ``"Charts"`` is the heading above a sheet's chart grid (see ``addin.sheets.charts``).
+The marker ``"Charts"`` is the heading above a sheet's chart grid (``addin.sheets.charts``).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
+from addin.sheets.kinds import KINDS, quantity
 from addin.sheets.spec import Block, Value, cell
 
 RESULTS_MARKER = "Per-step results"
-GAINS_MARKER = "Gains"
+RUNS_MARKER = "Runs"
+DESIGN_MARKER = "Design values and signs"
+COMPARISON_MARKER = "Comparison of the plotted runs"
 CHARTS_MARKER = "Charts"
-KINDS = ("vertical", "steering")
-X_KEYS = {"vertical": "travel_mm", "steering": "rack_mm"}
+META_OFFSET = 3     # metadata cells of a data table start 3 columns right of its marker
 
 Grid = list[list[Value]]
 
 
 @dataclass
 class DataTable:
-    """One run's per-step table: ``keys[0]`` is the x key, rows hold one step each."""
+    """One run's per-step table: ``keys[0]`` is the x key, rows hold one step each.
+
+    ``frame``: frame of every number in it; ``side``: the design wheel ("left"/"right");
+    ``x_range``: the travel range the run was asked for (lo, hi).
+    """
 
     run: str
     kind: str
@@ -47,6 +56,9 @@ class DataTable:
     keys: list[str]
     labels: list[str]
     rows: list[list[Value]]
+    frame: str = "iso"
+    side: str = ""
+    x_range: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
@@ -62,18 +74,49 @@ class DataTable:
         """0-based column of ``key`` counted from the marker column."""
         return self.keys.index(key)
 
+    def column(self, key: str) -> list[Value]:
+        i = self.keys.index(key)
+        return [row[i] if i < len(row) else None for row in self.rows]
+
     def subset(self, keys: list[str]) -> DataTable:
         """The same run with only ``keys`` (x key always first), e.g. for a figure copy."""
         wanted = [self.keys[0]] + [k for k in keys if k in self.keys and k != self.keys[0]]
         idx = [self.keys.index(k) for k in wanted]
         return DataTable(self.run, self.kind, self.comment, wanted,
                          [self.labels[i] for i in idx],
-                         [[row[i] if i < len(row) else None for i in idx] for row in self.rows])
+                         [[row[i] if i < len(row) else None for i in idx] for row in self.rows],
+                         self.frame, self.side, self.x_range)
+
+    def at_x(self, key: str, x: float) -> Value:
+        """The value of ``key`` in the step at x (None when no step is there)."""
+        xs, values = self.column(self.keys[0]), self.column(key)
+        for xv, v in zip(xs, values):
+            if isinstance(xv, (int, float)) and abs(xv - x) <= 1e-9:
+                return v
+        return None
+
+    def in_frame(self, frame: str) -> DataTable:
+        """The same table in ``frame`` (X and Y components turn sign), rows in increasing x."""
+        if frame == self.frame:
+            return self
+        rows = [[quantity(k).in_frame(v, frame, self.frame) for k, v in zip(self.keys, row)]
+                for row in self.rows]
+        rows.sort(key=lambda r: (r[0] is None, r[0] if isinstance(r[0], (int, float)) else 0))
+        x_range = self.x_range
+        if x_range is not None:
+            ends = [quantity(self.keys[0]).in_frame(v, frame, self.frame) for v in x_range]
+            x_range = (min(ends), max(ends))
+        return DataTable(self.run, self.kind, self.comment, self.keys, self.labels, rows, frame,
+                         self.side, x_range)
 
     def blocks(self, row: int, col: int) -> list[Block]:
         """The table as spec blocks with its marker cell at (row, col)."""
+        lo, hi = self.x_range if self.x_range else (None, None)
         return [
-            Block(cell(row, col), [[RESULTS_MARKER, self.run, self.kind, self.comment]], "heading"),
+            Block(cell(row, col), [[RESULTS_MARKER]], "heading", fit=False),
+            Block(cell(row, col + META_OFFSET),
+                  [[self.run, self.kind, self.frame, self.side, lo, hi]], "key"),
+            Block(cell(row, col + META_OFFSET + 6), [[self.comment]], "body", fit=False),
             Block(cell(row + 1, col), [list(self.keys)], "key"),
             Block(cell(row + 2, col), [list(self.labels)], "header"),
             Block(cell(row + 3, col), [list(r) for r in self.rows]),
@@ -81,27 +124,55 @@ class DataTable:
 
 
 @dataclass
-class GainsTable:
-    """Gains of one or more runs: ``values[run][key]``; ``rows`` keep (key, label, unit)."""
+class KeyedTable:
+    """A table of values by row key and column key, with label columns and a sign column.
 
-    runs: list[str]
-    rows: list[tuple[str, str, str]]
+    ``label_headers``: headers of the label columns (the first is the label, e.g.
+    "Characteristic"); ``rows``: (row key, label cells); ``columns``: (column key,
+    header); ``values[column key][row key]``; ``plus[row key]``: the sign text.
+    """
+
+    marker: str
+    label_headers: tuple[str, ...]
+    rows: list[tuple[str, list[Value]]]
+    columns: list[tuple[str, str]]
     values: dict[str, dict[str, Value]]
+    plus: dict[str, str] = field(default_factory=dict)
+    plus_header: str = "+ means"
 
-    def blocks(self, row: int, col: int) -> list[Block]:
-        """The table as spec blocks with its marker cell at (row, col)."""
-        body = [[label, unit, key] + [self.values[run].get(key) for run in self.runs]
-                for key, label, unit in self.rows]
+    @property
+    def width(self) -> int:
+        return 1 + len(self.label_headers) + len(self.columns) + 1
+
+    def value_col(self, col: int, column_key: str) -> int:
+        """Sheet column of the values of ``column_key`` when the marker is in ``col``."""
+        return col + 1 + len(self.label_headers) + [k for k, _ in self.columns].index(column_key)
+
+    def blocks(self, row: int, col: int, cells: dict[tuple[str, str], Value] | None = None) -> list[Block]:
+        """The table as blocks with its marker at (row, col); ``cells`` overrides the
+        shown value of (row key, column key) (e.g. the reason a value is missing)."""
+        cells = cells or {}
+        n = len(self.label_headers)
+        keys = ["#key"] + [f"#{h.lower()}" for h in self.label_headers] + [k for k, _ in self.columns]
+        values = [[cells.get((rk, ck), self.values.get(ck, {}).get(rk)) for ck, _ in self.columns]
+                  for rk, _ in self.rows]
+        first = row + 3
         return [
-            Block(cell(row, col), [[GAINS_MARKER]], "heading"),
-            Block(cell(row + 1, col), [["Gain", "Unit", "Key"] + list(self.runs)], "header"),
-            Block(cell(row + 2, col), body),
+            Block(cell(row, col), [[self.marker]], "heading", fit=False),
+            Block(cell(row + 1, col), [keys + ["#plus"]], "key"),
+            Block(cell(row + 2, col), [["Key"] + list(self.label_headers) + [h for _, h in self.columns]
+                                       + [self.plus_header]], "header"),
+            Block(cell(first, col), [[rk] for rk, _ in self.rows], "key"),
+            Block(cell(first, col + 1), [list(labels) for _, labels in self.rows]),
+            Block(cell(first, col + 1 + n), values),
+            Block(cell(first, col + 1 + n + len(self.columns)),
+                  [[self.plus.get(rk, "")] for rk, _ in self.rows], "note"),
         ]
 
 
 def _at(grid: Grid, row: int, col: int) -> Value:
     """Value at 1-based (row, col), None outside the grid."""
-    if row - 1 < len(grid) and col - 1 < len(grid[row - 1]):
+    if 0 < row <= len(grid) and 0 < col <= len(grid[row - 1]):
         return grid[row - 1][col - 1]
     return None
 
@@ -116,11 +187,16 @@ def _text(value: Value) -> str:
     return "" if value is None else str(value)
 
 
+def _number(value: Value) -> float | None:
+    return float(value) if isinstance(value, (int, float)) and not isinstance(value, bool) else None
+
+
 def read_data_tables(grid: Grid) -> list[tuple[DataTable, int, int]]:
     """Every per-step table in ``grid`` with its marker (row, col), in reading order."""
     found = []
     for row, col in find_marker(grid, RESULTS_MARKER):
-        kind = _text(_at(grid, row, col + 2))
+        m = col + META_OFFSET
+        kind = _text(_at(grid, row, m + 1))
         if kind not in KINDS:
             continue
         keys = []
@@ -132,27 +208,39 @@ def read_data_tables(grid: Grid) -> list[tuple[DataTable, int, int]]:
         while _at(grid, r, col) is not None:
             rows.append([_at(grid, r, col + i) for i in range(len(keys))])
             r += 1
-        table = DataTable(_text(_at(grid, row, col + 1)), kind, _text(_at(grid, row, col + 3)),
-                          keys, labels, rows)
+        lo, hi = _number(_at(grid, row, m + 4)), _number(_at(grid, row, m + 5))
+        table = DataTable(_text(_at(grid, row, m)), kind, _text(_at(grid, row, m + 6)), keys, labels,
+                          rows, _text(_at(grid, row, m + 2)) or "iso", _text(_at(grid, row, m + 3)),
+                          (lo, hi) if lo is not None and hi is not None else None)
         found.append((table, row, col))
     return found
 
 
-def read_gains_table(grid: Grid) -> GainsTable | None:
-    """The first gains table in ``grid``, or None when the sheet has none."""
-    markers = find_marker(grid, GAINS_MARKER)
+def read_keyed_table(grid: Grid, marker: str) -> KeyedTable | None:
+    """The first keyed table under ``marker`` in ``grid``, or None when there is none."""
+    markers = find_marker(grid, marker)
     if not markers:
         return None
     row, col = markers[0]
-    runs = []
-    while _at(grid, row + 1, col + 3 + len(runs)) not in (None, ""):
-        runs.append(str(_at(grid, row + 1, col + 3 + len(runs))))
-    rows, values = [], {run: {} for run in runs}
-    r = row + 2
+    keys = []
+    while _at(grid, row + 1, col + len(keys)) not in (None, ""):
+        keys.append(_text(_at(grid, row + 1, col + len(keys))))
+    if not keys or keys[0] != "#key" or "#plus" not in keys:
+        return None
+    n = 0
+    while 1 + n < len(keys) and keys[1 + n].startswith("#") and keys[1 + n] != "#plus":
+        n += 1
+    headers = [_text(_at(grid, row + 2, col + i)) for i in range(len(keys))]
+    value_keys = [(i, k) for i, k in enumerate(keys) if not k.startswith("#")]
+    plus_col = col + keys.index("#plus")
+    rows, values, plus = [], {k: {} for _, k in value_keys}, {}
+    r = row + 3
     while _at(grid, r, col) not in (None, ""):
-        key = _text(_at(grid, r, col + 2))
-        rows.append((key, _text(_at(grid, r, col)), _text(_at(grid, r, col + 1))))
-        for i, run in enumerate(runs):
-            values[run][key] = _at(grid, r, col + 3 + i)
+        rk = _text(_at(grid, r, col))
+        rows.append((rk, [_at(grid, r, col + 1 + i) for i in range(n)]))
+        for i, k in value_keys:
+            values[k][rk] = _at(grid, r, col + i)
+        plus[rk] = _text(_at(grid, r, plus_col))
         r += 1
-    return GainsTable(runs, rows, values)
+    return KeyedTable(marker, tuple(headers[1:1 + n]), rows, [(k, headers[i]) for i, k in value_keys],
+                      values, plus, headers[keys.index("#plus")])

@@ -2,14 +2,21 @@
 
 Input holds, as in the thesis:
 
+* the buttons Read, Vertical, Steering and Export in row 3 (left, in view on a small
+  screen);
 * the settings table at A6 (header row 6, one setting per row from row 7): A setting,
   B value, C unit, D key (the engine's setting name; read back by key, so rows may be
-  moved). Every value cell carries a note explaining the setting, its unit and sign;
+  moved). Every value cell carries a note explaining the setting, its unit and sign,
+  and a data validation (a list for the frame and the steering mode, limits for the
+  numbers);
 * the hardpoint table at F6 (header row 6, hardpoints from row 7): F name, G code,
   H comment, I X, J Y, K Z in mm, in the frame named by the ``frame`` setting (``cevt``
   for a CEVT template: X rearward, Y right, Z up), L body (optional: knuckle, chassis,
   rack or strut for a point that is not one of the engine's, so it moves with that body;
   blank = carried through unchanged).
+
+The cells a user edits (setting values, coordinates, bodies) have Excel's Input style.
+The sheet prints on one landscape page.
 """
 
 from __future__ import annotations
@@ -17,7 +24,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from addin.errors import WorkbookError
-from addin.sheets.spec import Block, ButtonSpec, SheetSpec, Value, cell
+from addin.sheets.layout import fit
+from addin.sheets.spec import Block, ButtonSpec, SheetSpec, Validation, Value, cell
 from addin.templateio.template import HardpointRow, HardpointTable, hardpoints_from_grid, number
 from addin.sheets.tables import Grid
 
@@ -30,11 +38,18 @@ HARDPOINTS_COL = 6        # column F
 BODY_COL = HARDPOINTS_COL + 6
 BODIES = ("knuckle", "chassis", "rack", "strut")
 FRAMES = ("cevt", "iso")
+STEER_MODES = ("ground", "thesis")
+BUTTON_ROW = 3
+BUTTON_GAP_PX = 126       # buttons 120 px wide, 6 px apart, from the left edge
 
 
 @dataclass(frozen=True)
 class Setting:
-    """One row of the settings table: engine key, label, unit, default and explanation."""
+    """One row of the settings table: engine key, label, unit, default and explanation.
+
+    ``choices``: the words a text setting may take; ``limits``: (min, max) of a number
+    (either may be None), ``whole``: a whole number; ``engine``: passed to the engine
+    (False for the steering mode, which chooses the analysis instead)."""
 
     key: str
     label: str
@@ -42,53 +57,84 @@ class Setting:
     default: Value
     note: str
     required: bool = True
+    choices: tuple[str, ...] = ()
+    limits: tuple[float | None, float | None] = (None, None)
+    whole: bool = False
+    engine: bool = True
+
+    def validation(self, ref: str) -> Validation:
+        """The data validation of this setting's value cell ``ref``."""
+        if self.choices:
+            return Validation(ref, "list", self.choices, title=self.label,
+                              prompt=f"One of: {', '.join(self.choices)}",
+                              error=f"{self.label}: type one of {', '.join(self.choices)}")
+        lo, hi = self.limits
+        unit = "" if self.unit == "-" else f" {self.unit}"
+        span = (f"between {lo:g} and {hi:g}{unit}" if lo is not None and hi is not None else
+                f"at least {lo:g}{unit}" if lo is not None else f"at most {hi:g}{unit}")
+        kind = "a whole number" if self.whole else "a number"
+        return Validation(ref, "whole" if self.whole else "decimal", minimum=lo, maximum=hi,
+                          title=self.label, prompt=f"{kind.capitalize()} {span}",
+                          error=f"{self.label}: {kind} {span}")
 
 
 SETTINGS = (
     Setting("frame", "Coordinate frame", "-", "cevt",
             "Frame of the hardpoint table: cevt = CEVT design axes (X rearward, Y right, "
-            "Z up), as in the CEVT template; iso = ISO 8855 (X forward, Y left, Z up)."),
+            "Z up), as in the CEVT template; iso = ISO 8855 (X forward, Y left, Z up).",
+            choices=FRAMES, engine=False),
     Setting("bump_mm", "Bump travel", "mm", 80,
-            "Wheel-centre travel upward from the design position to full bump (positive)."),
+            "Wheel-centre travel upward from the design position to full bump (positive).",
+            limits=(0, 1000)),
     Setting("rebound_mm", "Rebound travel", "mm", -110,
-            "Wheel-centre travel from the design position to full rebound (negative)."),
+            "Wheel-centre travel from the design position to full rebound (negative).",
+            limits=(-1000, 0)),
     Setting("steps", "Steps", "-", 50,
             "Number of intervals from rebound to bump (and from full rack travel one way to "
-            "the other). More steps give smoother curves and take longer."),
+            "the other); the design position 0 is always added. More steps give smoother "
+            "curves and take longer.", limits=(1, 1000), whole=True),
     Setting("rack_travel_mm", "Rack travel", "mm", 82.6,
-            "Steering rack travel from the centre position to one end."),
+            "Steering rack travel from the centre position to one end.", limits=(0, 500)),
     Setting("tyre_loaded_radius_mm", "Tyre loaded radius", "mm", 331.8,
-            "Radius of the tyre under the design load: wheel centre to contact point."),
+            "Radius of the tyre under the design load: wheel centre to contact point.",
+            limits=(50, 1500)),
     Setting("wheelbase_mm", "Wheelbase", "mm", 2730,
-            "Wheelbase of the vehicle, used for the ideal Ackermann angle."),
+            "Wheelbase of the vehicle, used for the ideal Ackermann angle.", limits=(500, 10000)),
     Setting("static_camber_deg", "Static camber angle", "deg", -0.9,
             "Camber at the design position; positive when the top of the wheel leans "
-            "outward (ISO 8855). Sets the spin axis of the wheel."),
+            "outward (ISO 8855). Sets the spin axis of the wheel.", limits=(-45, 45)),
     Setting("static_toe_deg", "Static toe angle", "deg", 0.04,
-            "Toe at the design position; positive = toe-in. Sets the spin axis of the wheel."),
+            "Toe at the design position; positive = toe-in. Sets the spin axis of the wheel.",
+            limits=(-45, 45)),
     Setting("tolerance", "Tolerance", "mm", 1e-6,
-            "Largest constraint residual a solved step may keep, mm (between 0 and 1)."),
+            "Largest constraint residual a solved step may keep, mm (between 0 and 1).",
+            limits=(1e-15, 0.999)),
     Setting("max_iterations", "Max iterations", "-", 100,
-            "Newton iterations allowed for one step before it is retried in smaller pieces."),
+            "Newton iterations allowed for one step before it is retried in smaller pieces.",
+            limits=(1, 10000), whole=True),
     Setting("max_time_s", "Max time", "s", 60,
-            "Wall time allowed for one run; the run stops there and keeps what converged."),
+            "Wall time allowed for one run; the run stops there and keeps what converged.",
+            limits=(0.01, 3600)),
     Setting("cog_height_mm", "CoG height", "mm", None,
             "Optional: height of the centre of gravity above ground, for % anti-dive and "
-            "% anti-lift. Leave blank if unknown.", required=False),
+            "% anti-lift. Leave blank if unknown.", required=False, limits=(1, 5000)),
     Setting("brake_front_fraction", "Brake force on front axle", "-", None,
             "Optional: fraction (0..1) of the braking force on the front axle, for % "
-            "anti-dive. Leave blank if unknown.", required=False),
+            "anti-dive. Leave blank if unknown.", required=False, limits=(0, 1)),
     Setting("drive_front_fraction", "Drive force on front axle", "-", None,
             "Optional: fraction (0..1) of the driving force on the front axle, for % "
-            "anti-lift (0 for rear-wheel drive). Leave blank if unknown.", required=False),
+            "anti-lift (0 for rear-wheel drive). Leave blank if unknown.", required=False,
+            limits=(0, 1)),
+    Setting("steer_mode", "Steering mode", "-", "ground",
+            "Constraint of the steering run: ground = the tyre contact centre stays at ground "
+            "height (default); thesis = the ball joint keeps its height, as the thesis did.",
+            choices=STEER_MODES, engine=False),
 )
 
-INPUT_BUTTONS = (
-    ButtonSpec("Read", "read", "N2"),
-    ButtonSpec("Vertical", "vertical", "P2"),
-    ButtonSpec("Steering", "steering", "R2"),
-    ButtonSpec("Export", "export", "T2"),
-)
+INPUT_BUTTONS = tuple(ButtonSpec(label, command, f"A{BUTTON_ROW}", i * BUTTON_GAP_PX)
+                      for i, (label, command) in enumerate((
+                          ("Read", "read"), ("Vertical", "vertical"), ("Steering", "steering"),
+                          ("Export", "export"))))
 
 COVER_TEXT = [
     "Suspension kinematics - MacPherson front suspension (after Yang, Chalmers 2019)",
@@ -96,9 +142,10 @@ COVER_TEXT = [
     "How to use it",
     "1. Input: click Read and pick the CEVT template (sheet 'HP list Front MacP Current');",
     "   its hardpoints appear in the hardpoint table. Check the settings (each has a note).",
-    "2. Click Vertical or Steering and type a comment. Each run lands on its own sheet,",
-    "   named from its finish time and kind ('13 05 01 v' = vertical run at 13:05:01,",
-    "   's' = steering), with its settings, hardpoints, per-step table, gains and charts.",
+    "2. Click Vertical or Steering and type a comment (left empty, it lists what changed",
+    "   since the previous run). Each run lands on its own sheet, named from its finish",
+    "   time and kind ('13 05 01 v' = vertical run at 13:05:01, 's' = steering): charts,",
+    "   design values and gains, settings, hardpoints and the per-step table.",
     "3. Vertical figure / Steering figure: type 1 in the Plot column of the runs to compare",
     "   and click Plot; Delete removes the figures. Each figure sheet keeps its own copy of",
     "   the plotted data.",
@@ -109,8 +156,11 @@ COVER_TEXT = [
     "suskin steering TOOL | suskin plot TOOL | suskin export TOOL TEMPLATE |",
     "suskin run TEMPLATE -o RESULTS.xlsx (all in one go).",
     "",
-    "Axes: results use ISO 8855 sign conventions (camber + top outward, toe + toe-in);",
-    "hardpoints stay in the frame of the input (CEVT: X rearward, Y right, Z up), mm.",
+    "Frames and signs: every number on a run or figure sheet is in the frame of the",
+    "hardpoints on Input (CEVT: X rearward, Y right, Z up; or ISO 8855), mm and deg, so",
+    "wheel-centre X and rack travel agree in sign with the hardpoint columns. Each sheet",
+    "states its frame; its '+ means' column and axis titles give every sign (camber +",
+    "top outward, toe + toe-in, KPI + top inward, caster + top rearward, ...).",
     "The bundled example vehicle is a SYNTHETIC STAND-IN, not CEVT data.",
 ]
 
@@ -123,57 +173,74 @@ def cover_spec() -> SheetSpec:
         if line == "How to use it":
             return "heading"
         return "warning" if "STAND-IN" in line else "body"
-    return SheetSpec(COVER, blocks=[Block(cell(i + 1, 1), [[line]], style(i, line))
+    return SheetSpec(COVER, blocks=[Block(cell(i + 1, 1), [[line]], style(i, line), fit=False)
                                     for i, line in enumerate(COVER_TEXT) if line],
-                     column_widths={"A": 100})
+                     column_widths={"A": 100}, print_areas=[f"A1:A{len(COVER_TEXT)}"])
 
 
 def input_spec(settings: dict[str, Value], hardpoints: list[HardpointRow],
                bodies: dict[str, str] | None = None, source: str = "") -> SheetSpec:
     """The Input sheet with ``settings`` (key -> value) and the hardpoint rows."""
     bodies = bodies or {}
-    setting_rows = [[s.label, settings.get(s.key, s.default), s.unit, s.key] for s in SETTINGS]
-    hp_rows = [[r.name, r.code, r.comment, *r.xyz, bodies.get(r.code)] for r in hardpoints]
     first = SETTINGS_ROW + 1
     notes = {cell(first + i, SETTINGS_COL + 1): f"{s.label} [{s.unit}]: {s.note}"
              for i, s in enumerate(SETTINGS)}
     notes[cell(HARDPOINTS_ROW, BODY_COL)] = (
         "Optional body of a point the engine does not know (" + ", ".join(BODIES) +
         "): it then moves with that body. Blank: carried through unchanged.")
-    last_hp = HARDPOINTS_ROW + max(len(hp_rows), 1)
-    return SheetSpec(
+    last_hp = HARDPOINTS_ROW + max(len(hardpoints), 1)
+    last_setting = SETTINGS_ROW + len(SETTINGS)
+    value_col, x_col = SETTINGS_COL + 1, HARDPOINTS_COL + 3
+    validations = [s.validation(cell(first + i, value_col)) for i, s in enumerate(SETTINGS)]
+    validations.append(Validation(f"{cell(HARDPOINTS_ROW + 1, BODY_COL)}:{cell(last_hp, BODY_COL)}",
+                                  "list", BODIES, title="Body",
+                                  prompt="Optional: " + ", ".join(BODIES),
+                                  error="Body: one of " + ", ".join(BODIES) + ", or blank"))
+    spec = SheetSpec(
         INPUT,
         blocks=[
-            Block("A1", [["Input"]], "title"),
-            Block("A2", [["Settings (notes explain each one), then Read / Vertical / Steering "
-                          "/ Export." + (f" Hardpoints read from: {source}" if source else "")]]),
-            Block(cell(SETTINGS_ROW - 1, SETTINGS_COL), [["Simulation settings"]], "heading"),
+            Block("A1", [["Input"]], "title", fit=False),
+            Block("A2", [["Check the settings (each value cell has a note), then Read / Vertical / "
+                          "Steering / Export. Coloured cells are yours to edit."
+                          + (f" Hardpoints read from: {source}" if source else "")]], fit=False),
+            Block(cell(SETTINGS_ROW - 1, SETTINGS_COL), [["Simulation settings"]], "heading", fit=False),
             Block(cell(SETTINGS_ROW, SETTINGS_COL), [["Setting", "Value", "Unit", "Key"]], "header"),
-            Block(cell(first, SETTINGS_COL), setting_rows),
+            Block(cell(first, SETTINGS_COL), [[s.label] for s in SETTINGS]),
+            Block(cell(first, value_col), [[settings.get(s.key, s.default)] for s in SETTINGS], "input"),
+            Block(cell(first, value_col + 1), [[s.unit, s.key] for s in SETTINGS]),
             Block(cell(HARDPOINTS_ROW - 1, HARDPOINTS_COL),
                   [["Hardpoints at design position [mm], frame as set in the settings"]],
-                  "heading"),
+                  "heading", fit=False),
             Block(cell(HARDPOINTS_ROW, HARDPOINTS_COL),
                   [["Name", "Code", "Comment", "X", "Y", "Z", "Body"]], "header"),
-            Block(cell(HARDPOINTS_ROW + 1, HARDPOINTS_COL), hp_rows),
+            Block(cell(HARDPOINTS_ROW + 1, HARDPOINTS_COL),
+                  [[r.name, r.code, r.comment] for r in hardpoints]),
+            Block(cell(HARDPOINTS_ROW + 1, x_col),
+                  [[*r.xyz, bodies.get(r.code)] for r in hardpoints] or [[None] * 4], "input"),
         ],
-        number_formats={f"I{HARDPOINTS_ROW + 1}:K{last_hp}": "0.0"},
+        number_formats={f"{cell(HARDPOINTS_ROW + 1, x_col)}:{cell(last_hp, x_col + 2)}": "0.0"},
         notes=notes,
-        column_widths={"A": 26, "B": 12, "C": 7, "D": 22, "E": 3, "F": 28, "G": 8,
-                       "H": 24, "I": 10, "J": 10, "K": 10, "L": 10},
+        column_widths={"A": 26, "B": 10, "C": 6, "D": 22, "E": 2, "F": 28, "G": 7,
+                       "H": 14, "I": 10, "J": 10, "K": 10, "L": 10},
         buttons=list(INPUT_BUTTONS),
+        print_areas=[f"A1:{cell(max(last_hp, last_setting), BODY_COL)}"],
+        row_heights={BUTTON_ROW: 27.0},
+        validations=validations,
     )
+    return fit(spec)
 
 
 @dataclass(frozen=True)
 class InputData:
-    """What Input holds: settings (key -> value, blanks of optional ones left out),
-    the frame, the hardpoint table and the bodies of extra points."""
+    """What Input holds: the engine's settings (key -> value, blanks of optional ones
+    left out), the frame, the hardpoint table, the bodies of extra points and the
+    steering mode."""
 
     frame: str
     settings: dict[str, float | int]
     table: HardpointTable
     bodies: dict[str, str]
+    steer_mode: str = "ground"
 
     def design_dict(self) -> dict:
         """The design in the engine's dict form (design JSON)."""
@@ -200,16 +267,20 @@ def read_input(grid: Grid) -> InputData:
     """Settings and hardpoints of the Input sheet; errors name the cell and setting."""
     raw = raw_settings(grid)
     settings: dict[str, float | int] = {}
-    frame = "cevt"
+    words: dict[str, str] = {}
     for s in SETTINGS:
         if s.key not in raw:
+            if s.key == "steer_mode":     # Input sheets made before it existed
+                continue
             raise WorkbookError(f"{INPUT}: setting '{s.label}' ({s.key}) not found in column D")
         value, ref = raw[s.key]
         where = f"{INPUT}!{ref} ({s.key})"
-        if s.key == "frame":
-            frame = str(value or "").strip().lower()
-            if frame not in FRAMES:
-                raise WorkbookError(f"{where}: {value!r} is not one of {', '.join(FRAMES)}")
+        if s.choices:
+            word = str(value if value is not None else "").strip().lower() or (
+                "" if s.key == "frame" else str(s.default))
+            if word not in s.choices:
+                raise WorkbookError(f"{where}: {value!r} is not one of {', '.join(s.choices)}")
+            words[s.key] = word
             continue
         if value is None or str(value).strip() == "":
             if s.required:
@@ -233,4 +304,5 @@ def read_input(grid: Grid) -> InputData:
                 raise WorkbookError(f"{INPUT}!{cell(row.row, BODY_COL)} ({row.code} body): "
                                     f"{value!r} is not one of {', '.join(BODIES)}")
             bodies[row.code] = body
-    return InputData(frame, settings, table, bodies)
+    return InputData(words.get("frame", "cevt"), settings, table, bodies,
+                     words.get("steer_mode", "ground"))

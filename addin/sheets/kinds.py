@@ -1,0 +1,283 @@
+"""What the sheets show, as data: every quantity's label, unit, sign and number format,
+and every run kind's x quantity, axis range, graphs and design-value table.
+
+A new run kind (roll, a bump-steer map, ...) is one :class:`RunKind` entry in
+:data:`RUN_KINDS` - its x key, how its x range follows from the settings, its graphs and
+its summary columns - plus the labels of any new quantity in :data:`QUANTITIES`. The run
+sheet, the figure sheet, their charts and tables are built from these entries alone
+(``addin.sheets.runsheet``, ``addin.sheets.figures``, ``addin.sheets.charts``).
+
+Frames: every number on a sheet is in the sheet's frame (the frame of the hardpoints on
+Input, ``cevt`` or ``iso``). The engine gives characteristics in ISO 8855 signs; a
+quantity that is a component along X or Y (:attr:`Quantity.axis`) changes sign between
+the two frames (the CEVT design frame is the ISO frame turned 180 deg about Z), so the
+sheets show it in their own frame and say so (:meth:`Quantity.plus_in`). Angles defined
+by the wheel or the kingpin (camber + top outward, ...) do not depend on the frame.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+
+import engine
+
+FRAMES = ("cevt", "iso")
+FRAME_NAMES = {"cevt": "CEVT design axes: X rearward, Y right, Z up",
+               "iso": "ISO 8855: X forward, Y left, Z up"}
+#: Number format of a quantity by its unit (Excel number format codes).
+UNIT_FORMATS = {"deg": "0.00", "mm": "0.0", "-": "0.000", "%": "0.0", "s": "0.0"}
+RESIDUAL_FORMAT = "0.0E+00"
+
+
+@dataclass(frozen=True)
+class Quantity:
+    """How a sheet shows one quantity.
+
+    ``plus``: what a positive value means, one text, or one per frame for a component
+    along X or Y; ``short``: the same in a few words for axis titles; ``axis``: "x" or
+    "y" when the value is a component along that axis of the sheet's frame (its sign
+    follows the frame), else None.
+    """
+
+    key: str
+    label: str
+    unit: str
+    plus: str | Mapping[str, str] = ""
+    short: str | Mapping[str, str] = ""
+    axis: str | None = None
+    number_format: str | None = None
+
+    @property
+    def heading(self) -> str:
+        """"Camber [deg]"."""
+        return f"{self.label} [{self.unit}]"
+
+    @property
+    def fmt(self) -> str:
+        return self.number_format or UNIT_FORMATS.get(self.unit, "0.000")
+
+    def plus_in(self, frame: str) -> str:
+        return self.plus.get(frame, "") if isinstance(self.plus, Mapping) else self.plus
+
+    def short_in(self, frame: str) -> str:
+        return self.short.get(frame, "") if isinstance(self.short, Mapping) else self.short
+
+    def in_frame(self, value: float | None, frame: str, source: str = "iso") -> float | None:
+        """A value of this quantity given in the frame ``source`` (default: the engine's
+        ISO), in ``frame``: X and Y components turn sign between cevt and iso."""
+        if not isinstance(value, (int, float)) or self.axis not in ("x", "y") or frame == source:
+            return value
+        return 0.0 - value     # not -value: no "-0.0" at design
+
+
+def _q(key: str, plus="", short="", axis=None, label=None, unit=None, fmt=None) -> Quantity:
+    c = engine.CHARACTERISTICS.get(key)
+    return Quantity(key, label or c.label, unit or c.unit, plus, short, axis, fmt)
+
+
+_PER_FRAME_X = {"iso": "forward (+X, ISO)", "cevt": "rearward (+X, CEVT)"}
+
+#: Every quantity a run or figure sheet shows, by key (engine keys; labels from engine).
+QUANTITIES: dict[str, Quantity] = {q.key: q for q in (
+    _q("travel_mm", "bump: wheel centre up", "bump", "z", "Wheel travel", "mm", "0.0"),
+    _q("rack_mm", {"iso": "rack to +Y (vehicle left)", "cevt": "rack to +Y (vehicle right)"},
+       {"iso": "to +Y, left", "cevt": "to +Y, right"}, "y", "Rack travel", "mm", "0.0"),
+    _q("camber_deg", "top of the wheel outward", "top outward"),
+    _q("toe_deg", "toe-in", "toe-in"),
+    _q("track_mm", "wheel-centre track"),
+    _q("wc_x_mm", _PER_FRAME_X, {"iso": "forward", "cevt": "rearward"}, "x",
+       label="Wheel centre X displacement"),
+    _q("rch_mm", "above ground", "above ground"),
+    _q("kpi_deg", "top of the kingpin axis inward", "top inward"),
+    _q("caster_deg", "top of the kingpin axis rearward", "top rearward"),
+    _q("scrub_mm", "kingpin ground point inboard", "inboard"),
+    _q("trail_mm", "kingpin ground point ahead", "ahead"),
+    _q("ir", "wheel travel / damper compression"),
+    _q("anti_dive_tan", "anti-dive (side-view slope)", "anti"),
+    _q("anti_lift_tan", "anti-lift (side-view slope)", "anti"),
+    _q("anti_dive_pct", "anti-dive; needs cog_height_mm and brake_front_fraction on Input", "anti",
+       label="Anti-dive", unit="%"),
+    _q("anti_lift_pct", "anti-lift; needs cog_height_mm and drive_front_fraction on Input", "anti",
+       label="Anti-lift", unit="%"),
+    _q("steer_left_deg", "steers to the left", "to the left"),
+    _q("steer_right_deg", "steers to the left", "to the left"),
+    _q("steer_inner_deg", "magnitude, inner wheel of the turn"),
+    _q("steer_outer_deg", "magnitude, outer wheel of the turn"),
+    _q("steer_inner_ideal_deg", "exact Ackermann for the outer angle",
+       label="Ideal inner angle (Ackermann)"),
+    _q("ackermann_pct", "100 = ideal Ackermann, 0 = parallel; undefined straight ahead",
+       label="Ackermann"),
+    _q("arm_angle_deg", "track rod to steering arm"),
+    _q("residual_mm", "largest constraint error", fmt=RESIDUAL_FORMAT),
+)}
+
+#: Quantities a design-value table sums up over the whole run instead of at a step:
+#: key -> (words for the row, function of the column's values). Shown in the first
+#: value column.
+WHOLE_RUN = {"residual_mm": (", largest", max)}
+
+#: Reasons a value may be missing, shown in its cell.
+MISSING = {"anti_dive_pct": "needs CoG, brake",
+           "anti_lift_pct": "needs CoG, drive",
+           "ackermann_pct": "0/0 at rack 0"}
+
+
+def quantity(key: str) -> Quantity:
+    """The quantity of ``key``; a solved hardpoint coordinate ``hp9_x`` is one too."""
+    if key in QUANTITIES:
+        return QUANTITIES[key]
+    code, _, axis = key.rpartition("_")
+    if code.startswith("hp") and axis in ("x", "y", "z"):
+        return Quantity(key, f"{code} {axis.upper()}", "mm", "", "", axis, "0.0")
+    return Quantity(key, key, "-")
+
+
+def gain_format(value: float | None) -> str:
+    """Number format showing ``value`` to 3 significant figures (at least 0 decimals)."""
+    if value is None or value == 0 or not math.isfinite(value):
+        return "0.00"
+    decimals = max(0, 2 - math.floor(math.log10(abs(value))))
+    return "0" if decimals == 0 else "0." + "0" * min(decimals, 6)
+
+
+# --- run kinds ----------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Graph:
+    """One chart: lines of ``keys`` over ``x`` (default: the kind's x, on its range).
+
+    ``axis``: name of the y axis when several keys share it (the unit is added);
+    ``legend``: legend words per key; ``dashed``: keys drawn dashed (reference curves);
+    ``wheel``: the values are the design wheel's, so the title names it.
+    """
+
+    title: str
+    keys: tuple[str, ...]
+    x: str | None = None
+    axis: str = ""
+    legend: tuple[str, ...] = ()
+    dashed: tuple[str, ...] = ()
+    wheel: bool = False
+
+
+@dataclass(frozen=True)
+class SummaryColumn:
+    """A value column of a run sheet's design-value table.
+
+    ``source``: "design" (the step at x = 0), "min" / "max" (the first / last step), or
+    "gain" (the engine's gains, unit = the quantity's unit + "/m"); ``header(lo, hi)``:
+    its header on a run sheet (lo, hi: the run's x range); ``short``: the words added to
+    a characteristic's name in a figure sheet's comparison ("at design", "gain").
+    """
+
+    key: str
+    source: str
+    header: Callable[[float, float], str]
+    short: str = ""
+
+
+@dataclass(frozen=True)
+class RunKind:
+    """Everything the sheets need to know about one kind of run.
+
+    ``x_range(settings)``: the x axis (lo, hi) from the run's settings (key -> value);
+    ``summary_keys``: rows of the design-value table, in order; ``columns``: its value
+    columns; ``chart_columns``: charts side by side on a run sheet.
+    """
+
+    name: str
+    letter: str
+    x_key: str
+    x_range: Callable[[Mapping[str, float]], tuple[float, float]]
+    graphs: tuple[Graph, ...]
+    summary_keys: tuple[str, ...]
+    columns: tuple[SummaryColumn, ...]
+    figure_sheet: str
+    chart_columns: int = 3
+    notes: tuple[str, ...] = field(default_factory=tuple)
+
+    @property
+    def title(self) -> str:
+        return self.name.capitalize()
+
+    def graph_keys(self) -> list[str]:
+        """Every key the graphs draw (x keys of graphs included), in graph order."""
+        keys = []
+        for graph in self.graphs:
+            for key in ((graph.x,) if graph.x else ()) + graph.keys:
+                if key not in keys:
+                    keys.append(key)
+        return keys
+
+
+def _design(lo: float, hi: float) -> str:
+    return "At design"
+
+
+def _gain(lo: float, hi: float) -> str:
+    return "Gain per m travel"
+
+
+VERTICAL = RunKind(
+    name="vertical", letter="v", x_key="travel_mm",
+    x_range=lambda s: (min(float(s["rebound_mm"]), 0.0), max(float(s["bump_mm"]), 0.0)),
+    graphs=(
+        Graph("Camber angle", ("camber_deg",)),
+        Graph("Toe angle (bump steer)", ("toe_deg",)),
+        Graph("Track width", ("track_mm",)),
+        Graph("Wheel centre X displacement", ("wc_x_mm",)),
+        Graph("Roll centre height", ("rch_mm",)),
+        Graph("Kingpin inclination", ("kpi_deg",)),
+        Graph("Caster angle", ("caster_deg",)),
+        Graph("Scrub radius", ("scrub_mm",)),
+        Graph("Caster trail", ("trail_mm",)),
+        Graph("Installation ratio", ("ir",)),
+    ),
+    summary_keys=("camber_deg", "toe_deg", "track_mm", "wc_x_mm", "rch_mm", "kpi_deg",
+                  "caster_deg", "scrub_mm", "trail_mm", "ir", "anti_dive_tan", "anti_lift_tan",
+                  "anti_dive_pct", "anti_lift_pct", "residual_mm"),
+    columns=(SummaryColumn("design", "design", _design, "at design"),
+             SummaryColumn("gain", "gain", _gain, "gain")),
+    figure_sheet="Vertical figure",
+)
+
+STEERING = RunKind(
+    name="steering", letter="s", x_key="rack_mm",
+    x_range=lambda s: (-float(s["rack_travel_mm"]), float(s["rack_travel_mm"])),
+    graphs=(
+        Graph("Steer angle, inner and outer wheel", ("steer_inner_deg", "steer_outer_deg"),
+              axis="Steer angle", legend=("inner", "outer")),
+        Graph("Inner over outer angle, against ideal Ackermann",
+              ("steer_inner_deg", "steer_inner_ideal_deg"), x="steer_outer_deg",
+              axis="Inner wheel angle", legend=("inner", "ideal Ackermann"),
+              dashed=("steer_inner_ideal_deg",)),
+        Graph("Ackermann", ("ackermann_pct",)),
+        Graph("Track rod to steering arm angle", ("arm_angle_deg",), wheel=True),
+        Graph("Camber angle", ("camber_deg",), wheel=True),
+        Graph("Wheel centre X displacement", ("wc_x_mm",), wheel=True),
+        Graph("Kingpin inclination", ("kpi_deg",), wheel=True),
+        Graph("Caster angle", ("caster_deg",), wheel=True),
+        Graph("Track width", ("track_mm",)),
+    ),
+    summary_keys=("steer_inner_deg", "steer_outer_deg", "steer_inner_ideal_deg", "ackermann_pct",
+                  "arm_angle_deg", "camber_deg", "toe_deg", "wc_x_mm", "kpi_deg", "caster_deg",
+                  "track_mm", "residual_mm"),
+    columns=(SummaryColumn("design", "design", _design, "at design"),
+             SummaryColumn("min", "min", lambda lo, hi: f"At rack {lo:g} mm", "at rack -T"),
+             SummaryColumn("max", "max", lambda lo, hi: f"At rack {hi:+g} mm", "at rack +T")),
+    figure_sheet="Steering figure",
+    notes=("Camber, toe, wheel-centre X, KPI, caster and the arm angle are the design "
+           "wheel's (the side of the hardpoints on Input).",),
+)
+
+#: Every run kind, by name. Add a kind here (and its engine call in ``addin.actions``).
+RUN_KINDS: dict[str, RunKind] = {k.name: k for k in (VERTICAL, STEERING)}
+KINDS = tuple(RUN_KINDS)
+FIGURE_SHEETS = {k.name: k.figure_sheet for k in RUN_KINDS.values()}
+X_KEYS = {k.name: k.x_key for k in RUN_KINDS.values()}
+
+
+def kind_of_letter(letter: str) -> RunKind | None:
+    return next((k for k in RUN_KINDS.values() if k.letter == letter), None)
