@@ -14,6 +14,7 @@ import zipfile
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
+import openpyxl
 import pytest
 import xlwings
 from oletools.olevba import VBA_Parser
@@ -181,6 +182,82 @@ def test_buttons_sit_where_the_sheet_specs_put_them_and_run_existing_macros(buil
     for sheet, items in buttons.items():
         for label, macro in items:
             assert macro in subs, f"{sheet} button {label}: no Sub {macro}"
+
+
+def _excel_column_px(width: float) -> int:
+    """Excel's column-width-to-pixel rule for Calibri 11 (maximum digit width 7 px)."""
+    return int(((256 * width + int(128 / 7)) / 256) * 7)
+
+
+def _vml_parts(path):
+    with zipfile.ZipFile(path) as z:
+        return {n: z.read(n).decode() for n in z.namelist() if n.endswith(".vml")}
+
+
+def test_vml_shape_ids_sit_in_contiguous_blocks_of_their_own(built):
+    seen = set()
+    for name, vml in _vml_parts(built["xlsm"]).items():
+        [data] = re.findall(r'<o:idmap[^>]*data="([^"]+)"', vml)
+        blocks = [int(b) for b in data.split(",")]
+        assert blocks == list(range(blocks[0], blocks[0] + len(blocks))), (name, data)   # contiguous
+        assert not seen & set(blocks), name                    # no block shared by two drawings
+        seen |= set(blocks)
+        for shape_id in re.findall(r'<v:shape [^>]*id="_x0000_s(\d+)"', vml):
+            assert int(shape_id) // 1024 in blocks, (name, shape_id)
+
+
+def test_each_button_sits_where_its_anchor_says_and_in_view_on_a_small_screen(built):
+    """margin-left/-top of every button agree with its x:Anchor cell and offset (Excel's
+    column-width-to-pixel rule), and the buttons show on a 1366x768 screen at 100 %
+    zoom without scrolling (about 1300 x 450 px of grid below the ribbon)."""
+    with zipfile.ZipFile(built["xlsm"]) as z:
+        parts = {n: z.read(n).decode() for n in z.namelist() if n.endswith((".xml", ".rels", ".vml"))}
+    checked = 0
+    for sheet, part in sheets_of(built["xlsm"]):
+        xml = parts[part]
+        legacy = re.search(r'<legacyDrawing[^>]*r:id="([^"]+)"', xml)
+        if not legacy:
+            continue
+        rels = parts[part.replace("worksheets/", "worksheets/_rels/") + ".rels"]
+        target = re.search(rf'<Relationship[^>]*Id="{legacy.group(1)}"[^>]*>', rels).group(0)
+        vml = parts["xl/drawings/" + Path(re.search(r'Target="([^"]+)"', target).group(1)).name]
+        widths = {}
+        for col in re.finditer(r"<col ([^>]*)/>", xml):
+            a = dict(re.findall(r'(\w+)="([^"]*)"', col.group(1)))
+            for i in range(int(a["min"]) - 1, int(a["max"])):
+                widths[i] = _excel_column_px(float(a["width"]))
+        heights = {int(a["r"]) - 1: float(a["ht"]) * 4 / 3 for a in
+                   (dict(re.findall(r'(\w+)="([^"]*)"', m)) for m in re.findall(r"<row ([^>]*)>", xml))
+                   if "ht" in a}
+        for shape in re.findall(r"<v:shape .*?</v:shape>", vml, re.S):
+            if 'ObjectType="Button"' not in shape:
+                continue
+            left = float(re.search(r"margin-left:([\d.]+)pt", shape).group(1)) / 0.75
+            top = float(re.search(r"margin-top:([\d.]+)pt", shape).group(1)) / 0.75
+            width = float(re.search(r"width:([\d.]+)pt", shape).group(1)) / 0.75
+            height = float(re.search(r"height:([\d.]+)pt", shape).group(1)) / 0.75
+            c0, dx0, r0, dy0, c1, dx1, r1, dy1 = map(int, re.search(r"<x:Anchor>([^<]+)</x:Anchor>",
+                                                                   shape).group(1).split(","))
+            col_px = lambda c: sum(widths.get(i, 64) for i in range(c))  # noqa: E731
+            row_px = lambda r: sum(heights.get(i, 20) for i in range(r))  # noqa: E731
+            assert left == pytest.approx(col_px(c0) + dx0), sheet
+            assert left + width == pytest.approx(col_px(c1) + dx1), sheet
+            assert top == pytest.approx(row_px(r0) + dy0) and top + height == pytest.approx(row_px(r1) + dy1)
+            assert left + width <= 1300 and top + height <= 450, (sheet, left, top)
+            checked += 1
+    assert checked == 4 + 2 + 2
+
+
+def test_input_cells_carry_validation_and_the_input_style(built):
+    ws = openpyxl.load_workbook(built["xlsm"])["Input"]
+    rules = {str(r.sqref): r for r in ws.data_validations.dataValidation}
+    by_key = {ws.cell(row=r, column=4).value: f"B{r}" for r in range(7, 7 + 16)}
+    assert rules[by_key["frame"]].type == "list" and rules[by_key["frame"]].formula1 == '"cevt,iso"'
+    assert rules[by_key["steer_mode"]].formula1 == '"ground,thesis"'
+    steps = rules[by_key["steps"]]
+    assert (steps.type, steps.operator, steps.formula1, steps.formula2) == ("whole", "between", "1", "1000")
+    assert rules[by_key["brake_front_fraction"]].formula2 == "1" and rules[by_key["steps"]].allow_blank
+    assert ws[by_key["steps"]].style == "Input" and ws["A7"].style != "Input"
 
 
 def test_ribbon_tab_controls_call_the_callback_with_tags_it_handles(built):
@@ -368,7 +445,7 @@ def test_packaging_works_on_an_xlsx_from_another_writer(tmp_path):
     assert sheet.index("<legacyDrawing") < sheet.index("<tableParts")  # CT_Worksheet order
     assert '<sheetPr codeName="Sheet1"/>' in sheet
     # the first button stops short of the second (column C is 64 px wide), the second is
-    # the full width inside column D (30 characters = 215 px)
+    # the full width inside column D (width 30 = 210 px by Excel's rule)
     anchors = re.findall(r"<x:Anchor>([^<]+)</x:Anchor>", vml)
     assert anchors == ["2, 0, 1, 0, 2, 58, 2, 10", "3, 0, 1, 0, 3, 120, 2, 10"]
     assert set(modules_of(out)) == {"ThisWorkbook", "Sheet1", "M"}

@@ -5,15 +5,18 @@ Skipped only on a machine without LibreOffice outside CI; in CI (``CI`` set) a m
 """
 
 import os
+import re
 import shutil
+import subprocess
 import zipfile
 from datetime import datetime
 
+import openpyxl
 import pytest
 
 from addin.commands import run_command
 from addin.templateio.export import export_hardpoints
-from addin.sheets.libreoffice import convert, soffice
+from addin.sheets.libreoffice import convert, pdf_pages, soffice
 from addin.templateio.template import read_template
 from test_template import TEMPLATE
 from xlsx_inspect import charts_by_sheet
@@ -39,7 +42,7 @@ def test_charts_and_all_their_series_survive_libreoffice(results, tmp_path):
     converted = convert(results, "xlsx:Calc MS Excel 2007 XML", back)
     ours, theirs = charts_by_sheet(results), charts_by_sheet(converted)
     assert set(theirs) == set(ours)
-    assert sum(len(c) for c in ours.values()) == 2 * (11 + 8)
+    assert sum(len(c) for c in ours.values()) == 2 * (10 + 9)
     for sheet, charts in ours.items():
         assert [c.series for c in theirs[sheet]] == [c.series for c in charts], sheet
         assert [c.title for c in theirs[sheet]] == [c.title for c in charts], sheet
@@ -48,9 +51,45 @@ def test_charts_and_all_their_series_survive_libreoffice(results, tmp_path):
             assert set(lo.refs) >= set(mine.refs), (sheet, mine.title)
 
 
-def test_results_render_to_pdf(results, tmp_path):
-    pdf = convert(results, "pdf", tmp_path)
+@pytest.fixture(scope="module")
+def pages(results, tmp_path_factory):
+    """The text of every page of results.xlsx printed by LibreOffice."""
+    folder = tmp_path_factory.mktemp("pdf")
+    pdf = convert(results, "pdf", folder)
     assert pdf.read_bytes().startswith(b"%PDF") and pdf.stat().st_size > 50_000
+    texts = []
+    for page in range(1, pdf_pages(pdf) + 1):
+        done = subprocess.run(["pdftotext", "-layout", "-f", str(page), "-l", str(page), str(pdf), "-"],
+                              capture_output=True, text=True, check=True, timeout=60)
+        texts.append(done.stdout)
+    return texts
+
+
+def test_results_print_on_few_pages(results, pages):
+    """suskin run -o results.xlsx: Cover and Input one page each, a figure sheet one,
+    a run sheet two (charts; design values and the per-step table). It was 97."""
+    names = openpyxl.load_workbook(results, read_only=True).sheetnames
+    runs = [n for n in names if re.fullmatch(r"\d\d \d\d \d\d [vs]", n)]
+    heads = [next((line.strip() for line in text.splitlines() if line.strip()), "") for text in pages]
+    expected = ["Suspension kinematics", "Input", "Vertical figure", "Steering figure"]
+    for run in runs:
+        kind = "Vertical" if run.endswith("v") else "Steering"
+        expected += [f"{kind} run {run}", f"{run}: design values and per-step results"]
+    assert len(pages) == len(expected) == 8
+    for head, start in zip(heads, expected):
+        assert head.startswith(start), (head, start)
+
+
+def test_no_cell_prints_as_hashes(pages):
+    """LibreOffice prints ### for a number wider than its column: none on any page."""
+    for number, text in enumerate(pages, start=1):
+        assert "###" not in text, f"page {number}"
+    # the table headers print whole (wrapped), with their units
+    steps = pages[5]
+    for header in ("Wheel travel [mm]", "Roll centre height [mm]", "Constraint residual [mm]",
+                   "Wheel centre X displacement [mm]", "Caster trail [mm]"):
+        words = header.split()
+        assert all(word in steps for word in words), header
 
 
 def test_exported_template_opens_in_libreoffice_with_picture_and_notes(tmp_path):

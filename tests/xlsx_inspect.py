@@ -17,7 +17,7 @@ from pathlib import Path
 @dataclass(frozen=True)
 class ChartInfo:
     part: str
-    title: str      # the chart's own title (axis titles excluded)
+    title: str      # the chart's own title (axis titles excluded), paragraphs joined by newlines
     series: int
     refs: tuple[str, ...]  # every <c:f> formula of the chart (ranges, maybe series names)
 
@@ -58,7 +58,8 @@ def charts_by_sheet(path: Path) -> dict[str, list[ChartInfo]]:
                         continue
                     xml = z.read(chart_part).decode()
                     head = re.split(r"<(?:c:)?plotArea\b", xml)[0]
-                    title = html.unescape("".join(re.findall(r"<a:t>([^<]*)</a:t>", head)))
+                    title = "\n".join(html.unescape("".join(re.findall(r"<a:t>([^<]*)</a:t>", p)))
+                                      for p in re.findall(r"<a:p>.*?</a:p>", head, re.S))
                     charts.append(ChartInfo(chart_part, title,
                                             len(re.findall(r"<(?:c:)?ser>", xml)),
                                             tuple(html.unescape(f) for f in re.findall(
