@@ -28,8 +28,8 @@ from addin.sheets.runsheet import (DERIVED_NAMES, Run, describe_changes, previou
                                    run_sheet_name, run_sheet_spec)
 from addin.sheets.spec import SheetSpec, cell
 from addin.sheets.tables import Grid, read_data_tables
-from addin.templateio.template import HardpointTable, hardpoints_from_grid
-from addin.sheets.toolbook import INPUT, SETTINGS, cover_spec, input_spec, raw_settings, read_input
+from addin.templateio.template import HardpointTable, cell_text, hardpoints_from_grid
+from addin.sheets.toolbook import INPUT, SETTINGS, InputData, cover_spec, input_spec, raw_settings, read_input
 
 #: How each run kind is solved: kind -> f(design, steering mode) -> engine result.
 SOLVERS = {"vertical": lambda design, mode: engine.vertical(design),
@@ -88,6 +88,22 @@ def read_specs(table: HardpointTable, cells: Cells, source: str) -> list[SheetSp
                     if sheet not in cells.grids]
 
 
+def input_design(cells: Cells) -> tuple[InputData, engine.Design]:
+    """Input's data and the engine's design built from it; errors name Input's cells."""
+    data = read_input(cells.grid(INPUT))
+    try:
+        return data, engine.load_design(data.design_dict())
+    except engine.DesignError as exc:
+        raise WorkbookError(f"{INPUT}: {exc}") from None
+
+
+def check_run_input(comment: str, cells: Cells) -> None:
+    """Everything a run checks before solving (the comment, Input's settings and
+    hardpoints, the design), so a command can refuse before it shows any progress."""
+    cell_text(comment, "comment")
+    input_design(cells)
+
+
 def _changes(kind: str, cells: Cells, figure: Figure, frame: str, settings: dict,
              points: dict) -> tuple[str | None, list[str]]:
     """(previous run of ``kind``, what changed since it): the last run in the figure's
@@ -113,11 +129,11 @@ def run_outcome(kind: str, comment: str, cells: Cells, finished: datetime,
     ``mode``: the steering mode (default: Input's ``steer_mode``). An empty ``comment``
     becomes the list of changes since the previous run of the same kind.
     """
-    data = read_input(cells.grid(INPUT))
+    cell_text(comment, "comment")
+    data, design = input_design(cells)
     mode = mode or data.steer_mode
     figure = read_figure(kind, cells.grids.get(FIGURE_SHEETS[kind], []))  # a deleted one comes back
     try:
-        design = engine.load_design(data.design_dict())
         start = time.perf_counter()
         res = SOLVERS[kind](design, mode)
         seconds = time.perf_counter() - start

@@ -198,7 +198,7 @@ def test_chart_xml_has_the_axes_of_the_specs(saved):
     for sheet, lo, hi in (("13 05 01 v", REBOUND, BUMP), ("13 06 30 s", -RACK, RACK),
                           ("Vertical figure", REBOUND, BUMP)):
         for title, x, y in axes[sheet]:
-            if title.startswith("Inner over outer"):
+            if title.startswith("Outer over inner"):
                 continue
             assert (x.lo, x.hi) == (lo, hi), (sheet, title)
             assert x.gridlines and y.gridlines                 # vertical gridlines too
@@ -206,24 +206,31 @@ def test_chart_xml_has_the_axes_of_the_specs(saved):
             assert y.lo is not None and y.lo != 0.0 or title.startswith(("Steer angle", "Ackermann")), title
 
 
-def test_steering_charts_name_the_wheel_and_plot_inner_over_outer(tool):
+def test_steering_charts_name_the_wheel_and_plot_outer_over_inner(tool):
     charts = charts_for_grid("13 06 30 s", sheet_grid(tool["13 06 30 s"]))
     titles = [c.title.split("\n")[0] for c in charts]
     assert titles[0] == "Steer angle, inner and outer wheel"
     assert "Camber angle, left wheel" in titles and "Wheel centre X displacement, left wheel" in titles
     assert not any(t.startswith("Toe") for t in titles)         # toe would repeat the steer angle
     ackermann = charts[1]
-    assert [(s.name, s.dashed) for s in ackermann.series] == [("inner", False), ("ideal Ackermann", True)]
+    assert [(s.name, s.dashed) for s in ackermann.series] == [("outer", False), ("ideal Ackermann", True)]
     table = table_of(tool, "13 06 30 s")
     x_col = parse_cell(ackermann.series[0].x_ref.split(":")[0])[1]
     [(_, _, col)] = read_data_tables(sheet_grid(tool["13 06 30 s"]))
-    assert table.keys[x_col - col] == "steer_outer_deg"
+    assert table.keys[x_col - col] == "steer_inner_deg"
     assert ackermann.x.lo == 0.0 and ackermann.design_x is None
-    # ideal curve: cot(outer) - cot(inner) = track / wheelbase
-    outer, ideal = (np.radians(table.column(k)) for k in ("steer_outer_deg", "steer_inner_ideal_deg"))
-    steered = outer > 0.01
-    np.testing.assert_allclose(1 / np.tan(outer[steered]) - 1 / np.tan(ideal[steered]), 1560.0 / 2730.0,
+    # the ideal curve is exact Ackermann: cot(outer) - cot(inner) = track / wheelbase
+    inner, ideal = (np.radians(table.column(k)) for k in ("steer_inner_deg", "steer_outer_ideal_deg"))
+    steered = inner > 0.01
+    np.testing.assert_allclose(1 / np.tan(ideal[steered]) - 1 / np.tan(inner[steered]), 1560.0 / 2730.0,
                                rtol=1e-9)
+    # the steering package's single values are on the sheet too
+    design = read_keyed_table(sheet_grid(tool["13 06 30 s"]), DESIGN_MARKER).values["design"]
+    iso = engine.steering(engine.load_design(snapshot_design(tool, "13 06 30 s"))).summary
+    assert design["rack_gain_deg_per_mm"] == pytest.approx(-iso["rack_gain_deg_per_mm"])   # CEVT rack +Y
+    assert design["left_lock_rack_mm"] == pytest.approx(-iso["left_lock_rack_mm"])
+    assert design["left_lock_inner_deg"] == pytest.approx(iso["left_lock_inner_deg"])
+    assert design["steering_ratio"] == "needs rack per rev"
 
 
 def test_figure_sheets_name_every_run_and_compare_it_with_the_first(tool):

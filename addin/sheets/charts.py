@@ -97,8 +97,7 @@ def design_line(graph: Graph, table: DataTable, gains: dict[str, object] | None)
 def _x_axis(kind: RunKind, graph: Graph, tables: list[DataTable], frame: str) -> tuple[AxisSpec, float | None]:
     if graph.x:
         axis = fitted_axis([v for t in tables if graph.x in t.keys for v in t.column(graph.x)])
-        return _axis_spec(axis_title(graph.x, frame, "Outer wheel angle" if "outer" in graph.x else ""),
-                          axis), None
+        return _axis_spec(axis_title(graph.x, frame), axis), None
     ranges = []
     for t in tables:
         xs = _numbers(t.column(t.keys[0]))

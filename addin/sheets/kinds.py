@@ -73,7 +73,7 @@ class Quantity:
 
 
 def _q(key: str, plus="", short="", axis=None, label=None, unit=None, fmt=None) -> Quantity:
-    c = engine.CHARACTERISTICS.get(key)
+    c = engine.CHARACTERISTICS.get(key) or engine.STEERING_SUMMARY.get(key)
     return Quantity(key, label or c.label, unit or c.unit, plus, short, axis, fmt)
 
 
@@ -87,6 +87,10 @@ QUANTITIES: dict[str, Quantity] = {q.key: q for q in (
     _q("camber_deg", "top of the wheel outward", "top outward"),
     _q("toe_deg", "toe-in", "toe-in"),
     _q("track_mm", "wheel-centre track"),
+    _q("track_ground_mm", "contact-centre track"),
+    _q("kingpin_offset_wc_mm", "kingpin axis inboard of the wheel centre", "axis inboard"),
+    _q("hub_trail_mm", "kingpin axis ahead of the wheel centre", "axis ahead"),
+    _q("mechanical_trail_mm", "kingpin axis ahead of the contact centre", "axis ahead"),
     _q("wc_x_mm", _PER_FRAME_X, {"iso": "forward", "cevt": "rearward"}, "x",
        label="Wheel centre X displacement"),
     _q("rch_mm", "above ground", "above ground"),
@@ -105,12 +109,23 @@ QUANTITIES: dict[str, Quantity] = {q.key: q for q in (
     _q("steer_right_deg", "steers to the left", "to the left"),
     _q("steer_inner_deg", "magnitude, inner wheel of the turn"),
     _q("steer_outer_deg", "magnitude, outer wheel of the turn"),
-    _q("steer_inner_ideal_deg", "exact Ackermann for the outer angle",
-       label="Ideal inner angle (Ackermann)"),
+    _q("steer_outer_ideal_deg", "exact Ackermann for the inner angle"),
+    _q("ackermann_error_deg", "outer wheel steers more than ideal (towards parallel)", "more than ideal"),
+    _q("ackermann_radius_pct", "100 = ideal Ackermann at the same turning radius", label="Ackermann at radius"),
+    _q("turning_radius_mm", "turn centre to the centre line at the rear axle"),
+    _q("kerb_diameter_mm", "outer front wheel, kerb to kerb"),
     _q("ackermann_pct", "100 = ideal Ackermann, 0 = parallel; undefined straight ahead",
        label="Ackermann"),
     _q("arm_angle_deg", "track rod to steering arm"),
     _q("residual_mm", "largest constraint error", fmt=RESIDUAL_FORMAT),
+    # the steering run's summary (engine.STEERING_SUMMARY): single values of the run
+    _q("rack_gain_deg_per_mm", {"iso": "steers left for rack to +Y", "cevt": "steers right for rack to +Y"},
+       axis="y", fmt="0.000"),
+    _q("steering_ratio", "steering-wheel angle / mean steer angle; needs rack_travel_per_rev_mm",
+       fmt="0.0"),
+    *(_q(f"{turn}_lock_{key}", plus, axis=axis) for turn in ("left", "right") for key, plus, axis in (
+        ("rack_mm", "rack position at that lock", "y"), ("inner_deg", "magnitude", None),
+        ("outer_deg", "magnitude", None), ("radius_mm", "", None), ("kerb_diameter_mm", "", None))),
 )}
 
 #: Quantities a design-value table sums up over the whole run instead of at a step:
@@ -121,7 +136,11 @@ WHOLE_RUN = {"residual_mm": (", largest", max)}
 #: Reasons a value may be missing, shown in its cell.
 MISSING = {"anti_dive_pct": "needs CoG, brake",
            "anti_lift_pct": "needs CoG, drive",
-           "ackermann_pct": "0/0 at rack 0"}
+           "ackermann_pct": "0/0 at rack 0",
+           "ackermann_radius_pct": "0/0 at rack 0",
+           "turning_radius_mm": "straight ahead",
+           "kerb_diameter_mm": "straight ahead",
+           "steering_ratio": "needs rack per rev"}
 
 
 def quantity(key: str) -> Quantity:
@@ -167,7 +186,9 @@ class SummaryColumn:
     """A value column of a run sheet's design-value table.
 
     ``source``: "design" (the step at x = 0), "min" / "max" (the first / last step), or
-    "gain" (the engine's gains, unit = the quantity's unit + "/m"); ``header(lo, hi)``:
+    "gain" (the engine's gains, unit = the quantity's unit + "/m"). A key of the run's
+    summary (``result["summary"]``, one value per run) shows in the first column
+    whatever its source. ``header(lo, hi)``:
     its header on a run sheet (lo, hi: the run's x range); ``short``: the words added to
     a characteristic's name in a figure sheet's comparison ("at design", "gain").
     """
@@ -235,8 +256,9 @@ VERTICAL = RunKind(
         Graph("Caster trail", ("trail_mm",)),
         Graph("Installation ratio", ("ir",)),
     ),
-    summary_keys=("camber_deg", "toe_deg", "track_mm", "wc_x_mm", "rch_mm", "kpi_deg",
-                  "caster_deg", "scrub_mm", "trail_mm", "ir", "anti_dive_tan", "anti_lift_tan",
+    summary_keys=("camber_deg", "toe_deg", "track_mm", "track_ground_mm", "wc_x_mm", "rch_mm",
+                  "kpi_deg", "caster_deg", "scrub_mm", "trail_mm", "kingpin_offset_wc_mm",
+                  "hub_trail_mm", "mechanical_trail_mm", "ir", "anti_dive_tan", "anti_lift_tan",
                   "anti_dive_pct", "anti_lift_pct", "residual_mm"),
     columns=(SummaryColumn("design", "design", _design, "at design"),
              SummaryColumn("gain", "gain", _gain, "gain")),
@@ -249,19 +271,23 @@ STEERING = RunKind(
     graphs=(
         Graph("Steer angle, inner and outer wheel", ("steer_inner_deg", "steer_outer_deg"),
               axis="Steer angle", legend=("inner", "outer")),
-        Graph("Inner over outer angle, against ideal Ackermann",
-              ("steer_inner_deg", "steer_inner_ideal_deg"), x="steer_outer_deg",
-              axis="Inner wheel angle", legend=("inner", "ideal Ackermann"),
-              dashed=("steer_inner_ideal_deg",)),
+        Graph("Outer over inner angle, against ideal Ackermann",
+              ("steer_outer_deg", "steer_outer_ideal_deg"), x="steer_inner_deg",
+              axis="Outer wheel angle", legend=("outer", "ideal Ackermann"),
+              dashed=("steer_outer_ideal_deg",)),
         Graph("Ackermann", ("ackermann_pct",)),
+        Graph("Ackermann error", ("ackermann_error_deg",)),
         Graph("Track rod to steering arm angle", ("arm_angle_deg",), wheel=True),
         Graph("Camber angle", ("camber_deg",), wheel=True),
         Graph("Wheel centre X displacement", ("wc_x_mm",), wheel=True),
         Graph("Kingpin inclination", ("kpi_deg",), wheel=True),
         Graph("Caster angle", ("caster_deg",), wheel=True),
-        Graph("Track width", ("track_mm",)),
     ),
-    summary_keys=("steer_inner_deg", "steer_outer_deg", "steer_inner_ideal_deg", "ackermann_pct",
+    summary_keys=("steer_inner_deg", "steer_outer_deg", "steer_outer_ideal_deg", "ackermann_error_deg",
+                  "ackermann_pct", "ackermann_radius_pct", "turning_radius_mm", "kerb_diameter_mm",
+                  "rack_gain_deg_per_mm", "steering_ratio",
+                  *(f"{turn}_lock_{key}" for turn in ("left", "right") for key in
+                    ("rack_mm", "inner_deg", "outer_deg", "radius_mm", "kerb_diameter_mm")),
                   "arm_angle_deg", "camber_deg", "toe_deg", "wc_x_mm", "kpi_deg", "caster_deg",
                   "track_mm", "residual_mm"),
     columns=(SummaryColumn("design", "design", _design, "at design"),

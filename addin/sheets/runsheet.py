@@ -49,6 +49,8 @@ HEAD_ROWS = 6              # rows 1-6 stay in view (frozen)
 TABLE_ROW = 4              # marker row of the design-value and per-step tables
 CHARTS_CELL = (HEAD_ROWS, 1)
 STACK_COL = 5              # column E: design values, settings, hardpoints, changes
+#: Said on a steering run that stopped early (see docs/engine_api.md).
+OTHER_WHEEL_NOTE = "other wheel's steer angles blank where its mirrored rack travel was not solved"
 
 
 @dataclass(frozen=True)
@@ -126,17 +128,24 @@ def design_table(run: Run, table: DataTable) -> tuple[KeyedTable, dict, dict[str
     """The design-value table: (table, shown text of missing values, cell formats by
     (row key, column key))."""
     kind = RUN_KINDS[run.kind]
-    gains = run.result.get("gains", {})
+    gains, once = run.result.get("gains", {}), run.result.get("summary", {})
     lo, hi = table.x_range or (None, None)
     rows, values, missing, formats = [], {c.key: {} for c in kind.columns}, {}, {}
+    first = kind.columns[0].key
     for key in kind.summary_keys:
-        if key not in table.keys and key not in gains:
+        if key not in table.keys and key not in gains and key not in once:
             continue
         q = quantity(key)
+        if key in once:                       # one value of the whole run
+            rows.append((key, [q.label, q.unit]))
+            values[first][key] = q.in_frame(_float(once[key]), run.frame)
+            formats[(key, first)] = q.fmt
+            if once[key] is None and key in MISSING:
+                missing[(key, first)] = MISSING[key]
+            continue
         if key in WHOLE_RUN:
             words, summed = WHOLE_RUN[key]
             numbers = [v for v in table.column(key) if isinstance(v, (int, float))]
-            first = kind.columns[0].key
             rows.append((key, [f"{q.label}{words}", q.unit]))
             values[first][key] = summed(numbers) if numbers else None
             formats[(key, first)] = q.fmt
@@ -177,6 +186,8 @@ def result_line(run: Run, table: DataTable) -> tuple[str, bool]:
     steps = f"{len(table.rows)} steps over {x.label.lower()} {lo:g} .. {hi:g} {x.unit} (0 = design)"
     stopped = res.get("stopped")
     head = f"STOPPED: {stopped['reason']}; {steps}" if stopped else f"Complete: {steps}"
+    if stopped and run.kind == "steering":
+        head += f"; {OTHER_WHEEL_NOTE}"
     if worst is None:
         return f"{head}. No step solved.", False
     ok = tol is None or worst <= float(tol)

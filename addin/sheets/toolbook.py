@@ -23,6 +23,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from engine.errors import quoted
+
 from addin.errors import WorkbookError
 from addin.sheets.layout import fit
 from addin.sheets.spec import Block, ButtonSpec, SheetSpec, Validation, Value, cell
@@ -279,7 +281,7 @@ def read_input(grid: Grid) -> InputData:
             word = str(value if value is not None else "").strip().lower() or (
                 "" if s.key == "frame" else str(s.default))
             if word not in s.choices:
-                raise WorkbookError(f"{where}: {value!r} is not one of {', '.join(s.choices)}")
+                raise WorkbookError(f"{where}: {quoted(value)} is not one of {', '.join(s.choices)}")
             words[s.key] = word
             continue
         if value is None or str(value).strip() == "":
@@ -302,7 +304,7 @@ def read_input(grid: Grid) -> InputData:
             body = str(value).strip().lower()
             if body not in BODIES:
                 raise WorkbookError(f"{INPUT}!{cell(row.row, BODY_COL)} ({row.code} body): "
-                                    f"{value!r} is not one of {', '.join(BODIES)}")
+                                    f"{quoted(value)} is not one of {', '.join(BODIES)}")
             bodies[row.code] = body
     return InputData(words.get("frame", "cevt"), settings, table, bodies,
                      words.get("steer_mode", "ground"))
