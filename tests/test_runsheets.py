@@ -275,7 +275,7 @@ def test_figure_sheets_name_every_run_and_compare_it_with_the_first(tool):
 
 def test_a_run_without_comment_says_what_changed_and_lists_it(tool):
     ws = tool["13 07 00 v"]
-    assert ws["A5"].value == "Changes since 13 05 01 v: hp12 z +10.0 mm; static_toe_deg 0.04 -> 0.1"
+    assert ws["A5"].value.startswith("Changes since 13 05 01 v: hp12 z +10.0 mm; static_toe_deg 0.04 -> 0.1  ")
     assert "Comment: hp12 z +10.0 mm; static_toe_deg 0.04 -> 0.1" in ws["A2"].value
     listed = [c.value for row in ws.iter_rows() for c in row if isinstance(c.value, str)
               and c.value.startswith("  ")]

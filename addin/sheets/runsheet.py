@@ -12,16 +12,18 @@ Layout (rows 1-6 stay in view; the markers of ``addin.sheets.tables`` find it ag
          title gives the value at design and the gain
     E4   "Design values and signs": per characteristic (key, name, unit) its value at
          design next to its gain (steering: at design and at both ends of the rack), and
-         what + means; below it the settings (key, name, value, unit), the input
-         hardpoints (code, name, x, y, z) and the list of changes
-    then "Per-step results" (header in rows 4-6): x, every characteristic, residual,
-         every solved hardpoint (x, y, z per code, mm); one row per step, x = 0 included
+         what + means; below it the settings (key, name, value, unit) and the list of
+         changes
+    then "Per-step results" (header in rows 4-6): x, the charted characteristics,
+         residual, the other characteristics, every solved hardpoint (x, y, z per code,
+         mm); one row per step, x = 0 included
+    then "Input hardpoints" (code, name, x, y, z)
 
 Every number on the sheet is in the frame of the hardpoints (``Run.frame``): a
 characteristic that is a component along X or Y (wheel-centre X, rack travel) is turned
 from the engine's ISO value into that frame (``addin.sheets.kinds``). Printing: the title
-and charts on one landscape page, the design values and the per-step table (without the
-solved hardpoint coordinates) on a second.
+and charts on one landscape page; the design values, the settings and the per-step
+table's charted characteristics and residual on a second.
 """
 
 from __future__ import annotations
@@ -103,12 +105,16 @@ def x_range(kind: RunKind, settings: dict[str, Value], frame: str) -> tuple[floa
 
 
 def results_table(run: Run) -> DataTable:
-    """The per-step table in the run's frame: x, every characteristic, residual, every
-    solved point; rows in increasing x."""
+    """The per-step table in the run's frame: x, the charted characteristics, residual
+    (the part that is printed), the other characteristics, every solved point; rows in
+    increasing x."""
     res, kind = run.result, RUN_KINDS[run.kind]
+    chars = res["characteristics"]
+    charted = [k for k in kind.graph_keys() if k in chars]
     columns = [(kind.x_key, res[kind.x_key])]         # ISO signs: turned into the frame
-    columns += list(res["characteristics"].items())
-    columns.append(("residual_mm", res["residual_mm"]))
+    columns += [(k, chars[k]) for k in charted]       # what the charts draw, then residual:
+    columns.append(("residual_mm", res["residual_mm"]))   # the printed part
+    columns += [(k, v) for k, v in chars.items() if k not in charted]
     iso = len(columns)
     for code, xyz in res["points"].items():           # already in the input frame
         for i, axis in enumerate("xyz"):
@@ -219,7 +225,6 @@ def run_sheet_spec(run: Run) -> SheetSpec:
                             f"{comment}"]], fit=False),
               Block("A3", [[text]], "good" if ok else "warning", fit=False),
               Block("A4", [[frame_line(run.frame)]], "note", fit=False),
-              Block("A5", [[changes_line(run)]], fit=False),
               Block(cell(*CHARTS_CELL), [[CHARTS_MARKER]], "heading", fit=False),
               Block(cell(1, STACK_COL), [[f"{run.name}: design values and per-step results"]],
                     "heading", fit=False)]
@@ -238,14 +243,6 @@ def run_sheet_spec(run: Run) -> SheetSpec:
                Block(cell(row + 2, STACK_COL + 1),
                      [[label, value, unit] for label, value, unit, _ in run.settings])]
     row += 3 + len(run.settings)
-    blocks += [Block(cell(row, STACK_COL), [[HARDPOINTS_MARKER + f" [mm], {run.frame}"]], "heading",
-                     fit=False),
-               Block(cell(row + 1, STACK_COL), [["Code", "Name", "X", "Y", "Z"]], "header"),
-               Block(cell(row + 2, STACK_COL), [[code, name, x, y, z]
-                                                for name, code, x, y, z in run.hardpoints])]
-    xyz = f"{column_letter(STACK_COL + 2)}{row + 2}:{column_letter(STACK_COL + 4)}{row + 1 + len(run.hardpoints)}"
-    formats[xyz] = "0.0"
-    row += 3 + len(run.hardpoints)
     blocks += [Block(cell(row, STACK_COL), [[CHANGES_MARKER]], "heading", fit=False),
                Block(cell(row + 1, STACK_COL), [[changes_line(run)]] +
                      [[f"  {c}"] for c in run.changes], fit=False)]
@@ -258,8 +255,18 @@ def run_sheet_spec(run: Run) -> SheetSpec:
         letter = column_letter(step_col + i)
         formats[f"{letter}{body0}:{letter}{body1}"] = quantity(key).fmt
     last_char = step_col + table.keys.index("residual_mm")
+    hp_col = step_col + len(table.keys) + 1
+    blocks += [Block(cell(TABLE_ROW + 1, hp_col), [[HARDPOINTS_MARKER + f" [mm], {run.frame}"]],
+                     "heading", fit=False),
+               Block(cell(TABLE_ROW + 2, hp_col), [["Code", "Name", "X", "Y", "Z"]], "header"),
+               Block(cell(TABLE_ROW + 3, hp_col), [[code, name, x, y, z]
+                                                   for name, code, x, y, z in run.hardpoints])]
+    formats[f"{column_letter(hp_col + 2)}{TABLE_ROW + 3}:{column_letter(hp_col + 4)}"
+            f"{TABLE_ROW + 2 + len(run.hardpoints)}"] = "0.0"
+    blocks.append(Block("A5", [[changes_line(run) + f"  (Input hardpoints: column "
+                                f"{column_letter(hp_col)}.)"]], fit=False))
     widths = {**RUN_GRID.widths(CHARTS_CELL[1]), column_letter(STACK_COL - 1): 2.0,
-              column_letter(step_col - 1): 2.0}
+              column_letter(step_col - 1): 2.0, column_letter(hp_col - 1): 2.0}
     charts = chart_specs(run.name, run.kind, [(table, TABLE_ROW, step_col)], CHARTS_CELL, RUN_GRID,
                          summary.values.get("gain", {}))
     chart_end = CHARTS_CELL[0] + RUN_GRID.rows(len(charts))
