@@ -29,6 +29,7 @@ _XL_TICK_LABEL_LOW = -4134
 _XL_LEGEND_BOTTOM = -4107
 _XL_LANDSCAPE = 2
 _MSO_LINE_DASH = 4
+_AXIS_LINE_RGB = 0x404040
 _XL_VALIDATE = {"whole": 1, "decimal": 2, "list": 3}
 _XL_BETWEEN, _XL_GREATER_EQUAL, _XL_LESS_EQUAL = 1, 7, 8
 _XL_VALID_ALERT_STOP = 1
@@ -67,6 +68,8 @@ def render_sheet(book: xw.Book, spec: SheetSpec) -> xw.Sheet:
         sheet.cells.api.ClearComments()
         sheet.cells.api.Validation.Delete()
         sheet.cells.clear()
+        sheet.cells.api.UseStandardHeight = True   # row heights of the last drawing go
+        sheet.cells.api.UseStandardWidth = True
     else:
         sheet = book.sheets.add(spec.name, after=book.sheets[-1])
     for block in spec.blocks:
@@ -203,6 +206,10 @@ def _draw_chart(sheet: xw.Sheet, spec: ChartSpec) -> None:
     xl.Axes(_XL_VALUE).Crosses = _XL_MINIMUM          # the x axis at the bottom
     if spec.design_x is not None:                     # the y axis at the design position
         xl.Axes(_XL_CATEGORY).CrossesAt = spec.design_x
+        line = xl.Axes(_XL_VALUE).Format.Line          # ... drawn as a dark line
+        line.Visible = True
+        line.ForeColor.RGB = _AXIS_LINE_RGB
+        line.Weight = 1.25
     else:
         xl.Axes(_XL_CATEGORY).Crosses = _XL_MINIMUM
     xl.HasLegend = spec.show_legend
