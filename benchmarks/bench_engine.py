@@ -4,7 +4,8 @@ Run from the repository root:  python benchmarks/bench_engine.py  [--quick]
 
 Measured on the thesis stand-in vehicle (shared/reference/thesis_standin.json beside the clone,
 synthetic, not CEVT data; settings: rebound -110 .. bump 80 mm in 50 steps, rack +-82.6 mm):
-1. median wall time of one vertical sweep (51 points, every characteristic and the gains);
+1. median wall time of one vertical sweep (52 points: 51 grid points and travel 0, every
+   characteristic and the gains);
 2. median wall time of one steering sweep (41 points, mode "ground");
 3. design-sweeps per second of the batch vertical solve for 1000 designs (the stand-in's
    primary hardpoints perturbed by N(0, 2 mm) per coordinate, fixed seed 2);
@@ -109,9 +110,11 @@ def main(quick=False):
     t_peer_ex = median_time(peer_ex, 2 if quick else 5)
     # the peer must solve the same positions, or the comparison is meaningless
     pr = peer_ex()
-    P = vres.points
+    # the engine's grid is the peer's linspace(rebound, bump, steps + 1) plus travel 0
+    on_peer = np.isclose(vres.travel[:, None], np.linspace(s.rebound_mm, s.bump_mm, s.steps + 1)).any(1)
+    P = {c: np.asarray(p, float)[on_peer] for c, p in vres.points.items()}
     conv = gc.cevt_to_iso if design.frame == "cevt" else np.asarray
-    dev = max(float(np.max(np.abs(conv(np.asarray(P[c], float)) - pr.points[c])))
+    dev = max(float(np.max(np.abs(conv(P[c]) - pr.points[c])))
               for c in ("hp6", "hp9", "hp12", "hp44", "hp20") if c in P)
 
     print(f"stand-in vehicle (synthetic, thesis_standin.json); numpy {np.__version__}; "

@@ -387,3 +387,37 @@ def test_block_style_and_anchor_are_checked():
         Block("A1", [[1]], "fancy")
     with pytest.raises(ValueError, match="not an A1 cell"):
         Block("1A", [[1]])
+
+
+def test_a_new_run_kind_is_a_few_lines_of_data(monkeypatch, tmp_path):
+    """A roll run (x = roll angle, deg) with a map-like chart (one line per rack
+    position) needs only its RunKind entry: name, x range, charts, sheet, axes and the
+    rebuild from cells all come from the layout code."""
+    from addin.sheets.kinds import Graph, RunKind, SummaryColumn
+    from addin.sheets.runsheet import Run, run_sheet_spec
+    roll = RunKind(name="roll", letter="r", x_key="roll_deg",
+                   x_range=lambda s: (-float(s["roll_deg"]), float(s["roll_deg"])),
+                   graphs=(Graph("Roll centre height", ("rch_mm",)),
+                           Graph("Toe over roll, per rack position", ("toe_deg@*",), axis="Toe")),
+                   summary_keys=("rch_mm", "residual_mm"),
+                   columns=(SummaryColumn("design", "design", lambda lo, hi: "At design", "at design"),),
+                   figure_sheet="Roll figure")
+    monkeypatch.setitem(RUN_KINDS, "roll", roll)
+    result = {"roll_deg": [-3.0, 0.0, 3.0], "residual_mm": [1e-13, 0.0, 2e-13], "points": {},
+              "characteristics": {"rch_mm": [80.0, 99.8, 120.0], "toe_deg@rack -20": [0.1, 0.0, -0.1],
+                                  "toe_deg@rack 20": [0.3, 0.2, 0.1]}}
+    run = Run(run_sheet_name(datetime(2026, 12, 14, 9, 0, 0), "roll", []), "roll", "", datetime(2026, 12, 14),
+              "cevt", "left", [("Roll angle", 3.0, "deg", "roll_deg"), ("Tolerance", 1e-6, "mm", "tolerance")],
+              [], result)
+    spec = run_sheet_spec(run)
+    assert spec.name == "09 00 00 r"
+    rch, toe = spec.charts
+    assert (rch.x.lo, rch.x.hi, rch.design_x) == (-3.0, 3.0, 0.0) and rch.x.title == "Roll angle [deg]"
+    assert rch.title == "Roll centre height\n99.8 mm at design"
+    assert [s.name for s in toe.series] == ["rack -20", "rack 20"] and toe.show_legend
+    assert toe.y.title == "Toe [deg], + toe-in"
+    wb = openpyxl.Workbook()
+    render_sheet(wb, spec)
+    assert charts_for_grid(spec.name, sheet_grid(wb[spec.name])) == spec.charts
+    save_workbook(wb, tmp_path / "roll.xlsx")
+    assert fit_problems(tmp_path / "roll.xlsx") == []

@@ -54,6 +54,27 @@ RUN_GRID = ChartGrid(per_row=3)
 FIGURE_GRID = ChartGrid(per_row=2)
 
 
+def graph_key(graph: Graph, key: str) -> str:
+    """The key of ``graph`` that ``key`` (a table key) answers to."""
+    return next((g for g in graph.keys if g == key or (g.endswith("*") and key.startswith(g[:-1]))), key)
+
+
+def graph_lines(graph: Graph, keys: list[str]) -> list[tuple[str, str]]:
+    """(table key, legend word) of every line ``graph`` draws from a table with ``keys``.
+
+    A graph key ending in ``*`` stands for every table key starting with it (a map: one
+    line per rack position, ``toe_deg@rack -41.3``), its legend word the rest of the key.
+    """
+    out = []
+    for i, wanted in enumerate(graph.keys):
+        word = graph.legend[i] if i < len(graph.legend) else wanted
+        if wanted.endswith("*"):
+            out += [(k, k[len(wanted) - 1:].strip()) for k in keys if k.startswith(wanted[:-1])]
+        elif wanted in keys:
+            out.append((wanted, word))
+    return out
+
+
 def _run_legend(table: DataTable) -> str:
     return f"{table.run} {table.comment}".strip()
 
@@ -79,7 +100,7 @@ def graph_title(graph: Graph, table: DataTable | None) -> str:
 
 def design_line(graph: Graph, table: DataTable, gains: dict[str, object] | None) -> str:
     """Second title line of a run sheet's chart: the value at design and the gain."""
-    if len(graph.keys) != 1 or graph.x:
+    if len(graph.keys) != 1 or graph.x or graph.keys[0] not in table.keys:
         return ""
     key = graph.keys[0]
     q = quantity(key)
@@ -136,23 +157,23 @@ def chart_specs(sheet: str, kind: str, tables: list[tuple[DataTable, int, int]],
             if x_key not in table.keys:
                 continue
             x_ref = column_range(col + table.column_offset(x_key), first, last)
-            for i, key in enumerate(graph.keys):
-                if key not in table.keys:
-                    continue
-                if len(graph.keys) == 1:
+            lines = graph_lines(graph, table.keys)
+            for key, word in lines:
+                if len(lines) == 1 and len(graph.keys) == 1 and not graph.keys[0].endswith("*"):
                     name = _run_legend(table)
                 else:
-                    name = graph.legend[i] if i < len(graph.legend) else key
+                    name = word
                     if len(tables) > 1 or always_legend:
                         name = f"{_run_legend(table)} {name}"
                 y_ref = column_range(col + table.column_offset(key), first, last)
-                series.append(SeriesSpec(name, sheet, x_ref, y_ref, key in graph.dashed))
+                series.append(SeriesSpec(name, sheet, x_ref, y_ref, graph_key(graph, key) in graph.dashed))
         if not series:
             continue
         data = [t for t, _, _ in tables]
         x_axis, design_x = _x_axis(run_kind, graph, data, frame)
-        y_values = [v for t in data for key in graph.keys if key in t.keys for v in t.column(key)]
-        y_axis = _axis_spec(axis_title(graph.keys[0], frame, graph.axis), fitted_axis(y_values))
+        y_values = [v for t in data for key, _ in graph_lines(graph, t.keys) for v in t.column(key)]
+        y_axis = _axis_spec(axis_title(graph.keys[0].rstrip("*@"), frame, graph.axis),
+                            fitted_axis(y_values))
         title = graph_title(graph, data[0])
         if gains is not None and len(data) == 1:
             line = design_line(graph, data[0], gains)

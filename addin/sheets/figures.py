@@ -244,4 +244,4 @@ def run_summary(grid: Grid) -> dict[str, Value] | None:
 
 def plotted_copy(table: DataTable) -> DataTable:
     """The part of a run's per-step table a figure sheet keeps: x and charted keys."""
-    return table.subset(RUN_KINDS[table.kind].graph_keys())
+    return table.subset(RUN_KINDS[table.kind].graph_keys(table.keys))

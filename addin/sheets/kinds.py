@@ -142,9 +142,18 @@ MISSING = {"anti_dive_pct": "needs CoG, brake",
 
 
 def quantity(key: str) -> Quantity:
-    """The quantity of ``key``; a solved hardpoint coordinate ``hp9_x`` is one too."""
+    """The quantity of ``key``; a solved hardpoint coordinate ``hp9_x`` is one too, a key
+    of the engine's with no entry here takes the engine's label and unit, and a
+    qualified key ``toe_deg@rack -41.3`` (one line of a map) is its quantity's."""
     if key in QUANTITIES:
         return QUANTITIES[key]
+    base, at, where = key.partition("@")
+    if at and base in QUANTITIES:
+        q = QUANTITIES[base]
+        return Quantity(key, f"{q.label} {where}", q.unit, q.plus, q.short, q.axis, q.number_format)
+    if key in engine.CHARACTERISTICS:
+        c = engine.CHARACTERISTICS[key]
+        return Quantity(key, c.label, c.unit)
     code, _, axis = key.rpartition("_")
     if code.startswith("hp") and axis in ("x", "y", "z"):
         return Quantity(key, f"{code} {axis.upper()}", "mm", "", "", axis, "0.0")
@@ -167,7 +176,9 @@ class Graph:
 
     ``axis``: name of the y axis when several keys share it (the unit is added);
     ``legend``: legend words per key; ``dashed``: keys drawn dashed (reference curves);
-    ``wheel``: the values are the design wheel's, so the title names it.
+    ``wheel``: the values are the design wheel's, so the title names it. A key ending in
+    ``*`` draws every table column starting with it (a map: ``"toe_deg@*"`` is one line
+    per rack position, ``toe_deg@rack -41.3``, ...).
     """
 
     title: str
@@ -221,13 +232,15 @@ class RunKind:
     def title(self) -> str:
         return self.name.capitalize()
 
-    def graph_keys(self) -> list[str]:
-        """Every key the graphs draw (x keys of graphs included), in graph order."""
+    def graph_keys(self, available: list[str]) -> list[str]:
+        """The keys of ``available`` the graphs draw (x keys of graphs included, a key
+        ending in ``*`` standing for every key it starts), in graph order."""
         keys = []
         for graph in self.graphs:
-            for key in ((graph.x,) if graph.x else ()) + graph.keys:
-                if key not in keys:
-                    keys.append(key)
+            for wanted in ((graph.x,) if graph.x else ()) + graph.keys:
+                found = ([k for k in available if k.startswith(wanted[:-1])] if wanted.endswith("*")
+                         else [wanted] if wanted in available else [])
+                keys += [k for k in found if k not in keys]
         return keys
 
 

@@ -94,6 +94,13 @@ def width_for(text: str, bold: bool = False) -> float:
     return math.ceil((text_width(text, bold) + PADDING) * 2) / 2
 
 
+def number_width(text: str) -> float:
+    """The column width a formatted number needs, counting every character as a digit:
+    LibreOffice (DejaVu Sans) shows n digits in a column of width n + 1 up to six digits
+    and n + 2 beyond (measured), and a number that does not fit shows as ###."""
+    return len(text) + (1.0 if len(text) <= 6 else 2.0)
+
+
 def header_width(text: str, bold: bool = True) -> float:
     """Narrowest width at which ``text`` wraps into at most :data:`MAX_HEADER_LINES` lines."""
     words = max((width_for(w, bold) for w in text.replace("\n", " ").split(" ")), default=0)
@@ -151,6 +158,8 @@ def fit(spec: SheetSpec, minimum: float = 4.0) -> SheetSpec:
                 least = min(width_for(text, bold), WRAP_WIDTH) if isinstance(value, str) else 0
                 need[c] = max([need.get(c, minimum), least] + [width_for(w, bold) for w in words])
                 headers.append((r, c, text, bold))
+            elif isinstance(value, (int, float)) and not isinstance(value, bool):
+                need[c] = max(need.get(c, minimum), width_for(text, bold), number_width(text))
             else:
                 indent = INDENT if block.style == "note" else 0.0
                 need[c] = max(need.get(c, minimum), width_for(text, bold) + indent)

@@ -41,7 +41,6 @@ from addin.sheets.spec import Block, SheetSpec, Value, cell, column_letter
 from addin.sheets.tables import (CHARTS_MARKER, DESIGN_MARKER, DataTable, Grid, KeyedTable,
                                  read_data_tables)
 
-KIND_LETTER = {name: kind.letter for name, kind in RUN_KINDS.items()}
 DERIVED_NAMES = {"hp20": "Spindle axis point (derived)", "hp21": "Tyre contact point (derived)",
                  "hp46": "Auxiliary point (derived)"}
 SETTINGS_MARKER = "Settings"
@@ -84,7 +83,7 @@ class Run:
 
 def run_sheet_name(finished: datetime, kind: str, taken) -> str:
     """"13 05 01 v", or with a number appended if ``taken`` already holds that name."""
-    base = f"{finished:%H %M %S} {KIND_LETTER[kind]}"
+    base = f"{finished:%H %M %S} {RUN_KINDS[kind].letter}"
     taken = {t.casefold() for t in taken}
     name, n = base, 1
     while name.casefold() in taken:
@@ -110,7 +109,7 @@ def results_table(run: Run) -> DataTable:
     increasing x."""
     res, kind = run.result, RUN_KINDS[run.kind]
     chars = res["characteristics"]
-    charted = [k for k in kind.graph_keys() if k in chars]
+    charted = kind.graph_keys(list(chars))
     columns = [(kind.x_key, res[kind.x_key])]         # ISO signs: turned into the frame
     columns += [(k, chars[k]) for k in charted]       # what the charts draw, then residual:
     columns.append(("residual_mm", res["residual_mm"]))   # the printed part

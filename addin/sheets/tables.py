@@ -29,7 +29,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from addin.sheets.kinds import KINDS, quantity
+from addin.sheets.kinds import RUN_KINDS, quantity
 from addin.sheets.spec import Block, Value, cell
 
 RESULTS_MARKER = "Per-step results"
@@ -61,8 +61,8 @@ class DataTable:
     x_range: tuple[float, float] | None = None
 
     def __post_init__(self) -> None:
-        if self.kind not in KINDS:
-            raise ValueError(f"kind must be one of {KINDS}, got {self.kind!r}")
+        if self.kind not in RUN_KINDS:
+            raise ValueError(f"kind must be one of {tuple(RUN_KINDS)}, got {self.kind!r}")
         if len(self.keys) != len(self.labels):
             raise ValueError("a data table needs one label per key")
 
@@ -197,7 +197,7 @@ def read_data_tables(grid: Grid) -> list[tuple[DataTable, int, int]]:
     for row, col in find_marker(grid, RESULTS_MARKER):
         m = col + META_OFFSET
         kind = _text(_at(grid, row, m + 1))
-        if kind not in KINDS:
+        if kind not in RUN_KINDS:
             continue
         keys = []
         while _at(grid, row + 1, col + len(keys)) not in (None, ""):
