@@ -21,7 +21,7 @@ import numpy as np
 
 from . import steering_package as sp
 from .design import lowest_direction
-from .rotation import cross
+from .rotation import atan2, cross, degrees, norm
 
 
 @dataclass
@@ -48,11 +48,11 @@ class Wheels:
     def of(cls, designs, counts):
         """Rows for designs[i] repeated counts[i] times."""
         def rows(values):
-            return np.repeat(np.asarray(values, float), counts, axis=0)
+            return np.repeat(np.asarray(values) + 0.0, counts, axis=0)  # float (or complex step)
         p = [d.points_iso for d in designs]
         spin = np.array([q["hp9"] - q["hp20"] for q in p])
         return cls(rows([d.side for d in designs]), rows([d.settings.tyre_loaded_radius_mm for d in designs]),
-                   rows([q["hp9"] for q in p]), rows(spin / np.linalg.norm(spin, axis=1, keepdims=True)),
+                   rows([q["hp9"] for q in p]), rows(spin / norm(spin, keepdims=True)),
                    rows([d.settings.wheelbase_mm for d in designs]), designs[0].mechanism.ROLES,
                    rows([q["hp21"] for q in p]), rows([d.settings.tyre_width_mm or 0.0 for d in designs]))
 
@@ -63,14 +63,14 @@ class Wheels:
 
 def wheel_angles(side, axis):
     """Camber (+ top outward) and toe (+ toe-in), deg, from outboard spin axes (n, 3)."""
-    camber = np.degrees(np.arcsin(np.clip(-axis[:, 2], -1, 1)))
-    toe = np.degrees(np.arctan2(axis[:, 0], side * axis[:, 1]))
+    camber = degrees(np.arcsin(np.clip(-axis[:, 2], -1, 1)))
+    toe = degrees(atan2(axis[:, 0], side * axis[:, 1]))
     return camber, toe
 
 
 def heading(side, axis):
     """Yaw angle of the wheel's rolling direction, rad, ISO (+ to the left)."""
-    return np.arctan2(-side * axis[:, 0], side * axis[:, 1])
+    return atan2(-side * axis[:, 0], side * axis[:, 1])
 
 
 def heading_rate(axis, w):
@@ -90,8 +90,8 @@ def kingpin(side, lower, upper, ground):
     contact centre) and trail (+ ground point ahead of it) of the kingpin axis through
     points lower -> upper (MacPherson hp6 -> hp7); ground = contact centres."""
     u = upper - lower
-    kpi = np.degrees(np.arctan2(-side * u[:, 1], u[:, 2]))
-    caster = np.degrees(np.arctan2(-u[:, 0], u[:, 2]))
+    kpi = degrees(atan2(-side * u[:, 1], u[:, 2]))
+    caster = degrees(atan2(-u[:, 0], u[:, 2]))
     foot = _axis_at_height(lower, u, ground[:, 2])
     scrub = side * (ground[:, 1] - foot[:, 1])
     trail = foot[:, 0] - ground[:, 0]
@@ -116,7 +116,8 @@ def kingpin_offsets(side, lower, upper, wc, ground):
     u = upper - lower
     at_wc = _axis_at_height(lower, u, wc[:, 2])
     d = ground - lower
-    mechanical = (u[:, 0] * d[:, 2] - d[:, 0] * u[:, 2]) / np.hypot(u[:, 0], u[:, 2]) * np.sign(u[:, 2])
+    mechanical = ((u[:, 0] * d[:, 2] - d[:, 0] * u[:, 2]) / np.sqrt(u[:, 0] ** 2 + u[:, 2] ** 2)
+                  * np.sign(np.real(u[:, 2])))
     return {"kingpin_offset_wc_mm": side * (wc[:, 1] - at_wc[:, 1]),
             "hub_trail_mm": at_wc[:, 0] - wc[:, 0], "mechanical_trail_mm": mechanical}
 
@@ -167,7 +168,7 @@ def instant_screw_characteristics(wheels, t, tau, points):
     rch = c[:, 1] * vc[:, 1] / vc[:, 2]
     lower = wheels.at(points, "damper_lower")
     strut = lower - wheels.at(points, "damper_upper")
-    dlen = (strut * velocity(lower)).sum(1) / np.linalg.norm(strut, axis=1)
+    dlen = (strut * velocity(lower)).sum(1) / norm(strut)
     return {"rch_mm": rch, "ir": -1.0 / dlen,
             "anti_dive_tan": vc[:, 0] / vc[:, 2], "anti_lift_tan": vw[:, 0] / vw[:, 2]}
 
@@ -192,6 +193,16 @@ def arm_angle(lower, upper, outer, inner):
     return np.degrees(np.arccos(np.clip(cos, -1, 1)))
 
 
+def inner_outer(left, right):
+    """Steer angle magnitudes (deg) of the inner and outer wheel of the turn from the left
+    and right wheels' angles (+ to the left): the turn is to the left where their sum is
+    >= 0. Complex-step safe (the magnitude keeps the sign rule of the real part)."""
+    turn_left = np.real(left + right) >= 0
+    inner = np.where(turn_left, left, right)
+    outer = np.where(turn_left, right, left)
+    return inner * np.sign(np.real(inner)), outer * np.sign(np.real(outer))
+
+
 def steering_characteristics(wheels, points, axis):
     """Steering-sweep characteristics over a rack grid symmetric about 0 (rack[i] = -rack[-1-i]).
 
@@ -209,9 +220,7 @@ def steering_characteristics(wheels, points, axis):
     delta[solved] = np.degrees(np.unwrap(raw[solved]))
     other = -delta[::-1]
     left, right = (delta, other) if side[0] > 0 else (other, delta)
-    turn_left = (left + right) >= 0
-    inner = np.abs(np.where(turn_left, left, right))
-    outer = np.abs(np.where(turn_left, right, left))
+    inner, outer = inner_outer(left, right)
     track0 = 2 * side * wheels.wc0[:, 1]
     ground_track0 = 2 * side * wheels.contact0[:, 1]
     base = wheels.wheelbase
@@ -233,7 +242,7 @@ def steering_characteristics(wheels, points, axis):
 def camber_to_ground(axis, ground_normal):
     """Camber relative to the ground, deg, + top outward: outboard spin axes (n, 3) against
     the ground's upward unit normals (n, 3) (the body-frame camber when the normal is +Z)."""
-    return np.degrees(np.arcsin(np.clip(-(axis * ground_normal).sum(1), -1, 1)))
+    return degrees(np.arcsin(np.clip(-(axis * ground_normal).sum(1), -1, 1)))
 
 
 def ground_normal(contact_left, contact_right):
@@ -241,7 +250,7 @@ def ground_normal(contact_left, contact_right):
     the plane holds the line between them and the body's X axis."""
     d = contact_left - contact_right
     n = np.stack([np.zeros(len(d)), -d[:, 2], d[:, 1]], axis=1)
-    return n / np.linalg.norm(n, axis=1, keepdims=True)
+    return n / norm(n, keepdims=True)
 
 
 def axle_roll_centre(contact_left, v_left, contact_right, v_right):

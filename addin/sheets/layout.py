@@ -59,7 +59,8 @@ def format_number(value: float, fmt: str) -> str:
         head, exp = text.split("E")
         return f"{head}E{exp[0]}{abs(int(exp)):02d}"
     decimals = len(fmt.split(".")[1]) if "." in fmt else 0
-    return f"{value:.{decimals}f}"
+    text = f"{value:.{decimals}f}"
+    return text[1:] if text.startswith("-") and not text.strip("-0.") else text   # no "-0.00"
 
 
 def display_text(value: Value, fmt: str | None) -> str:

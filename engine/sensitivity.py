@@ -1,0 +1,512 @@
+"""Sensitivity: how each hardpoint coordinate moves every characteristic and gain.
+
+Tables (SensitivityResult.tables): "design" - the vertical characteristics at design
+(travel 0); "gains" - the vertical gains (+-10 mm secants, anti-dive/lift); "roll" -
+engine.roll's coefficients per degree; "steering" - engine.steering's summary (rack gain
+at centre, steering ratio, the lock values).
+
+Parameters ("coordinates"): every hardpoint coordinate the design gives, named "hp3.x",
+"hp3.y", "hp3.z", ..., in the design's own frame (CEVT or ISO), per mm; and the static
+settings ``static_camber_deg`` and ``static_toe_deg``, per deg. Moving a parameter means
+the design with that one value changed and everything derived from it re-derived as
+load_design does (engine.design.derive_points): hp20 and hp21 follow hp9 and the static
+camber/toe, so moving hp9 z moves the ground (the contact centre's height at design) and
+the zero of wheel travel with it; the links keep the lengths of the moved design. In the
+roll table a coordinate moves on both wheels of the axle (the design and its mirror).
+
+Exact derivatives by implicit differentiation through the constraint Jacobian. At each
+needed pose q = (R, t) (wheel travel -10, 0, +10 mm, +-1 deg of roll, the rack ends, or
+the travels asked for) the constraints F(q, p, s) = 0 give dq/dp = -J_q^-1 (J_p + dF/ds
+ds/dp) (ds/dp: a roll travel (T/2) tan(phi) moves with the contact track T). The instant
+screw tau = -J_q^-1 dF/ds (roll centre, anti-dive/lift, installation ratio, rack gain) is
+differentiated along the exact first-order motion (q + dq, p + dp); so are the
+characteristics.
+
+J_p and the derivatives along that motion come from the complex-step method (Squire &
+Trapp 1998; Martins, Sturdza & Alonso 2003): the derived points, the mechanism's
+equations and the characteristics are evaluated at p + i h e_j with h = 1e-30, and
+Im f / h = df/dp_j to round-off - there is no subtraction, so no step-size error (the
+error is O(h^2) = 1e-60 relative) and no cancellation. A finite difference of evaluate
+could not be exact; an analytic J_p would be one more hand derivation per suspension
+type. The engine's geometry is complex-step safe for this (engine.rotation.norm, atan2
+and degrees, complex-preserving dtypes in the mechanisms' evaluate); tests check every
+bundled example design against central differences of full runs.
+
+Cost: one continuation of the design to the travels (gains and roll) and one to the rack
+ends, then two vectorised evaluations of all (pose x parameter) rows - no perturbed runs.
+"""
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from . import characteristics as ch
+from .design import derive_points, load_design
+from .errors import DesignError, finite_number
+from .frames import to_iso
+from .results import (CHARACTERISTICS, GAIN_KEYS, GAIN_TRAVEL_MM, GAIN_UNITS, ROLL_GAIN_DEG, ROLL_GAINS,
+                      STEERING_SUMMARY, VERTICAL_KEYS)
+from .roll import axle, axle_characteristics, roll_coefficients
+from .rotation import degrees
+from .steering_package import kerb_diameter_mm, steering_ratio, turning_radius_mm
+from .sweeps import STEER_MODES, mechanism_points, solve_poses, travel_hold
+
+#: the static settings that are parameters too (deg)
+SETTING_PARAMETERS = ("static_camber_deg", "static_toe_deg")
+AXES = "xyz"
+DEFAULT_TOLERANCE_MM = 1.0
+DEFAULT_TOLERANCE_DEG = 0.0   # static camber/toe are alignment settings, not jig tolerances
+TOP_COUNT = 5
+GAIN_TRAVELS_MM = (-GAIN_TRAVEL_MM, 0.0, GAIN_TRAVEL_MM)
+ROLL_ANGLES_DEG = (-ROLL_GAIN_DEG, 0.0, ROLL_GAIN_DEG)
+#: the tables of a SensitivityResult: what each holds the derivatives of
+TABLES = ("design", "gains", "roll", "steering")
+#: the steering package's values that move with the design (the lock rack positions are
+#: the setting rack_travel_mm)
+STEERING_TABLE_KEYS = ("rack_gain_deg_per_mm", "steering_ratio",
+                       *(f"{turn}_lock_{key}" for turn in ("left", "right")
+                         for key in ("inner_deg", "outer_deg", "radius_mm", "kerb_diameter_mm")))
+STEP = 1e-30                  # complex step
+_NO_LEVER = 1e-12             # |derivative| at or below this: round-off, not a lever
+
+
+def coordinates(design):
+    """The parameter names of a design: "hp3.x" ... for every given (not derived) hardpoint,
+    the suspension type's codes first in its order, then extra points; then the static
+    camber and toe settings."""
+    mech = design.mechanism
+    given = [c for c in design.points_iso if c not in mech.DERIVED_CODES]
+    codes = [c for c in mech.HARDPOINT_NAMES if c in given] + [c for c in given if c not in mech.HARDPOINT_NAMES]
+    return [f"{c}.{a}" for c in codes for a in AXES] + list(SETTING_PARAMETERS)
+
+
+def coordinate_unit(name):
+    """"deg" for the static camber/toe settings, "mm" for a hardpoint coordinate."""
+    return "deg" if name in SETTING_PARAMETERS else "mm"
+
+
+def check_coordinate(design, name, what="coordinate"):
+    """DesignError unless ``name`` is one of the design's parameters (coordinates(design))."""
+    if not isinstance(name, str) or name not in coordinates(design):
+        mech = design.mechanism
+        code = name.split(".")[0] if isinstance(name, str) else name
+        if code in mech.DERIVED_CODES:
+            why = (f"{code} is derived (from hp9, the static camber/toe and the loaded radius): "
+                   "move those instead")
+        elif code in design.points_iso:
+            why = "the axis must be x, y or z"
+        else:
+            why = "the design has no such hardpoint (give it as 'hp14.z', or static_camber_deg / static_toe_deg)"
+        raise DesignError(f"{what} {name!r}: {why}")
+
+
+def moved_design(design, changes):
+    """The design with the given parameters moved (name -> offset, mm in the design's
+    frame or deg), everything derived re-derived and validated by load_design."""
+    raw = design.to_dict()
+    for name, offset in changes.items():
+        check_coordinate(design, name)
+        if name in SETTING_PARAMETERS:
+            raw["settings"][name] += float(offset)
+        else:
+            code, axis = name.split(".")
+            raw["hardpoints"][code][AXES.index(axis)] += float(offset)
+    return load_design(raw)
+
+
+def complex_step_design(design, name):
+    """The design with parameter ``name`` moved by i * STEP (complex points), derived
+    points re-derived: evaluating anything of it gives f + i * STEP * df/d(name)."""
+    mech = design.mechanism
+    p = {c: v + 0j for c, v in design.points_iso.items() if c not in mech.DERIVED_CODES}
+    settings = design.settings
+    if name in SETTING_PARAMETERS:
+        settings = replace(settings, **{name: getattr(settings, name) + 1j * STEP})
+    else:
+        code, axis = name.split(".")
+        step = np.zeros(3)
+        step[AXES.index(axis)] = STEP
+        p[code] = p[code] + 1j * to_iso(step, design.frame)
+    derive_points(p, settings, design.side, mech)
+    return replace(design, points_iso=p, settings=settings)
+
+
+def _poses(designs, hold, swept, values, what):
+    """Solved poses R (m, 3, 3), t (m, 3) of designs at their values of the swept parameter
+    (engine.sweeps.solve_poses, stacked design after design); DesignError if one is out of reach."""
+    sol = solve_poses(designs, hold, swept, values)
+    if not sol.ok.all():
+        stops = [st for pair in sol.stops for st in pair if st]
+        reason = stops[0]["reason"] if stops else "no convergence"
+        raise DesignError(f"the design cannot reach {what} {sol.s[np.flatnonzero(~sol.ok)[0]]:g} mm ({reason})")
+    return sol.R, sol.t
+
+
+def complex_motion(designs, lane, hold, swept, s, R, t):
+    """The exact first-order motion of solved poses (R, t) (m rows) when the parameters
+    move: designs are complex-step designs (complex_step_design), lane (m,) the design of
+    each row, s the driver values (complex where they depend on a parameter, e.g. a roll
+    travel on the track).
+
+    dq = -J_q^-1 (J_p + dF/ds ds/dp) from Im F / h at the real poses; returns the complex
+    poses Rc = (I + i h [dq_w]x) R, tc = t + i h dq_t and the instant screw there,
+    tau = -J^-1 dF/ds (complex: tau + i h dtau/dp, its derivative along that motion).
+    """
+    mech = designs[0].mechanism.Mechanism(designs, hold, swept)
+    F, J, _ = mech.evaluate(R, t, s, lane)
+    dq = -np.linalg.solve(J.real, F.imag[..., None] / STEP)[..., 0]
+    Rc = R + 1j * STEP * np.cross(dq[:, None, :3], R.transpose(0, 2, 1)).transpose(0, 2, 1)
+    tc = t + 1j * STEP * dq[:, 3:]
+    _, Jc, dFds = mech.evaluate(Rc, tc, s, lane)
+    return Rc, tc, np.linalg.solve(Jc, -dFds[..., None])[..., 0]
+
+
+def _split(chars, k, n):
+    """(values (k,), slopes (k, n)) of complex rows ordered lane = i * n + j."""
+    return ({key: v.real.reshape(k, n)[:, 0] for key, v in chars.items()},
+            {key: v.imag.reshape(k, n) / STEP for key, v in chars.items()})
+
+
+_MIRROR = np.array([1.0, -1.0, 1.0])
+
+
+class TravelMotion:
+    """The complex-step motion of a design's wheel at wheel travels, and of its axle in
+    roll: one continuation of the design, one complex evaluation of every lane.
+
+    names: the parameters (P); travels (k,) mm, measured where the setting travel_at says
+    (as engine.vertical); roll: also the axle at -1, 0, +1 deg of roll (as engine.roll:
+    the design and its mirror, the travel (T/2) tan(phi) following the design's
+    contact-centre track T; the mirror's poses are the design's, mirrored). moved: the
+    complex-step designs of names, if already built. DesignError if a travel is out of reach.
+    """
+
+    def __init__(self, design, names, travels, roll=False, moved=None):
+        self.travels = np.asarray(travels, float)
+        self.n = n = len(names)
+        moved = moved or [complex_step_design(design, name) for name in names]
+        hold = travel_hold([design])
+        tan = np.tan(np.radians(ROLL_ANGLES_DEG)) if roll else np.zeros(0)
+        z = design.side * design.points_iso["hp21"][1] * tan             # roll travel of the right wheel
+        wanted = np.union1d(self.travels, np.r_[z, -z])
+        R, t = _poses([design], hold, "travel", [wanted], "wheel travel")
+        at = lambda x: int(np.searchsorted(wanted, x))  # noqa: E731
+        designs = moved + ([d.mirrored() for d in moved] if roll else [])
+        own, other = np.arange(n), np.arange(n, 2 * n)
+        lane = [own] * len(self.travels)                                  # row i * n + j
+        rows = [at(x) for x in self.travels for _ in range(n)]
+        s, Rl, tl = list(np.repeat(self.travels, n)), [R[i] for i in rows], [t[i] for i in rows]
+        if roll:
+            half = np.array([d.side * d.points_iso["hp21"][1] for d in moved])   # complex: T/2 moves
+            for wheel in (-1.0, 1.0):                                     # left wheel (-z), right (+z)
+                mine = wheel * design.side < 0                            # the design's own side
+                for x, tn in zip(wheel * z, tan):
+                    i = at(x)
+                    lane.append(own if mine else other)
+                    s += list(wheel * half * tn)
+                    Rl += [R[i] if mine else _MIRROR[:, None] * R[i] * _MIRROR] * n
+                    tl += [t[i] if mine else _MIRROR * t[i]] * n
+        self.lanes = [designs[j] for j in np.concatenate(lane)]
+        self.Rc, self.tc, self.tau = complex_motion(designs, np.concatenate(lane), hold, "travel", np.array(s),
+                                                    np.array(Rl), np.array(tl))
+
+    def _points(self, rows):
+        lanes = self.lanes[rows]
+        return mechanism_points(lanes, [1] * len(lanes), self.Rc[rows], self.tc[rows], np.zeros(len(lanes)))
+
+    def vertical(self):
+        """(values {key: (k,)}, slopes {key: (k, P)}) of the vertical characteristics."""
+        k, n = len(self.travels), self.n
+        rows = slice(0, k * n)
+        points, axis, wheels = self._points(rows)
+        return _split(ch.vertical_characteristics(wheels, points, axis, self.tc[rows], self.tau[rows]), k, n)
+
+    def roll(self):
+        """(values {key: float}, slopes {key: (P,)}) of the roll coefficients (ROLL_GAINS)."""
+        k, n = len(ROLL_ANGLES_DEG), self.n
+        rows = slice(len(self.travels) * n, None)
+        core, axis, wheels = self._points(rows)
+        values, slopes = _split(axle_characteristics(wheels, core, axis, self.tc[rows], self.tau[rows], k * n), k, n)
+        ok, at = [True] * k, [ROLL_ANGLES_DEG.index(x) for x in (-ROLL_GAIN_DEG, 0.0, ROLL_GAIN_DEG)]
+        return ({key: float(v) for key, v in roll_coefficients(values, ok, *at).items()},
+                roll_coefficients(slopes, ok, *at))
+
+
+def derivatives(design, names, travels):
+    """Vertical characteristics at wheel travels (k,) and their derivatives.
+
+    Returns (values, slopes): values[key] (k,) at the design; slopes[key] (k, P), the
+    derivative of that value with respect to each parameter in ``names`` (P), per mm or
+    per deg (see the module doc for the method). DesignError if a travel is out of reach.
+    """
+    return TravelMotion(design, names, travels).vertical()
+
+
+def steering_derivatives(design, names, mode="ground", moved=None):
+    """The steering package at design and its derivatives: (values {key: float}, slopes
+    {key: (P,)}) of the rack gain at centre, the steering ratio (with the setting
+    rack_travel_per_rev_mm) and, when rack_travel_mm > 0, each lock's inner and outer
+    steer angle, turning-circle radius and kerb-to-kerb diameter (STEERING_SUMMARY keys),
+    as engine.steering(design, mode) gives them. moved: the complex-step designs of names,
+    if already built."""
+    s = design.settings
+    hold, n = STEER_MODES[mode], len(names)
+    racks = np.array([0.0, -s.rack_travel_mm, s.rack_travel_mm]) if s.rack_travel_mm > 0 else np.zeros(1)
+    R, t = _poses([design], hold, "rack", [racks], "rack travel")
+    moved = moved or [complex_step_design(design, name) for name in names]
+    Rc, _, tau = complex_motion(moved, np.tile(np.arange(n), len(racks)), hold, "rack", np.repeat(racks, n),
+                                np.repeat(R, n, 0), np.repeat(t, n, 0))
+    wheels = ch.Wheels.of(moved * len(racks), [1] * (n * len(racks)))
+    gain = degrees(ch.heading_rate(wheels.spin0[:n], tau[:n, :3]))
+    out = {"rack_gain_deg_per_mm": gain}
+    if s.rack_travel_per_rev_mm is not None:
+        out["steering_ratio"] = steering_ratio(gain, s.rack_travel_per_rev_mm)
+    if len(racks) > 1 and gain[0].real != 0:
+        axis = np.einsum("nij,nj->ni", Rc[n:], wheels.spin0[n:])
+        steer = degrees(ch.heading(wheels.side[n:], axis) - ch.heading(wheels.side[n:], wheels.spin0[n:]))
+        at = dict(zip(racks[1:], steer.reshape(2, n)))            # the design wheel at -T, +T
+        track, base = 2 * design.side * wheels.contact0[:n, 1], wheels.wheelbase[:n]
+        for turn, sign in (("left", 1.0), ("right", -1.0)):
+            end = sign * np.copysign(s.rack_travel_mm, gain[0].real)
+            own, mirror = at[end], -at[-end]                          # the other wheel: the mirror at -rack
+            inner, outer = ch.inner_outer(*((own, mirror) if design.side > 0 else (mirror, own)))
+            radius = turning_radius_mm(inner, outer, base)
+            out.update({f"{turn}_lock_inner_deg": inner, f"{turn}_lock_outer_deg": outer,
+                        f"{turn}_lock_radius_mm": radius,
+                        f"{turn}_lock_kerb_diameter_mm": kerb_diameter_mm(radius, base, track, wheels.tyre_width[:n])})
+    return {k: float(v[0].real) for k, v in out.items()}, {k: v.imag / STEP for k, v in out.items()}
+
+
+def anti_pct_factor(settings, fraction_name):
+    """% anti per unit tan (front share x wheelbase / CoG height x 100), or None if not set."""
+    fraction = getattr(settings, fraction_name)
+    if fraction is None or settings.cog_height_mm is None:
+        return None
+    return fraction * settings.wheelbase_mm / settings.cog_height_mm * 100.0
+
+
+def gain_rows(design, rows_at):
+    """The vertical gains from per-travel rows: rows_at(key, travel) -> array (value or
+    derivative). Secants between -10 and +10 mm per metre; anti tangents at design and
+    as % where the settings give the CoG height and the front share."""
+    out = {k: (rows_at(k, GAIN_TRAVEL_MM) - rows_at(k, -GAIN_TRAVEL_MM)) / (2 * GAIN_TRAVEL_MM) * 1000.0
+           for k in GAIN_KEYS}
+    for kind, fraction in (("dive", "brake_front_fraction"), ("lift", "drive_front_fraction")):
+        out[f"anti_{kind}_tan"] = rows_at(f"anti_{kind}_tan", 0.0)
+        factor = anti_pct_factor(design.settings, fraction)
+        if factor is not None:
+            out[f"anti_{kind}_pct"] = out[f"anti_{kind}_tan"] * factor
+    return out
+
+
+def design_and_gains(design, motion):
+    """(values, slopes) of the vertical characteristics at design and of the gains from a
+    TravelMotion at GAIN_TRAVELS_MM: values = {"design": {key: value}, "gains": {key:
+    value}}; slopes the same with (P,) arrays of derivatives."""
+    values, slopes = motion.vertical()
+    at = {x: i for i, x in enumerate(GAIN_TRAVELS_MM)}
+    out_values = {"design": {k: values[k][at[0.0]] for k in VERTICAL_KEYS},
+                  "gains": gain_rows(design, lambda k, x: values[k][at[x]])}
+    out_slopes = {"design": {k: slopes[k][at[0.0]] for k in VERTICAL_KEYS},
+                  "gains": gain_rows(design, lambda k, x: slopes[k][at[x]])}
+    return out_values, out_slopes
+
+
+def _float(v):
+    """float for JSON; NaN / inf (e.g. a roll centre at infinity) become None."""
+    return float(v) if np.isfinite(v) else None
+
+
+def _floats(a):
+    return [_float(v) for v in np.asarray(a, float)]
+
+
+def _units_and_labels():
+    """{table: {key: (unit, label)}} of every key a table may hold."""
+    design = {k: (CHARACTERISTICS[k].unit, CHARACTERISTICS[k].label) for k in VERTICAL_KEYS}
+    gains = {k: (GAIN_UNITS[k], CHARACTERISTICS[k].label + " gain") for k in GAIN_KEYS}
+    gains.update({f"anti_{k}_{kind}": (GAIN_UNITS[f"anti_{k}_{kind}"], f"Anti-{k}" + (" (tan)" if kind == "tan" else ""))
+                  for k in ("dive", "lift") for kind in ("tan", "pct")})
+    return {"design": design, "gains": gains,
+            "roll": {k: (c.unit, c.label) for k, c in ROLL_GAINS.items()},
+            "steering": {k: (c.unit, c.label) for k, c in STEERING_SUMMARY.items()}}
+
+
+UNITS_AND_LABELS = _units_and_labels()
+
+
+@dataclass
+class ToleranceStack:
+    """Root-sum-square spread of every characteristic and gain for given tolerances.
+
+    tolerance: parameter -> +- tolerance (mm, or deg for static camber/toe). spread:
+    {table: {key: +- spread}} (tables as SensitivityResult.tables; the value's unit) =
+    sqrt(sum_j (d value/d p_j * tol_j)^2), first order, the tolerances independent.
+    worst: {table: {key: [(name, contribution, share), ...]}}: the TOP_COUNT largest
+    contributions |d/dp_j| * tol_j and their share of the variance (0..1).
+    """
+    tolerance: dict
+    spread: dict
+    worst: dict
+
+    @property
+    def design(self):
+        return self.spread["design"]
+
+    @property
+    def gains(self):
+        return self.spread["gains"]
+
+    def to_dict(self):
+        return {"tolerance": dict(self.tolerance), **{of: dict(v) for of, v in self.spread.items()},
+                "worst": {of: {k: [{"coordinate": c, "contribution": x, "share": s} for c, x, s in rows]
+                               for k, rows in table.items()} for of, table in self.worst.items()}}
+
+
+@dataclass
+class SensitivityResult:
+    """Derivatives of the characteristics at design, the gains, the roll coefficients and
+    the steering package, with respect to every parameter of the design.
+
+    coordinates: parameter names (P) - "hp3.x" ... in the design's frame (per mm), then
+    static_camber_deg, static_toe_deg (per deg). tables: {"design": vertical
+    characteristics at travel 0, "gains": the vertical gains, "roll": engine.roll's
+    coefficients, "steering": engine.steering's summary} -> {key: (P,) array of d value /
+    d parameter, in the value's unit per mm (or per deg)}. values: the same tables with
+    the design's own values. frame: "cevt" | "iso". success / message: as SciPy's
+    results; success is False when a table could not be made (the design cannot reach
+    +-10 mm of travel, the roll angle, the rack end), the message says which and why.
+    """
+    coordinates: list
+    tables: dict
+    values: dict
+    frame: str
+    success: bool = True
+    message: str = "exact derivatives (implicit differentiation, complex step)"
+
+    @property
+    def design(self):
+        """{key: (P,)} derivatives of the vertical characteristics at design."""
+        return self.tables["design"]
+
+    @property
+    def gains(self):
+        """{key: (P,)} derivatives of the vertical gains."""
+        return self.tables["gains"]
+
+    @property
+    def roll(self):
+        """{key: (P,)} derivatives of the roll coefficients (per degree of roll)."""
+        return self.tables["roll"]
+
+    @property
+    def steering(self):
+        """{key: (P,)} derivatives of the steering package (rack gain, ratio, locks)."""
+        return self.tables["steering"]
+
+    @property
+    def units(self):
+        """{"coordinates": name -> "mm"|"deg", table: key -> unit of its value}: a
+        derivative is in its value's unit per its coordinate's unit."""
+        out = {"coordinates": {c: coordinate_unit(c) for c in self.coordinates}}
+        out.update({of: {k: UNITS_AND_LABELS[of][k][0] for k in table} for of, table in self.tables.items()})
+        return out
+
+    @property
+    def labels(self):
+        """{table: key -> label} (engine.CHARACTERISTICS, ROLL_GAINS, STEERING_SUMMARY)."""
+        return {of: {k: UNITS_AND_LABELS[of][k][1] for k in table} for of, table in self.tables.items()}
+
+    def derivative(self, key, coordinate, of="design"):
+        """d(key)/d(coordinate): of "design" (value at design), "gain", "roll" or
+        "steering"; DesignError naming an unknown key, coordinate or kind (what a
+        worksheet function shows)."""
+        of = "gains" if of == "gain" else of
+        if of not in self.tables:
+            raise DesignError(f"sensitivity: 'of' {of!r} is not design, gain, roll or steering")
+        if key not in self.tables[of]:
+            raise DesignError(f"sensitivity: no {of} key {key!r} (known: {', '.join(self.tables[of])})")
+        if coordinate not in self.coordinates:
+            raise DesignError(f"sensitivity: {coordinate!r} is not a coordinate of the design "
+                              f"(e.g. hp14.z, static_toe_deg)")
+        return float(self.tables[of][key][self.coordinates.index(coordinate)])
+
+    def top(self, n=TOP_COUNT):
+        """The n strongest levers per column: {table: {key: [name, ...]}}, hardpoint
+        coordinates only (per mm), largest |derivative| first; coordinates that do not
+        move the value (|d| <= 1e-12 mm^-1 in its unit) are left out."""
+        mm = [i for i, c in enumerate(self.coordinates) if coordinate_unit(c) == "mm"]
+
+        def best(col):
+            order = sorted((i for i in mm if abs(col[i]) > _NO_LEVER), key=lambda i: -abs(col[i]))
+            return [self.coordinates[i] for i in order[:n]]
+        return {of: {k: best(v) for k, v in table.items()} for of, table in self.tables.items()}
+
+    def tolerance_stack(self, tolerances=None, n=TOP_COUNT):
+        """ToleranceStack for tolerances {name: +- tol} (default DEFAULT_TOLERANCE_MM for
+        every hardpoint coordinate, DEFAULT_TOLERANCE_DEG for static camber/toe)."""
+        tol = {c: DEFAULT_TOLERANCE_DEG if coordinate_unit(c) == "deg" else DEFAULT_TOLERANCE_MM
+               for c in self.coordinates}
+        for name, value in (tolerances or {}).items():
+            if name not in tol:
+                raise DesignError(f"tolerance for {name!r}: not a coordinate of this design "
+                                  f"(one of {', '.join(self.coordinates[:3])}, ..., static_toe_deg)")
+            x = finite_number(value, f"tolerance for {name}:")
+            if x < 0:
+                raise DesignError(f"tolerance for {name}: {x:g} must not be negative (give the +- half-width)")
+            tol[name] = x
+        weights = np.array([tol[c] for c in self.coordinates])
+        spread, worst = {}, {}
+        for of, table in self.tables.items():
+            spread[of], worst[of] = {}, {}
+            for key, col in table.items():
+                contrib = np.abs(col) * weights
+                total = float(np.sqrt((contrib ** 2).sum()))
+                spread[of][key] = total
+                worst[of][key] = [(self.coordinates[i], float(contrib[i]),
+                                   float(contrib[i] ** 2 / total ** 2) if total > 0 else 0.0)
+                                  for i in np.argsort(-contrib)[:n]]
+        return ToleranceStack(tol, spread, worst)
+
+    def to_dict(self):
+        """The JSON of `suskin solve --analysis sensitivity --json`."""
+        return {"analysis": "sensitivity", "frame": self.frame, "success": self.success,
+                "message": self.message, "coordinates": list(self.coordinates),
+                **{of: {k: _floats(v) for k, v in table.items()} for of, table in self.tables.items()},
+                "values": self.values, "units": self.units, "labels": self.labels,
+                "top": self.top(), "tolerance_stack": self.tolerance_stack().to_dict()}
+
+
+def sensitivity(design, steer_mode="ground"):
+    """engine.SensitivityResult for every parameter of the design (coordinates(design)):
+    the vertical characteristics at design and the gains, the roll coefficients, and the
+    steering package (steering mode ``steer_mode``, as engine.steering); see the module doc.
+    A table the design cannot make (a travel or the rack end out of reach) is left empty
+    and success is False, the message says why."""
+    if steer_mode not in STEER_MODES:
+        raise DesignError(f"steering mode {steer_mode!r} is not one of {', '.join(STEER_MODES)}")
+    names = coordinates(design)
+    moved = [complex_step_design(design, name) for name in names]
+    missing = []
+    try:
+        try:
+            motion = TravelMotion(design, names, GAIN_TRAVELS_MM, roll=True, moved=moved)
+        except DesignError as exc:          # the roll travel out of reach: the vertical alone
+            motion = TravelMotion(design, names, GAIN_TRAVELS_MM, moved=moved)
+            missing.append(f"no roll table: {exc}")
+        values, tables = design_and_gains(design, motion)
+        if not missing:
+            values["roll"], tables["roll"] = motion.roll()
+    except DesignError as exc:              # +-10 mm out of reach: the design values alone
+        at_design, slope = TravelMotion(design, names, [0.0], moved=moved).vertical()
+        values = {"design": {k: at_design[k][0] for k in VERTICAL_KEYS}, "gains": {}}
+        tables = {"design": {k: slope[k][0] for k in VERTICAL_KEYS}, "gains": {}}
+        missing = [f"no gains and no roll table: {exc}"]
+    try:
+        values["steering"], tables["steering"] = steering_derivatives(design, names, steer_mode, moved)
+    except DesignError as exc:
+        missing.append(f"no steering table: {exc}")
+    values = {of: {k: _float(v) for k, v in values.get(of, {}).items()} for of in TABLES}
+    tables = {of: tables.get(of, {}) for of in TABLES}
+    if missing:
+        return SensitivityResult(names, tables, values, design.frame, False, "; ".join(missing))
+    return SensitivityResult(names, tables, values, design.frame)
