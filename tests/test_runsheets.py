@@ -269,6 +269,10 @@ def test_figure_sheets_name_every_run_and_compare_it_with_the_first(tool):
         assert math.floor(math.log10(abs(c.value))) + 1 + len(digits) in (3, 4)   # 3 s.f. (-2377: 4)
     steering = read_figure("steering", sheet_grid(tool[FIGURE_SHEETS["steering"]]))
     assert len(steering.tables) == 1
+    rows = [key for key, _ in read_keyed_table(sheet_grid(tool[FIGURE_SHEETS["steering"]]),
+                                               COMPARISON_MARKER).rows]
+    assert "rack_gain_deg_per_mm@design" in rows and "rack_gain_deg_per_mm@min" not in rows   # one value
+    assert {"camber_deg@design", "camber_deg@min", "camber_deg@max"} <= set(rows)
     single = charts_for_grid(FIGURE_SHEETS["steering"], sheet_grid(tool[FIGURE_SHEETS["steering"]]))
     assert single[2].show_legend and single[2].series[0].name == "13 06 30 s baseline"
 

@@ -28,8 +28,8 @@ import engine
 
 from addin.errors import WorkbookError
 from addin.sheets.charts import FIGURE_GRID, chart_specs
-from addin.sheets.kinds import (FIGURE_SHEETS, FRAME_NAMES, MISSING, RUN_KINDS, WHOLE_RUN, gain_format,
-                                quantity)
+from addin.sheets.kinds import (FIGURE_SHEETS, FRAME_NAMES, MISSING, ONE_PER_RUN, RUN_KINDS, WHOLE_RUN,
+                                gain_format, quantity)
 from addin.sheets.layout import fit
 from addin.sheets.spec import Block, ButtonSpec, SheetSpec, Value, cell, column_letter
 from addin.sheets.tables import (CHARTS_MARKER, COMPARISON_MARKER, DESIGN_MARKER, RUNS_MARKER,
@@ -75,8 +75,9 @@ def comparison_rows(kind: str) -> list[tuple[str, str, str, str]]:
     rows = []
     for key in run_kind.summary_keys:
         q = quantity(key)
-        if key in WHOLE_RUN:
-            rows.append((f"{key}@{run_kind.columns[0].key}", f"{q.label}{WHOLE_RUN[key][0]}", q.unit, key))
+        if key in WHOLE_RUN or key in ONE_PER_RUN:
+            words = WHOLE_RUN[key][0] if key in WHOLE_RUN else ""
+            rows.append((f"{key}@{run_kind.columns[0].key}", f"{q.label}{words}", q.unit, key))
             continue
         for column in run_kind.columns:
             if column.source == "gain" and not engine.GAIN_UNITS.get(key, "").endswith("/m"):

@@ -131,6 +131,9 @@ QUANTITIES: dict[str, Quantity] = {q.key: q for q in (
 #: value column.
 WHOLE_RUN = {"residual_mm": (", largest", max)}
 
+#: Quantities of one value per run (a run's ``result["summary"]``: the steering package).
+ONE_PER_RUN = frozenset(engine.STEERING_SUMMARY)
+
 #: Reasons a value may be missing, shown in its cell.
 MISSING = {"anti_dive_pct": "needs CoG, brake",
            "anti_lift_pct": "needs CoG, drive",
