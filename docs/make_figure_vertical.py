@@ -6,7 +6,7 @@ tie rod outer point (hp12) 10 mm higher and 0.1 deg static toe (its comment is l
 empty, so it lists those changes), a steering run, and both figures plotted.
 
 * docs/figure_vertical.png - the Vertical figure comparing the two vertical runs (README);
-* docs/sheets/input.png, run_vertical-1.png / -2.png (the two printed pages of a run
+* docs/sheets/cover.png, input.png, run_vertical-1.png / -2.png (the two printed pages of a run
   sheet), run_steering-1.png / -2.png, figure_vertical.png, figure_steering.png.
 
 Needs LibreOffice (soffice) and poppler-utils (pdftoppm, pdfinfo).
@@ -52,7 +52,7 @@ def main() -> list[Path]:
     with tempfile.TemporaryDirectory() as tmp:
         tool, (v1, v2, s1) = example_tool(Path(tmp))
         made = [render_sheet_png(tool, "Vertical figure", OUT)]
-        for sheet, stem in (("Input", "input"), (v2, "run_vertical"), (s1, "run_steering"),
+        for sheet, stem in (("Cover", "cover"), ("Input", "input"), (v2, "run_vertical"), (s1, "run_steering"),
                             ("Vertical figure", "figure_vertical"),
                             ("Steering figure", "figure_steering")):
             pages = render_sheet_pngs(tool, sheet, SHEETS / stem)
