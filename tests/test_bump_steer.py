@@ -18,8 +18,10 @@ def test_every_grid_point_keeps_every_constraint(standin_raw, travel_at):
     res = engine.bump_steer_map(design)
     assert res.success and res.travel_at == travel_at
     np.testing.assert_allclose(res.rack_mm, [-82.6, -41.3, 0.0, 41.3, 82.6])
-    np.testing.assert_allclose(res.travel_mm, np.linspace(s.rebound_mm, s.bump_mm, s.steps + 1))
-    assert res.residual_mm.shape == (5, 11) and res.residual_mm.max() <= s.tolerance
+    # the vertical run's grid: steps intervals rebound..bump, and travel 0 (the design)
+    grid = np.linspace(s.rebound_mm, s.bump_mm, s.steps + 1)
+    np.testing.assert_allclose(res.travel_mm, np.sort(np.r_[grid, 0.0]))
+    assert res.residual_mm.shape == (5, 12) and res.residual_mm.max() <= s.tolerance
     held = "hp9" if travel_at == "wheel_centre" else "hp21"
     p0 = design.input_points
     for i, rack in enumerate(res.rack_mm):
@@ -27,7 +29,7 @@ def test_every_grid_point_keeps_every_constraint(standin_raw, travel_at):
         _check_mechanism(design, SimpleNamespace(points=pts, residual_mm=res.residual_mm[i], travel=res.travel_mm))
         # the held point's height is the travel at every rack position (CEVT: y flips)
         np.testing.assert_allclose(pts[held][:, 2] - p0[held][2], res.travel_mm, atol=1e-9)
-        np.testing.assert_allclose(pts["hp14"] - p0["hp14"], np.tile([0.0, -rack, 0.0], (11, 1)), atol=1e-12)
+        np.testing.assert_allclose(pts["hp14"] - p0["hp14"], np.tile([0.0, -rack, 0.0], (len(res.travel_mm), 1)), atol=1e-12)
 
 
 def test_centre_row_is_the_vertical_run_and_racks_steer_the_wheel(standin_raw):
@@ -47,12 +49,12 @@ def test_to_dict_is_rack_by_travel(standin_raw):
     res = engine.bump_steer_map(engine.load_design(standin_raw), rack_mm="-20, 0, 20")
     d = json.loads(json.dumps(res.to_dict()))
     assert d["analysis"] == "map" and d["success"] is True and d["stopped"] is None
-    assert d["rack_mm"] == [-20.0, 0.0, 20.0] and len(d["travel_mm"]) == 5
+    assert d["rack_mm"] == [-20.0, 0.0, 20.0] and len(d["travel_mm"]) == 6   # 4 steps + 1, and 0
     assert set(d["characteristics"]) == set(engine.MAP_KEYS)
     for key, grid in d["characteristics"].items():
-        assert len(grid) == 3 and all(len(row) == 5 for row in grid), key
+        assert len(grid) == 3 and all(len(row) == 6 for row in grid), key
         assert grid[1][2] == pytest.approx(float(res.characteristics[key][1, 2])), key
-    assert len(d["points"]["hp9"]) == 3 and len(d["points"]["hp9"][0]) == 5 and len(d["points"]["hp9"][0][0]) == 3
+    assert len(d["points"]["hp9"]) == 3 and len(d["points"]["hp9"][0]) == 6 and len(d["points"]["hp9"][0][0]) == 3
     assert len(d["residual_mm"]) == 3
 
 
@@ -64,7 +66,7 @@ def test_unreachable_rack_position_stops_and_leaves_its_row_empty(standin_raw):
     assert np.isnan(res.characteristics["toe_deg"][2]).all()
     assert np.isfinite(res.characteristics["toe_deg"][:2]).all()
     d = res.to_dict()
-    assert d["characteristics"]["toe_deg"][2] == [None] * 5 and d["points"]["hp9"][2][0] == [None] * 3
+    assert d["characteristics"]["toe_deg"][2] == [None] * 6 and d["points"]["hp9"][2][0] == [None] * 3
     json.dumps(d)
 
 
