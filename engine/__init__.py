@@ -12,8 +12,9 @@
 
 ISO 8855 axes inside (X forward, Y left, Z up), mm and degrees; results give points in the
 design's own frame. Where things are: design.py (hardpoints, derived hp20/hp21),
-mechanisms/ (one module per suspension type: its hardpoints, link equations and
-Jacobian; base.py the rigid knuckle and driver they share), continuation.py (the
+mechanisms/ (one module per suspension type - macpherson.py, double_wishbone.py: its
+hardpoints, link equations and Jacobian; base.py the rigid knuckle, driver and wishbone
+arms they share), continuation.py (the
 solver, for any type), characteristics.py
 (camber, toe, KPI, caster, scrub, trail, roll centre, anti-dive, Ackermann ...),
 sweeps.py (vertical, steering, batch), roll.py (the axle in roll), bump_steer.py (the
@@ -25,7 +26,8 @@ from .design import Design, load_design
 from .errors import DesignError
 from .bump_steer import MapResult, bump_steer_map
 from .results import (CHARACTERISTICS, GAIN_UNITS, MAP_KEYS, ROLL_GAIN_UNITS, ROLL_GAINS, ROLL_KEYS, RUN_CHARTS,
-                      STEERING_KEYS, STEERING_SUMMARY, VERTICAL_KEYS, Characteristic, SweepResult)
+                      STEERING_KEYS, STEERING_SUMMARY, VERTICAL_KEYS, Characteristic, SweepResult,
+                      vertical_keys)
 from .roll import RollResult, roll
 from .sensitivity import SensitivityResult, ToleranceStack, sensitivity
 from .settings import Settings
@@ -36,4 +38,4 @@ __all__ = ["CHARACTERISTICS", "Characteristic", "Design", "DesignError", "GAIN_U
            "ROLL_GAIN_UNITS", "ROLL_GAINS", "ROLL_KEYS", "RUN_CHARTS", "RollResult", "STEERING_KEYS",
            "STEERING_SUMMARY", "STEER_MODES", "SensitivityResult", "Settings", "SweepResult", "TargetResult",
            "ToleranceStack", "VERTICAL_KEYS", "batch_vertical", "bump_steer_map", "load_design", "roll",
-           "sensitivity", "solve_targets", "steering", "sweep", "vertical"]
+           "sensitivity", "solve_targets", "steering", "sweep", "vertical", "vertical_keys"]

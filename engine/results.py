@@ -29,8 +29,12 @@ CHARACTERISTICS = {
     "hub_trail_mm": Characteristic("Hub trail", "mm", "kingpin axis at wheel-centre height to wheel centre, side view; + axis ahead"),
     "mechanical_trail_mm": Characteristic("Mechanical trail", "mm", "contact centre to kingpin axis, perpendicular, side view; + axis ahead"),
     "ir": Characteristic("Installation ratio", "-", "wheel travel / damper compression (hp7-hp44)"),
+    "ir_spring": Characteristic("Spring installation ratio", "-",
+                                "wheel travel / spring compression (double wishbone hp61-hp60)"),
     "anti_dive_tan": Characteristic("Anti-dive (tan)", "-", "side-view slope contact centre -> instant centre"),
     "anti_lift_tan": Characteristic("Anti-lift (tan)", "-", "side-view slope wheel centre -> instant centre"),
+    "anti_squat_tan": Characteristic("Anti-squat (tan)", "-",
+                                     "rear axle: side-view slope wheel centre -> instant centre; + ahead and above"),
     "steer_left_deg": Characteristic("Steer angle, left wheel", "deg", "+ to the left (ISO yaw)"),
     "steer_right_deg": Characteristic("Steer angle, right wheel", "deg", "+ to the left (ISO yaw)"),
     "steer_inner_deg": Characteristic("Steer angle, inner wheel", "deg", "magnitude, wheel on the inside of the turn"),
@@ -69,10 +73,27 @@ ROLL_KEYS = ("rch_mm", "rc_y_mm", "camber_left_deg", "camber_right_deg", "camber
              "camber_ground_right_deg", "toe_left_deg", "toe_right_deg", "steer_mean_deg", "track_mm",
              "track_ground_mm", "wc_x_left_mm", "wc_x_right_mm")
 MAP_KEYS = ("toe_deg", "camber_deg", "caster_deg", "kpi_deg", "track_mm", "track_ground_mm", "wc_x_mm")
+#: vertical keys of some designs only: a spring off the damper's axis (double wishbone),
+#: a rear axle
+SPRING_KEYS = ("ir_spring",)
+REAR_AXLE_KEYS = ("anti_squat_tan",)
+
+
+def vertical_keys(design):
+    """The vertical characteristic keys of ``design`` (engine.Design): VERTICAL_KEYS, plus
+    SPRING_KEYS where its type has spring points of its own, plus REAR_AXLE_KEYS for a rear
+    axle."""
+    return (VERTICAL_KEYS + (SPRING_KEYS if "spring_lower" in design.mechanism.ROLES else ())
+            + (REAR_AXLE_KEYS if design.axle == "rear" else ()))
+
+
 GAIN_KEYS = ("camber_deg", "toe_deg", "track_mm", "wc_x_mm", "rch_mm", "kpi_deg", "caster_deg",
-             "scrub_mm", "trail_mm", "ir")
+             "scrub_mm", "trail_mm", "ir", "ir_spring")
+#: anti characteristics whose value at design is a gain (tan), with a % where set up
+ANTI_KEYS = ("anti_dive_tan", "anti_lift_tan", "anti_squat_tan")
 GAIN_UNITS = {**{k: f"{CHARACTERISTICS[k].unit}/m" for k in GAIN_KEYS},
-              "anti_dive_tan": "-", "anti_lift_tan": "-", "anti_dive_pct": "%", "anti_lift_pct": "%"}
+              "anti_dive_tan": "-", "anti_lift_tan": "-", "anti_dive_pct": "%", "anti_lift_pct": "%",
+              "anti_squat_tan": "-", "anti_squat_pct": "%"}
 GAIN_TRAVEL_MM = 10.0
 ROLL_GAIN_DEG = 1.0
 #: quantities of a mirror-symmetric axle that are even in the roll angle: their roll

@@ -36,8 +36,9 @@ import numpy as np
 
 from .design import read_json
 from .errors import DesignError, finite_number
-from .sensitivity import (GAIN_TRAVELS_MM, STEERING_TABLE_KEYS, UNITS_AND_LABELS, TravelMotion, anti_pct_factor,
-                          check_coordinate, complex_step_design, gain_rows, moved_design, steering_derivatives)
+from .sensitivity import (ANTI_PCT, GAIN_TRAVELS_MM, STEERING_TABLE_KEYS, UNITS_AND_LABELS, TravelMotion,
+                          anti_pct_factor, check_coordinate, complex_step_design, gain_rows, moved_design,
+                          steering_derivatives, table_keys)
 
 KINDS = ("design", "gain", "curve", "roll", "steering")
 #: the SensitivityResult table of each kind of target
@@ -49,7 +50,6 @@ MAX_TARGETS = 100
 MAX_CURVE_POINTS = 101
 MAX_TRAVEL_MM = 500.0
 _NO_LEVER = 1e-10           # |d value / d coordinate| below this: no lever at all
-_PCT_SETTINGS = {"anti_dive_pct": "brake_front_fraction", "anti_lift_pct": "drive_front_fraction"}
 
 
 @dataclass
@@ -92,8 +92,11 @@ def _parse_target(design, i, raw):
     keys = STEERING_TABLE_KEYS if of == "steering" else UNITS_AND_LABELS[_TABLE[of]]
     if key not in keys:
         raise DesignError(f"{where}: unknown {of} key {key!r} (known: {', '.join(keys)})")
-    if of == "gain" and key in _PCT_SETTINGS and anti_pct_factor(design.settings, _PCT_SETTINGS[key]) is None:
-        raise DesignError(f"{where}: gain {key} needs the settings cog_height_mm and {_PCT_SETTINGS[key]}")
+    if of in ("design", "curve", "gain") and key not in table_keys(design, _TABLE[of]):
+        raise DesignError(f"{where}: a {design.axle} {design.suspension} design has no {of} {key!r} "
+                          f"(it has: {', '.join(table_keys(design, _TABLE[of]))})")
+    if of == "gain" and key in ANTI_PCT and anti_pct_factor(design.settings, *ANTI_PCT[key][1:]) is None:
+        raise DesignError(f"{where}: gain {key} needs the settings cog_height_mm and {ANTI_PCT[key][1]}")
     if key == "steering_ratio" and design.settings.rack_travel_per_rev_mm is None:
         raise DesignError(f"{where}: steering_ratio needs the setting rack_travel_per_rev_mm")
     if "_lock_" in key and design.settings.rack_travel_mm <= 0:
