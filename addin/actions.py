@@ -21,6 +21,7 @@ from datetime import datetime
 import engine
 from engine.frames import from_iso, to_iso
 from addin.errors import WorkbookError
+from addin.sheets import suspension as types
 from addin.templateio.export import check_complete, hardpoint_columns
 from addin.sheets.figures import (FIGURE_SHEETS, PLOT_COL, RUNS_ROW, Figure, RunEntry, figure_spec,
                                   plotted_copy, read_figure, run_summary)
@@ -29,7 +30,8 @@ from addin.sheets.runsheet import (DERIVED_NAMES, Run, describe_changes, previou
 from addin.sheets.spec import SheetSpec, cell
 from addin.sheets.tables import Grid, read_data_tables
 from addin.templateio.template import HardpointTable, cell_text, hardpoints_from_grid
-from addin.sheets.toolbook import INPUT, SETTINGS, InputData, cover_spec, input_spec, raw_settings, read_input
+from addin.sheets.toolbook import (INPUT, SETTINGS, InputData, cover_design, cover_spec, input_spec, raw_settings,
+                                   read_input, template_settings)
 
 #: How each run kind is solved: kind -> f(design, steering mode) -> engine result.
 SOLVERS = {"vertical": lambda design, mode: engine.vertical(design),
@@ -72,20 +74,51 @@ def cevt_points(data) -> dict[str, tuple[float, float, float]]:
             for code, xyz in data.table.points().items()}
 
 
+def read_settings(table: HardpointTable, cells: Cells) -> dict:
+    """Input's settings after Read: those typed there, with the template's
+    (``toolbook.template_settings``: the suspension type and options, the sheet, and what
+    the sheet states) in their place."""
+    kept = ({key: value for key, (value, _) in raw_settings(cells.grid(INPUT)).items()}
+            if INPUT in cells.grids else {})
+    return {**kept, **template_settings(table)}
+
+
 def read_specs(table: HardpointTable, cells: Cells, source: str) -> list[SheetSpec]:
-    """Read: the template's hardpoints into Input, keeping the settings typed there.
+    """Read: the template's hardpoints into Input, keeping the settings typed there except
+    those the template gives (``read_settings``); the Cover says what was read.
 
     A workbook without an Input sheet gets the whole tool (Cover, Input, figure sheets),
     which is how the add-in's Read works on any open workbook; a missing figure sheet is
     added again.
     """
-    if INPUT in cells.grids:
-        kept = {key: value for key, (value, _) in raw_settings(cells.grid(INPUT)).items()}
-        specs = [input_spec(kept, table.rows, source=source)]
-    else:
-        specs = [cover_spec(), input_spec({}, table.rows, source=source)]
+    settings = read_settings(table, cells)
+    specs = [cover_spec(cover_design(table, settings, source)),
+             input_spec(settings, table.rows, source=source)]
     return specs + [figure_spec(Figure(kind, [], [])) for kind, sheet in FIGURE_SHEETS.items()
                     if sheet not in cells.grids]
+
+
+def template_preference(cells: Cells) -> tuple[str | None, ...]:
+    """The template sheet Read looks for first: Input's template_sheet (if Input has one)."""
+    if INPUT not in cells.grids:
+        return ()
+    value = raw_settings(cells.grid(INPUT)).get("template_sheet", (None, ""))[0]
+    return (str(value).strip(),) if value not in (None, "") else ()
+
+
+def export_preference(data: InputData) -> tuple[str | None, ...]:
+    """The template sheets Export looks for first: Input's template_sheet, then the CEVT
+    sheet of Input's suspension type and axle ("HP list Rear DW Current")."""
+    return (data.template_sheet, types.template_sheet(data.suspension, data.axle))
+
+
+def not_steered(cells: Cells, design: engine.Design) -> WorkbookError:
+    """The refusal of a steering run for a design that is not steered, naming Input's cell."""
+    raw = raw_settings(cells.grid(INPUT))
+    ref = raw.get("steered", raw.get("axle", (None, "")))[1]
+    where = f"{INPUT}!{ref} (steered)" if ref else INPUT
+    return WorkbookError(f"{where}: no steering run - the design is a {types.words(design.suspension, design.axle)} "
+                         "with a toe link (steered = no: hp14 is fixed to the body, there is no rack)")
 
 
 def input_design(cells: Cells) -> tuple[InputData, engine.Design]:
@@ -131,6 +164,8 @@ def run_outcome(kind: str, comment: str, cells: Cells, finished: datetime,
     """
     cell_text(comment, "comment")
     data, design = input_design(cells)
+    if kind == "steering" and not design.steered:
+        raise not_steered(cells, design)
     mode = mode or data.steer_mode
     figure = read_figure(kind, cells.grids.get(FIGURE_SHEETS[kind], []))  # a deleted one comes back
     try:
@@ -141,7 +176,9 @@ def run_outcome(kind: str, comment: str, cells: Cells, finished: datetime,
         raise WorkbookError(f"{INPUT}: {exc}") from None
     result = res.to_dict()
     names = {row.code: row.name for row in data.table.rows}
-    words = {"frame": data.frame, "steer_mode": mode}
+    words = {"frame": data.frame, "steer_mode": mode, "suspension": design.suspension, "axle": design.axle,
+             "steered": "yes" if design.steered else "no", **design.options,
+             "template_sheet": data.template_sheet}
     settings = [(s.label, words.get(s.key, data.settings.get(s.key)), s.unit, s.key) for s in SETTINGS]
     previous, changes = _changes(kind, cells, figure, data.frame,
                                  {key: value for _, value, _, key in settings}, data.table.points())
@@ -154,6 +191,7 @@ def run_outcome(kind: str, comment: str, cells: Cells, finished: datetime,
         hardpoints=[(names.get(code) or DERIVED_NAMES.get(code, code), code, *xyz)
                     for code, xyz in design.input_points.items()],
         result=result, previous=previous, changes=changes,
+        setup=types.tag(design.suspension, design.axle), setup_text=types.describe(design),
     )
     figure.runs.append(RunEntry(run.name, comment, False, f"{finished:%Y-%m-%d}"))
     steps = len(result["residual_mm"])

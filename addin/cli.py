@@ -1,11 +1,11 @@
 """``suskin``: the command line (entry point ``addin.cli:main``).
 
-    suskin run [TEMPLATE] -o RESULTS.xlsx [--comment TEXT] [--steer-mode ground|thesis]
-    suskin read TEMPLATE TOOL
+    suskin run [TEMPLATE] -o RESULTS.xlsx [--sheet NAME] [--comment TEXT] [--steer-mode ground|thesis]
+    suskin read TEMPLATE TOOL [--sheet NAME]
     suskin vertical TOOL [--comment TEXT]
     suskin steering TOOL [--comment TEXT] [--steer-mode ground|thesis]
     suskin plot TOOL [--figure vertical|steering] [--runs NAME ...] [--delete]
-    suskin export TOOL TEMPLATE [--comment TEXT]
+    suskin export TOOL TEMPLATE [--sheet NAME] [--comment TEXT]
     suskin solve DESIGN.json --analysis vertical|steering|roll|map|sensitivity [--steer-mode ...] --json
     suskin solve DESIGN.json --targets TARGETS.json --json
 
@@ -46,21 +46,16 @@ def _run_summary(run: commands.RunResult) -> str:
 
 def _cmd_run(args) -> None:
     start = time.perf_counter()
-    numbers = iter(range(1, 6))  # read, vertical, steering, figures, save
-
-    def progress(step: str) -> None:
-        _say(f"[{next(numbers)}/5] {step}")
-
     runs = commands.run_command(args.template, args.output, args.comment, args.steer_mode,
-                                progress)
+                                _say, sheet=args.sheet)
     for run in runs:
         _say("  " + _run_summary(run))
-    _say(f"done: {len(runs)} runs, figures plotted, {args.output} written in "
+    _say(f"done: {len(runs)} run{'' if len(runs) == 1 else 's'}, figures plotted, {args.output} written in "
          f"{time.perf_counter() - start:.1f} s")
 
 
 def _cmd_read(args) -> None:
-    table = commands.read_command(args.template, args.tool)
+    table = commands.read_command(args.template, args.tool, args.sheet)
     _say(f"read {len(table.rows)} hardpoints from '{table.sheet}' into {args.tool}")
 
 
@@ -81,7 +76,7 @@ def _cmd_plot(args) -> None:
 
 
 def _cmd_export(args) -> None:
-    done = commands.export_command(args.tool, args.template, args.comment)
+    done = commands.export_command(args.tool, args.template, args.comment, sheet=args.sheet)
     _say(f"exported {done.rows} hardpoints to '{done.sheet}' columns {done.first_column}.. "
          f"of {done.path}")
 
@@ -125,11 +120,17 @@ def _cmd_solve(args) -> None:
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
-        prog="suskin", description="MacPherson suspension kinematics on CEVT template workbooks.")
+        prog="suskin", description="Suspension kinematics (MacPherson strut, double wishbone) on CEVT "
+                                   "template workbooks.")
     sub = parser.add_subparsers(dest="command", required=True)
 
     def comment(p):
         p.add_argument("--comment", default="", help="comment shown with the run / export")
+
+    def template_sheet(p):
+        p.add_argument("--sheet", metavar="NAME",
+                       help="the template's hardpoint sheet (default: 'HP list Front MacP Current', else "
+                            "the one 'HP list Front|Rear DW Current' sheet)")
 
     def steer_mode(p):
         p.add_argument("--steer-mode", choices=commands.STEER_MODES, default=None,
@@ -140,6 +141,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("template", nargs="?", type=Path,
                    help="CEVT template (default: the bundled synthetic example)")
     p.add_argument("-o", "--output", type=Path, required=True, help="results workbook (.xlsx)")
+    template_sheet(p)
     comment(p)
     steer_mode(p)
     p.set_defaults(func=_cmd_run)
@@ -147,6 +149,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("read", help="template hardpoints into the tool workbook's Input")
     p.add_argument("template", type=Path)
     p.add_argument("tool", type=Path, help="tool workbook (created if it does not exist)")
+    template_sheet(p)
     p.set_defaults(func=_cmd_read)
 
     for name, func, help_text in (("vertical", _cmd_vertical, "vertical (wheel travel) run"),
@@ -171,6 +174,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("export", help="Input hardpoints into the template's next free columns")
     p.add_argument("tool", type=Path)
     p.add_argument("template", type=Path)
+    template_sheet(p)
     comment(p)
     p.set_defaults(func=_cmd_export)
 

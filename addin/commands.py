@@ -9,6 +9,11 @@
 ``run_command``                read + vertical + steering + plot into a new file
 =============================  =================================================
 
+A template's hardpoint sheet is found by ``addin.templateio.template.choose_sheet`` (the
+``sheet`` argument, ``--sheet`` on the command line, chooses it); a design that is not
+steered (a rear axle's toe link) has no steering run: ``steering_command`` refuses it and
+``run_command`` leaves it out with a note.
+
 Every command holds the workbook's lock (``addin.safe_write``) while it loads the workbook,
 rebuilds the charts openpyxl forgot on load from the sheets' own tables, changes it in
 memory and saves it with ``save_workbook`` (temporary file, then replace), so concurrent
@@ -29,12 +34,13 @@ from openpyxl.workbook import Workbook
 import engine
 
 from addin import actions, safe_write
+from addin.sheets import suspension as types
 from addin.errors import WorkbookError
 from addin.templateio.export import ExportResult, export_hardpoints
 from addin.sheets.figures import FIGURE_SHEETS, Figure, figure_spec, read_figure
 from addin.sheets.render_openpyxl import render_sheet, restore_charts
 from addin.templateio.template import HardpointTable, not_readable, read_template, sheet_grid
-from addin.sheets.toolbook import INPUT, cover_spec, input_spec, raw_settings, read_input
+from addin.sheets.toolbook import INPUT, cover_design, cover_spec, input_spec, read_input
 
 TEMPLATES = Path(__file__).resolve().parent.parent / "templates"
 EXAMPLE_TEMPLATE = TEMPLATES / "example_template.xlsx"
@@ -119,10 +125,17 @@ def save_workbook(wb: Workbook, path: Path) -> None:
 
 # --- in-memory operations ---------------------------------------------------------------
 
+def _input_cells(wb: Workbook) -> actions.Cells:
+    return actions.Cells({INPUT: sheet_grid(wb[INPUT])})
+
+
 def apply_template(wb: Workbook, table: HardpointTable, source: str) -> None:
-    """Put a template's hardpoints into Input (redrawn), keeping the settings typed there."""
-    kept = {key: value for key, (value, _) in raw_settings(sheet_grid(wb[INPUT])).items()}
-    render_sheet(wb, input_spec(kept, table.rows, source=source))
+    """Put a template's hardpoints into Input (redrawn), keeping the settings typed there
+    except those the template gives (its suspension type and options, ...); the Cover
+    says what was read."""
+    settings = actions.read_settings(table, _input_cells(wb))
+    render_sheet(wb, cover_spec(cover_design(table, settings, source)))
+    render_sheet(wb, input_spec(settings, table.rows, source=source))
 
 
 def snapshot(wb: Workbook) -> actions.Cells:
@@ -170,13 +183,14 @@ def plot_runs(wb: Workbook, names: list[str] | None = None,
 
 # --- commands on files -----------------------------------------------------------------
 
-def read_command(template: Path, tool: Path) -> HardpointTable:
+def read_command(template: Path, tool: Path, sheet: str | None = None) -> HardpointTable:
     """``suskin read``: template hardpoints into the tool's Input (new file if absent:
-    an .xlsm name gets the macro-enabled tool workbook with its buttons)."""
+    an .xlsm name gets the macro-enabled tool workbook with its buttons). ``sheet``: the
+    template's sheet (default: found, Input's template_sheet first)."""
     tool_suffix(tool)
     with safe_write.locked(tool):
-        table = read_template(template)
         wb = load_tool_workbook(tool) if Path(tool).exists() else new_tool_file(tool)
+        table = read_template(template, sheet, prefer=actions.template_preference(_input_cells(wb)))
         apply_template(wb, table, Path(template).name)
         save_workbook(wb, tool)
     return table
@@ -190,7 +204,8 @@ def vertical_command(tool: Path, comment: str = "",
 
 def steering_command(tool: Path, comment: str = "", mode: str | None = None,
                      clock: Callable[[], datetime] = datetime.now) -> RunResult:
-    """``suskin steering``: a steering run of Input's design onto a new run sheet."""
+    """``suskin steering``: a steering run of Input's design onto a new run sheet (refused,
+    naming Input's cell, for a design that is not steered)."""
     return _add_run_command(tool, "steering", comment, mode, clock)
 
 
@@ -217,20 +232,25 @@ def plot_command(tool: Path, runs: list[str] | None = None,
 
 
 def export_command(tool: Path, template: Path, comment: str = "",
-                   clock: Callable[[], datetime] = datetime.now) -> ExportResult:
-    """``suskin export``: Input's hardpoints into the template's next free columns."""
+                   clock: Callable[[], datetime] = datetime.now, sheet: str | None = None) -> ExportResult:
+    """``suskin export``: Input's hardpoints into the template's next free columns, on
+    ``sheet`` (default: Input's template_sheet, else the sheet of Input's suspension type,
+    else found as Read finds it)."""
     wb = load_tool_workbook(tool)
     data = read_input(sheet_grid(wb[INPUT]))
-    return export_hardpoints(Path(template), actions.cevt_points(data), comment, clock())
+    return export_hardpoints(Path(template), actions.cevt_points(data), comment, clock(), sheet,
+                             actions.export_preference(data))
 
 
 def run_command(template: Path | None, output: Path, comment: str = "",
                 mode: str | None = None, progress: Progress = _quiet,
-                clock: Callable[[], datetime] = datetime.now) -> list[RunResult]:
-    """``suskin run``: read + vertical + steering + figures into a new results workbook.
+                clock: Callable[[], datetime] = datetime.now, sheet: str | None = None) -> list[RunResult]:
+    """``suskin run``: read + vertical + steering + figures into a new results workbook
+    (a design that is not steered: no steering run, and a progress line says so).
 
     Every input is checked before the first progress line: the output file, the
-    template, the design and the comment; a bad one raises WorkbookError alone.
+    template, the design and the comment; a bad one raises WorkbookError alone. Progress
+    lines are numbered ``[1/5] ...``.
     """
     template = Path(template) if template else EXAMPLE_TEMPLATE
     output = Path(output)
@@ -240,17 +260,28 @@ def run_command(template: Path | None, output: Path, comment: str = "",
     if real.exists() and template.exists() and real.samefile(template):
         raise WorkbookError(f"{output}: the results workbook would replace the template; "
                             "choose another -o file")
-    table = read_template(template)
+    table = read_template(template, sheet)
     wb = new_tool_workbook()
     apply_template(wb, table, template.name)
-    actions.check_run_input(comment, snapshot(wb))
-    progress(f"read {len(table.rows)} hardpoints from {template.name}")
+    cells = snapshot(wb)
+    actions.check_run_input(comment, cells)
+    _, design = actions.input_design(cells)
+    kinds = ["vertical", "steering"] if design.steered else ["vertical"]
+    steps = iter(range(1, len(kinds) + 4))
+    total = len(kinds) + 3     # read, the runs, figures, save
+
+    def step(text: str) -> None:
+        progress(f"[{next(steps)}/{total}] {text}")
+    step(f"read {len(table.rows)} hardpoints from {template.name}, sheet '{table.sheet}' "
+         f"({types.words(design.suspension, design.axle)})")
+    if not design.steered:
+        progress("  no steering run: the design is not steered (steered = no: a toe link)")
     runs = []
-    for kind in ("vertical", "steering"):
-        progress(f"{kind} run")
+    for kind in kinds:
+        step(f"{kind} run")
         runs.append(add_run(wb, kind, comment, mode=mode, clock=clock))
-    progress("figures")
+    step("figures")
     plot_runs(wb, [r.name for r in runs])
-    progress(f"saving {output.name}")
+    step(f"saving {output.name}")
     save_workbook(wb, output)
     return runs

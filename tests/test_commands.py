@@ -151,7 +151,8 @@ def test_run_is_the_main_job(tmp_path, capsys):
     assert counts[v] == counts["Vertical figure"] == [1] * VERTICAL_CHARTS
     assert counts[s] == counts["Steering figure"] == STEERING_SERIES
     err = capsys.readouterr().err.splitlines()
-    assert err[0] == "[1/5] read 21 hardpoints from example_template.xlsx"
+    assert err[0] == ("[1/5] read 21 hardpoints from example_template.xlsx, sheet 'HP list Front MacP "
+                      "Current' (MacPherson strut, front axle)")
     assert err[-1].startswith(f"done: 2 runs, figures plotted, {out} written in ")
     assert openpyxl.load_workbook(out)["Vertical figure"]["B7"].value == 1
 

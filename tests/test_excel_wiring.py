@@ -183,8 +183,9 @@ def test_read_draws_the_input_sheet_the_headless_read_draws(tool):
     fresh = commands.new_tool_workbook()
     table = read_template(commands.EXAMPLE_TEMPLATE)
     specs = actions.read_specs(table, cells_of(fresh), commands.EXAMPLE_TEMPLATE.name)
-    assert [s.name for s in specs] == [INPUT]
+    assert [s.name for s in specs] == ["Cover", INPUT]      # the Cover says what was read
     assert grids_after(specs)[INPUT] == sheet_grid(tool[INPUT])
+    assert grids_after(specs)["Cover"] == sheet_grid(tool["Cover"])
 
 
 def test_read_into_a_workbook_without_tool_sheets_sets_them_up():
@@ -196,7 +197,7 @@ def test_read_into_a_workbook_without_tool_sheets_sets_them_up():
 def test_read_adds_a_figure_sheet_that_was_deleted(tool):
     del tool["Steering figure"]
     specs = actions.read_specs(read_template(commands.EXAMPLE_TEMPLATE), cells_of(tool), "t.xlsx")
-    assert [s.name for s in specs] == [INPUT, "Steering figure"]
+    assert [s.name for s in specs] == ["Cover", INPUT, "Steering figure"]
 
 
 @pytest.mark.parametrize("kind", ["vertical", "steering"])

@@ -19,6 +19,7 @@ from addin.sheets.runsheet import describe_changes, read_run_inputs, run_sheet_n
 from addin.sheets.spec import Block, SheetSpec, absolute_ref, column_index, column_letter, parse_cell
 from addin.sheets.tables import (COMPARISON_MARKER, DESIGN_MARKER, read_data_tables,
                                  read_keyed_table)
+from addin.sheets.toolbook import SETTINGS
 from addin.templateio.template import read_template, sheet_grid
 from test_template import TEMPLATE
 from xlsx_inspect import chart_axes, charts_by_sheet, fit_problems
@@ -82,8 +83,9 @@ def test_run_sheet_names_from_finish_time_and_kind():
 
 def test_run_sheet_holds_date_result_settings_hardpoints_and_table(tool):
     ws = tool["13 05 01 v"]
-    assert ws["A1"].value == "Vertical run 13 05 01 v"
-    assert ws["A2"].value.startswith("Finished 2026-12-14 13:05:01, left wheel.")   # the date too
+    assert ws["A1"].value == "Vertical run 13 05 01 v - MacPherson strut, front axle"
+    assert ws["A2"].value.startswith("Finished 2026-12-14 13:05:01. MacPherson strut, front axle "
+                                     "(tie rod on the rack); left wheel.")   # the date and the type
     assert "Comment: baseline" in ws["A2"].value
     # one pass line instead of a residual chart
     assert ws["A3"].value.startswith("Complete: 52 steps over wheel travel -110 .. 80 mm")
@@ -138,9 +140,10 @@ def test_design_values_are_the_design_and_sit_next_to_the_gains(tool):
 def snapshot_design(wb, run):
     """The design JSON of a run sheet's inputs."""
     settings, points = read_run_inputs(sheet_grid(wb[run]))
-    engine_keys = {k: v for k, v in settings.items() if k not in ("frame", "steer_mode") and v is not None}
-    return {"frame": settings["frame"], "hardpoints": {c: list(p) for c, p in points.items()},
-            "settings": engine_keys}
+    not_engine = {s.key for s in SETTINGS if not s.engine}
+    engine_keys = {k: v for k, v in settings.items() if k not in not_engine and v is not None}
+    return {"frame": settings["frame"], "suspension": settings["suspension"],
+            "hardpoints": {c: list(p) for c, p in points.items()}, "settings": engine_keys}
 
 
 @pytest.mark.parametrize("frame", ["cevt", "iso"])
@@ -174,9 +177,13 @@ def test_values_agree_in_sign_with_the_hardpoint_columns_of_their_sheet(frame):
 def test_vertical_charts_have_exact_travel_axes_and_fitted_value_axes(tool):
     grid = sheet_grid(tool["13 05 01 v"])
     charts = charts_for_grid("13 05 01 v", grid)
-    assert [c.title.split("\n")[0] for c in charts] == [g.title for g in RUN_KINDS["vertical"].graphs]
-    assert "Constraint residual" not in [c.title for c in charts]     # a pass line instead
     [(table, _, col)] = read_data_tables(grid)
+    # every graph whose key the run has, one after the other (a MacPherson has no spring
+    # installation ratio, a front axle no anti-squat)
+    drawn = [g.title for g in RUN_KINDS["vertical"].graphs if g.keys[0] in table.keys]
+    assert [c.title.split("\n")[0] for c in charts] == drawn
+    assert "Spring installation ratio" not in drawn and "Anti-squat" not in drawn
+    assert "Constraint residual" not in [c.title for c in charts]     # a pass line instead
     for chart in charts:
         assert (chart.x.lo, chart.x.hi) == (REBOUND, BUMP) and chart.design_x == 0.0
         assert chart.x.major in (10, 20, 25, 50) and (BUMP - REBOUND) / chart.x.major <= 10

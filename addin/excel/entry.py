@@ -22,8 +22,8 @@ import engine
 from addin import actions, safe_write
 from addin.errors import WorkbookError
 from addin.sheets.tables import Grid
-from addin.templateio.template import TEMPLATE_SHEET, find_sheet_name, read_template
-from addin.sheets.toolbook import INPUT
+from addin.templateio.template import choose_sheet, read_template
+from addin.sheets.toolbook import INPUT, read_input
 from addin.excel.render import render_all
 
 TITLE = "Suspension Kinematics"
@@ -31,12 +31,14 @@ _MSO_COMMENT = 4  # Shape.Type of a cell note: its box is not part of the sheet'
 
 
 def read(path: str) -> None:
-    """Read: the hardpoints of the template at ``path`` into Input."""
+    """Read: the hardpoints of the template at ``path`` into Input (its sheet found as
+    ``suskin read`` finds it, Input's template_sheet first)."""
     def work(book: xw.Book) -> str:
-        table = read_template(Path(path))
-        render_all(book, actions.read_specs(table, _cells(book), Path(path).name))
+        cells = _cells(book)
+        table = read_template(Path(path), prefer=actions.template_preference(cells))
+        render_all(book, actions.read_specs(table, cells, Path(path).name))
         book.sheets[INPUT].activate()
-        return f"read {len(table.rows)} hardpoints from {Path(path).name}"
+        return f"read {len(table.rows)} hardpoints from {Path(path).name}, sheet '{table.sheet}'"
     _button("Read", work)
 
 
@@ -46,7 +48,8 @@ def vertical(comment: str = "") -> None:
 
 
 def steering(comment: str = "") -> None:
-    """Steering: solve rack travel and add the run sheet."""
+    """Steering: solve rack travel and add the run sheet (refused in a message box for a
+    design that is not steered)."""
     _button("Steering", lambda book: _run(book, "steering", comment))
 
 
@@ -75,7 +78,8 @@ def export(path: str, comment: str = "") -> None:
         safe_write.refuse_read_only(Path(path))
         template, opened_here = _open(book.app, Path(path))
         try:
-            name = find_sheet_name([s.name for s in template.sheets], TEMPLATE_SHEET, Path(path))
+            prefer = actions.export_preference(read_input(cells.grid(INPUT)))
+            name = choose_sheet([s.name for s in template.sheets], Path(path), prefer=prefer)
             sheet = template.sheets[name]
             used = max([sheet.used_range.last_cell.column]
                        + [shape.api.BottomRightCell.Column for shape in sheet.shapes

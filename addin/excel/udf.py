@@ -8,9 +8,14 @@ Input sheet lays them out:
   column is read too) or bare rows of four cells ``code, x, y, z``. Codes are ``hp<n>``;
   rows without a code are skipped.
 * ``settings``: rows holding a setting key (``bump_mm``, ``frame``, ...) and its value
-  in the second column of the range: ``Input!A7:D21`` (label, value, unit, key) or
+  in the second column of the range: ``Input!A6:D28`` (label, value, unit, key) or
   two-column ``key, value`` rows. The hardpoint frame is the ``frame`` setting
-  (default ``cevt``, as in the CEVT template).
+  (default ``cevt``, as in the CEVT template). The suspension type and its options are
+  settings of the range too - ``suspension`` (default ``macpherson``), ``axle``,
+  ``steered``, ``damper_on``, ``spring_on``, as on Input (rows 23-27) - so a double
+  wishbone needs a range that holds at least its ``suspension`` row (``Input!A6:D28``
+  holds them all); a double wishbone's hardpoints with a MacPherson's settings are
+  refused with that advice.
 
 Bad input gives an Excel-style error text naming the problem, e.g.
 ``"#VALUE! hp7: y is not a number"``; a value the engine leaves undefined or a travel
@@ -30,8 +35,11 @@ import xlwings as xw
 
 import engine
 from engine.errors import finite_number, quoted
+from engine.mechanisms import MECHANISMS
+from addin.errors import WorkbookError
 from addin.sheets.kinds import X_KEYS
-from addin.sheets.toolbook import FRAMES, SETTINGS, STEER_MODES
+from addin.sheets.toolbook import FRAMES, SETTINGS, STEER_MODES, design_keys
+from addin.templateio.template import DESIGN_KEYS
 
 CACHE_SIZE = 64
 ANALYSES = ("vertical", "steering")
@@ -39,6 +47,7 @@ ANALYSES = ("vertical", "steering")
 _CODE = re.compile(r"^\s*(hp\d+)\s*$", re.IGNORECASE)
 _AXIS = re.compile(r"^\s*([xyz])(\s*\[.*\])?\s*$", re.IGNORECASE)
 _SETTING_KEYS = {s.key for s in SETTINGS}
+_NOT_ENGINE = {s.key for s in SETTINGS if not s.engine}
 _REQUIRED_SETTINGS = [s.key for s in SETTINGS if s.required and s.engine]
 _INTEGER_SETTINGS = ("steps", "max_iterations")
 
@@ -104,8 +113,9 @@ def parse_hardpoints(values) -> tuple[dict[str, list[float]], dict[str, str]]:
     return points, bodies
 
 
-def parse_settings(values) -> tuple[str, dict[str, float | int], str]:
-    """(frame, settings for the engine, steering mode) from a settings range."""
+def parse_settings(values) -> tuple[str, dict[str, float | int], str, dict]:
+    """(frame, settings for the engine, steering mode, the design's type keys: suspension,
+    axle, steered and the type's options) from a settings range."""
     raw: dict[str, object] = {}
     for row in _rows(values):
         key = next((v.strip() for v in row if isinstance(v, str) and v.strip() in _SETTING_KEYS), None)
@@ -117,18 +127,34 @@ def parse_settings(values) -> tuple[str, dict[str, float | int], str]:
     mode = str(raw.pop("steer_mode", None) or "ground").strip().lower()
     if mode not in STEER_MODES:
         raise UdfInputError(f"steer_mode: {quoted(mode)} is not one of {', '.join(STEER_MODES)}")
+    try:
+        design = design_keys({key: (raw[key], f"setting {key}") for key in DESIGN_KEYS if key in raw})
+    except WorkbookError as error:
+        raise UdfInputError(str(error)) from None
     missing = [key for key in _REQUIRED_SETTINGS if key not in raw]
     if missing:
         raise UdfInputError(f"settings: {', '.join(missing)} not in the range")
     settings: dict[str, float | int] = {}
     for key, value in raw.items():
+        if key in _NOT_ENGINE:
+            continue
         if value is None or isinstance(value, str) and not value.strip():
             if key in _REQUIRED_SETTINGS:
                 raise UdfInputError(f"setting {key} is empty")
             continue
         number = _number(value, f"setting {key}")
         settings[key] = int(number) if key in _INTEGER_SETTINGS and number == int(number) else number
-    return frame, settings, mode
+    return frame, settings, mode, design
+
+
+def _check_type(points: dict, design: dict) -> None:
+    """Refuse hardpoints of another suspension type than the settings give, with advice."""
+    own = set(MECHANISMS[design["suspension"]].REQUIRED_CODES)
+    for name, mech in MECHANISMS.items():
+        if name != design["suspension"] and set(mech.REQUIRED_CODES) <= set(points) and not own <= set(points):
+            raise UdfInputError(f"the hardpoints are a {name}'s but the settings give suspension "
+                                f"{design['suspension']}: include Input's suspension rows in the settings "
+                                "range (Input!A6:D28)")
 
 
 # --- solving, with the cache ----------------------------------------------------------
@@ -169,8 +195,9 @@ def solved(hardpoints, settings, analysis: str = "vertical") -> Solved:
         _cache.move_to_end(key)
         return hit
     points, bodies = parse_hardpoints(hardpoints)
-    frame, values, mode = parse_settings(settings)
-    design = {"frame": frame, "hardpoints": points, "settings": values}
+    frame, values, mode, kind = parse_settings(settings)
+    _check_type(points, kind)
+    design = {"frame": frame, **kind, "hardpoints": points, "settings": values}
     if bodies:
         design["bodies"] = bodies
     design = engine.load_design(design)

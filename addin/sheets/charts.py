@@ -140,8 +140,9 @@ def chart_specs(sheet: str, kind: str, tables: list[tuple[DataTable, int, int]],
                 gains: dict[str, object] | None = None, always_legend: bool = False) -> list[ChartSpec]:
     """Charts of ``kind`` for ``tables`` (each with its marker row/col) on ``sheet``.
 
-    One chart per graph of the kind that has a line; each table adds one line per key
-    of the graph (no tables: no charts).
+    One chart per graph of the kind that has a line, placed in the grid one after the
+    other (a graph none of the tables has leaves no gap); each table adds one line per
+    key of the graph (no tables: no charts).
     ``gains`` (a run sheet's): the title's second line gives the value at design and the
     gain. ``always_legend``: show the legend even for a single line (figure sheets, so a
     single plotted run is still named); else only when a chart has several lines.
@@ -149,7 +150,7 @@ def chart_specs(sheet: str, kind: str, tables: list[tuple[DataTable, int, int]],
     run_kind = RUN_KINDS[kind]
     frame = tables[0][0].frame if tables else "iso"
     specs = []
-    for index, graph in enumerate(run_kind.graphs):
+    for graph in run_kind.graphs:
         series = []
         for table, row, col in tables:
             first, last = row + 3, row + 2 + max(len(table.rows), 1)
@@ -178,7 +179,7 @@ def chart_specs(sheet: str, kind: str, tables: list[tuple[DataTable, int, int]],
         if gains is not None and len(data) == 1:
             line = design_line(graph, data[0], gains)
             title = f"{title}\n{line}" if line else title
-        anchor, end = grid.anchor(*heading, index)
+        anchor, end = grid.anchor(*heading, len(specs))
         specs.append(ChartSpec(title, x_axis, y_axis, anchor, end, series,
                                show_legend=len(series) > 1 or (always_legend and bool(series)),
                                design_x=design_x))

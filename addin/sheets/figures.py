@@ -3,7 +3,8 @@
 Layout (thesis section 3.3.6; rows 1-6 stay in view)::
 
     A1   title, A2 how to use it, row 3 the buttons Plot and Delete, A4 the frame of every
-         number on the sheet and where the signs are
+         number on the sheet, where the signs are and the suspension type of the plotted
+         runs ("double wishbone, rear axle", or per run when they differ)
     A5   "Runs": A6 header Run | Plot | Date | Comment, one run per row from A7. Plot = 1
          means "draw this run" (blank or 0: not drawn); a long comment runs on to the right
     F6   "Charts": the graphs of the kind (``addin.sheets.kinds``), 2 across, one line
@@ -27,9 +28,10 @@ from dataclasses import dataclass, field
 import engine
 
 from addin.errors import WorkbookError
+from addin.sheets import suspension as types
 from addin.sheets.charts import FIGURE_GRID, chart_specs
 from addin.sheets.kinds import (FIGURE_SHEETS, FRAME_NAMES, MISSING, ONE_PER_RUN, RUN_KINDS, WHOLE_RUN,
-                                gain_format, quantity)
+                                for_axles, gain_format, quantity)
 from addin.sheets.layout import fit
 from addin.sheets.spec import Block, ButtonSpec, SheetSpec, Value, cell, column_letter
 from addin.sheets.tables import (CHARTS_MARKER, COMPARISON_MARKER, DESIGN_MARKER, RUNS_MARKER,
@@ -120,7 +122,7 @@ def comparison(figure: Figure, frame: str) -> tuple[KeyedTable, dict[tuple[str, 
     frames = {t.run: t.frame for t in figure.tables}
     values = {run: _summary_in_frame(figure.kind, figure.summaries.get(run, {}), frame, frames[run])
               for run in runs}
-    rows = comparison_rows(figure.kind)
+    rows = [r for r in comparison_rows(figure.kind) if for_axles(r[3], [t.axle for t in figure.tables])]
     present = [r for r in rows if any(values[run].get(r[0]) not in (None, "") for run in runs)
                or r[3] in MISSING]
     columns = [(run, _header(entries.get(run), run)) for run in runs]
@@ -148,6 +150,14 @@ def comparison(figure: Figure, frame: str) -> tuple[KeyedTable, dict[tuple[str, 
     return table, formats
 
 
+def setup_line(tables: list[DataTable]) -> str:
+    """"Suspension: double wishbone, rear axle." - per run when the plotted runs differ."""
+    kinds = {t.setup for t in tables}
+    if len(kinds) == 1:
+        return f"Suspension: {types.words_of_tag(tables[0].setup)}."
+    return "Suspension per run: " + "; ".join(f"{t.run} {types.words_of_tag(t.setup)}" for t in tables) + "."
+
+
 def figure_spec(figure: Figure) -> SheetSpec:
     """The figure sheet of ``figure`` (charts for every table in ``figure.tables``)."""
     kind, name = figure.kind, FIGURE_SHEETS[figure.kind]
@@ -155,8 +165,8 @@ def figure_spec(figure: Figure) -> SheetSpec:
     tables = [t.in_frame(frame) for t in figure.tables]
     shown = Figure(kind, figure.runs, tables, figure.summaries)
     where = (f"Frame of every number on this sheet: {frame} ({FRAME_NAMES.get(frame, frame)}), "
-             "mm and deg. What + means: column '+ means' of the comparison and the axis titles."
-             if frame else "Nothing plotted yet.")
+             "mm and deg. What + means: column '+ means' of the comparison and the axis titles. "
+             + setup_line(tables) if frame else "Nothing plotted yet.")
     blocks = [
         Block("A1", [[name]], "title", fit=False),
         Block("A2", [["Type 1 in the Plot column of the runs to compare, then Plot "

@@ -99,12 +99,16 @@ QUANTITIES: dict[str, Quantity] = {q.key: q for q in (
     _q("scrub_mm", "kingpin ground point inboard", "inboard"),
     _q("trail_mm", "kingpin ground point ahead", "ahead"),
     _q("ir", "wheel travel / damper compression"),
+    _q("ir_spring", "wheel travel / spring compression"),
     _q("anti_dive_tan", "anti-dive (side-view slope)", "anti"),
     _q("anti_lift_tan", "anti-lift (side-view slope)", "anti"),
     _q("anti_dive_pct", "anti; needs cog_height_mm, brake_front_fraction", "anti",
        label="Anti-dive", unit="%"),
     _q("anti_lift_pct", "anti; needs cog_height_mm, drive_front_fraction", "anti",
        label="Anti-lift", unit="%"),
+    _q("anti_squat_tan", "anti-squat (side-view slope, instant centre ahead and above)", "anti"),
+    _q("anti_squat_pct", "anti; needs cog_height_mm, drive_front_fraction", "anti",
+       label="Anti-squat", unit="%"),
     _q("steer_left_deg", "steers to the left", "to the left"),
     _q("steer_right_deg", "steers to the left", "to the left"),
     _q("steer_inner_deg", "magnitude, inner wheel of the turn"),
@@ -137,11 +141,23 @@ ONE_PER_RUN = frozenset(engine.STEERING_SUMMARY)
 #: Reasons a value may be missing, shown in its cell.
 MISSING = {"anti_dive_pct": "needs CoG, brake",
            "anti_lift_pct": "needs CoG, drive",
+           "anti_squat_pct": "needs CoG, drive",
            "ackermann_pct": "0/0 at rack 0",
            "ackermann_radius_pct": "0/0 at rack 0",
            "turning_radius_mm": "straight ahead",
            "kerb_diameter_mm": "straight ahead",
            "steering_ratio": "needs rack per rev"}
+
+#: Quantities of one axle only: key -> axle. The anti-dive / anti-lift definitions (signs)
+#: are a front axle's; a rear axle shows anti-squat instead (the engine also reports the
+#: front-axle slopes for a rear axle: the sheets leave them out there).
+AXLE_ONLY = {**dict.fromkeys(("anti_dive_tan", "anti_lift_tan", "anti_dive_pct", "anti_lift_pct"), "front"),
+             **dict.fromkeys(("anti_squat_tan", "anti_squat_pct"), "rear")}
+
+
+def for_axles(key: str, axles) -> bool:
+    """Whether ``key`` is shown for runs of ``axles`` (an iterable of "front" / "rear")."""
+    return key not in AXLE_ONLY or AXLE_ONLY[key] in set(axles)
 
 
 def quantity(key: str) -> Quantity:
@@ -269,11 +285,14 @@ VERTICAL = RunKind(
         Graph("Scrub radius", ("scrub_mm",)),
         Graph("Caster trail", ("trail_mm",)),
         Graph("Installation ratio", ("ir",)),
+        Graph("Spring installation ratio", ("ir_spring",)),     # double wishbone
+        Graph("Anti-squat", ("anti_squat_tan",)),               # rear axle
     ),
     summary_keys=("camber_deg", "toe_deg", "track_mm", "track_ground_mm", "wc_x_mm", "rch_mm",
                   "kpi_deg", "caster_deg", "scrub_mm", "trail_mm", "kingpin_offset_wc_mm",
-                  "hub_trail_mm", "mechanical_trail_mm", "ir", "anti_dive_tan", "anti_lift_tan",
-                  "anti_dive_pct", "anti_lift_pct", "residual_mm"),
+                  "hub_trail_mm", "mechanical_trail_mm", "ir", "ir_spring", "anti_dive_tan",
+                  "anti_lift_tan", "anti_dive_pct", "anti_lift_pct", "anti_squat_tan",
+                  "anti_squat_pct", "residual_mm"),
     columns=(SummaryColumn("design", "design", _design, "at design"),
              SummaryColumn("gain", "gain", _gain, "gain")),
     figure_sheet="Vertical figure",

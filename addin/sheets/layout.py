@@ -19,6 +19,7 @@ PADDING = 2.2
 BOLD = 1.12          # bold text is this much wider
 LINE_PT = 15.0       # height of one line of 11 pt text, points (Excel's default row)
 MAX_HEADER_LINES = 4
+INPUT_FONT_SCALE = 12.0 / 11.0   # Excel's Input style is 12 pt, the default font 11 pt
 WRAP_WIDTH = 16.0    # a wrapped text makes its column at least this wide
 INDENT = 1.5         # width of one indent level
 
@@ -163,7 +164,8 @@ def fit(spec: SheetSpec, minimum: float = 4.0) -> SheetSpec:
                 need[c] = max(need.get(c, minimum), width_for(text, bold), number_width(text))
             else:
                 indent = INDENT if block.style == "note" else 0.0
-                need[c] = max(need.get(c, minimum), width_for(text, bold) + indent)
+                scale = INPUT_FONT_SCALE if block.style == "input" else 1.0
+                need[c] = max(need.get(c, minimum), width_for(text, bold) * scale + indent)
     widths = dict(spec.column_widths)
     for c, w in need.items():
         letter = column_letter(c)

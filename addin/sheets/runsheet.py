@@ -5,7 +5,9 @@ Name: finish time and kind, ``"13 05 01 v"`` (vertical) / ``"13 05 01 s"`` (stee
 
 Layout (rows 1-6 stay in view; the markers of ``addin.sheets.tables`` find it again)::
 
-    A1 title | A2 date, time and comment | A3 result: complete / stopped, largest residual
+    A1 title (kind, name and the suspension type, "Vertical run 13 05 01 v - double
+    wishbone, rear axle") | A2 date, time, the type with its options, the design wheel
+    and the comment | A3 result: complete / stopped, largest residual
     against the tolerance | A4 the sheet's frame and where the signs are | A5 what changed
     since the previous run of the same kind
     A6   "Charts": the graphs of the run kind (``addin.sheets.kinds``), 3 across; each
@@ -21,7 +23,9 @@ Layout (rows 1-6 stay in view; the markers of ``addin.sheets.tables`` find it ag
 
 Every number on the sheet is in the frame of the hardpoints (``Run.frame``): a
 characteristic that is a component along X or Y (wheel-centre X, rack travel) is turned
-from the engine's ISO value into that frame (``addin.sheets.kinds``). Printing: the title
+from the engine's ISO value into that frame (``addin.sheets.kinds``). Quantities of one
+axle only (``kinds.AXLE_ONLY``: anti-dive / anti-lift front, anti-squat rear) are left out
+of the other axle's tables. Printing: the title
 and charts on one landscape page; the design values, the settings and the per-step
 table's charted characteristics and residual on a second.
 """
@@ -33,8 +37,9 @@ from datetime import datetime
 
 import engine
 
+from addin.sheets import suspension as types
 from addin.sheets.charts import RUN_GRID, chart_specs
-from addin.sheets.kinds import (FRAME_NAMES, MISSING, RUN_KINDS, WHOLE_RUN, RunKind, gain_format,
+from addin.sheets.kinds import (FRAME_NAMES, MISSING, RUN_KINDS, WHOLE_RUN, RunKind, for_axles, gain_format,
                                 quantity)
 from addin.sheets.layout import fit
 from addin.sheets.spec import Block, SheetSpec, Value, cell, column_letter
@@ -61,7 +66,9 @@ class Run:
     ``settings``: rows (label, value, unit, key); ``hardpoints``: rows (name, code, x, y,
     z) in the input frame; ``result``: the engine result's ``to_dict()`` (ISO signs);
     ``side``: "left" or "right" (the design wheel); ``previous``: the run the changes
-    are counted from (None for the first run of its kind); ``changes``: what changed.
+    are counted from (None for the first run of its kind); ``changes``: what changed;
+    ``setup``: the suspension type and axle as a tag ("DW rear", ``addin.sheets.suspension``)
+    and ``setup_text`` the same with its options in words ("" when not known).
     """
 
     name: str
@@ -75,6 +82,13 @@ class Run:
     result: dict
     previous: str | None = None
     changes: list[str] = field(default_factory=list)
+    setup: str = ""
+    setup_text: str = ""
+
+    @property
+    def axle(self) -> str:
+        found = types.parse_tag(self.setup)
+        return found[1] if found else "front"
 
     @property
     def setting(self) -> dict[str, Value]:
@@ -108,7 +122,7 @@ def results_table(run: Run) -> DataTable:
     (the part that is printed), the other characteristics, every solved point; rows in
     increasing x."""
     res, kind = run.result, RUN_KINDS[run.kind]
-    chars = res["characteristics"]
+    chars = {k: v for k, v in res["characteristics"].items() if for_axles(k, [run.axle])}
     charted = kind.graph_keys(list(chars))
     columns = [(kind.x_key, res[kind.x_key])]         # ISO signs: turned into the frame
     columns += [(k, chars[k]) for k in charted]       # what the charts draw, then residual:
@@ -126,7 +140,7 @@ def results_table(run: Run) -> DataTable:
              for j, (k, col) in enumerate(columns)] for i in range(n)]
     rows.sort(key=lambda r: r[0])
     return DataTable(run.name, run.kind, run.comment, keys, labels, rows, run.frame, run.side,
-                     x_range(kind, run.setting, run.frame))
+                     x_range(kind, run.setting, run.frame), run.setup)
 
 
 def design_table(run: Run, table: DataTable) -> tuple[KeyedTable, dict, dict[str, str]]:
@@ -138,7 +152,7 @@ def design_table(run: Run, table: DataTable) -> tuple[KeyedTable, dict, dict[str
     rows, values, missing, formats = [], {c.key: {} for c in kind.columns}, {}, {}
     first = kind.columns[0].key
     for key in kind.summary_keys:
-        if key not in table.keys and key not in gains and key not in once:
+        if key not in table.keys and key not in gains and key not in once or not for_axles(key, [run.axle]):
             continue
         q = quantity(key)
         if key in once:                       # one value of the whole run
@@ -219,9 +233,14 @@ def run_sheet_spec(run: Run) -> SheetSpec:
     summary, missing, cell_fmts = design_table(run, table)
     text, ok = result_line(run, table)
     comment = f" Comment: {run.comment}" if run.comment else ""
-    blocks = [Block("A1", [[f"{run.kind.capitalize()} run {run.name}"]], "title", fit=False),
-              Block("A2", [[f"Finished {run.finished:%Y-%m-%d %H:%M:%S}, {run.side} wheel."
-                            f"{comment}"]], fit=False),
+    setup = f" - {types.words_of_tag(run.setup)}" if run.setup else ""
+    finished = f"Finished {run.finished:%Y-%m-%d %H:%M:%S}"
+    if run.setup_text:
+        finished += f". {run.setup_text[:1].upper()}{run.setup_text[1:]}; {run.side} wheel."
+    else:
+        finished += f", {run.side} wheel."
+    blocks = [Block("A1", [[f"{run.kind.capitalize()} run {run.name}{setup}"]], "title", fit=False),
+              Block("A2", [[finished + comment]], fit=False),
               Block("A3", [[text]], "good" if ok else "warning", fit=False),
               Block("A4", [[frame_line(run.frame)]], "note", fit=False),
               Block(cell(*CHARTS_CELL), [[CHARTS_MARKER]], "heading", fit=False),

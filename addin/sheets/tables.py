@@ -5,14 +5,17 @@ whose charts openpyxl has forgotten) can rebuild every chart from the cells alon
 
 Per-step results table (:class:`DataTable`), anchored at its marker cell (row r, col c)::
 
-    r     | "Per-step results" | | | run | kind | frame | side | x from | x to | comment
+    r     | "Per-step results" | | | run | kind | frame | side | x from | x to | type | comment
     r+1   | key row:   travel_mm | camber_deg | ...      (machine keys, style "key")
     r+2   | label row: Wheel travel [mm] | Camber [deg] | ...   (style "header")
     r+3.. | one row per step; the table ends at the first blank cell in column c
 
 The first key is the x quantity of the run kind (``addin.sheets.kinds``); every number
 is in the table's frame (``cevt`` or ``iso``); "x from" / "x to" is the travel range
-the run was asked for (the charts' x axis). ``side`` is the design wheel ("left").
+the run was asked for (the charts' x axis). ``side`` is the design wheel ("left"),
+``type`` the suspension type and axle as a tag (``addin.sheets.suspension``: "MacP front",
+"DW rear"; a table written before it existed has the comment in its place and is read as
+a MacPherson front axle).
 
 Keyed table (:class:`KeyedTable`: the design-value table of a run sheet, the comparison
 table of a figure sheet), anchored at its marker cell::
@@ -29,6 +32,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from addin.sheets import suspension as types
 from addin.sheets.kinds import RUN_KINDS, quantity
 from addin.sheets.spec import Block, Value, cell
 
@@ -47,7 +51,8 @@ class DataTable:
     """One run's per-step table: ``keys[0]`` is the x key, rows hold one step each.
 
     ``frame``: frame of every number in it; ``side``: the design wheel ("left"/"right");
-    ``x_range``: the travel range the run was asked for (lo, hi).
+    ``x_range``: the travel range the run was asked for (lo, hi); ``setup``: the
+    suspension type and axle as a tag ("DW rear"), "" when unknown.
     """
 
     run: str
@@ -59,6 +64,13 @@ class DataTable:
     frame: str = "iso"
     side: str = ""
     x_range: tuple[float, float] | None = None
+    setup: str = ""
+
+    @property
+    def axle(self) -> str:
+        """"front" or "rear" (a table without a type tag: front)."""
+        found = types.parse_tag(self.setup)
+        return found[1] if found else "front"
 
     def __post_init__(self) -> None:
         if self.kind not in RUN_KINDS:
@@ -85,7 +97,7 @@ class DataTable:
         return DataTable(self.run, self.kind, self.comment, wanted,
                          [self.labels[i] for i in idx],
                          [[row[i] if i < len(row) else None for i in idx] for row in self.rows],
-                         self.frame, self.side, self.x_range)
+                         self.frame, self.side, self.x_range, self.setup)
 
     def at_x(self, key: str, x: float) -> Value:
         """The value of ``key`` in the step at x (None when no step is there)."""
@@ -107,7 +119,7 @@ class DataTable:
             ends = [quantity(self.keys[0]).in_frame(v, frame, self.frame) for v in x_range]
             x_range = (min(ends), max(ends))
         return DataTable(self.run, self.kind, self.comment, self.keys, self.labels, rows, frame,
-                         self.side, x_range)
+                         self.side, x_range, self.setup)
 
     def blocks(self, row: int, col: int) -> list[Block]:
         """The table as spec blocks with its marker cell at (row, col)."""
@@ -115,8 +127,8 @@ class DataTable:
         return [
             Block(cell(row, col), [[RESULTS_MARKER]], "heading", fit=False),
             Block(cell(row, col + META_OFFSET),
-                  [[self.run, self.kind, self.frame, self.side, lo, hi]], "key"),
-            Block(cell(row, col + META_OFFSET + 6), [[self.comment]], "body", fit=False),
+                  [[self.run, self.kind, self.frame, self.side, lo, hi, self.setup or None]], "key"),
+            Block(cell(row, col + META_OFFSET + 7), [[self.comment]], "body", fit=False),
             Block(cell(row + 1, col), [list(self.keys)], "key"),
             Block(cell(row + 2, col), [list(self.labels)], "header"),
             Block(cell(row + 3, col), [list(r) for r in self.rows]),
@@ -209,9 +221,13 @@ def read_data_tables(grid: Grid) -> list[tuple[DataTable, int, int]]:
             rows.append([_at(grid, r, col + i) for i in range(len(keys))])
             r += 1
         lo, hi = _number(_at(grid, row, m + 4)), _number(_at(grid, row, m + 5))
-        table = DataTable(_text(_at(grid, row, m)), kind, _text(_at(grid, row, m + 6)), keys, labels,
+        tag = _at(grid, row, m + 6)
+        setup = _text(tag).strip() if types.parse_tag(tag) else ""
+        old_layout = tag not in (None, "") and not setup    # the comment where the tag is now
+        comment = _text(_at(grid, row, m + 6 if old_layout else m + 7))
+        table = DataTable(_text(_at(grid, row, m)), kind, comment, keys, labels,
                           rows, _text(_at(grid, row, m + 2)) or "iso", _text(_at(grid, row, m + 3)),
-                          (lo, hi) if lo is not None and hi is not None else None)
+                          (lo, hi) if lo is not None and hi is not None else None, setup)
         found.append((table, row, col))
     return found
 

@@ -11,9 +11,15 @@ Input holds, as in the thesis:
   numbers);
 * the hardpoint table at F6 (header row 6, hardpoints from row 7): F name, G code,
   H comment, I X, J Y, K Z in mm, in the frame named by the ``frame`` setting (``cevt``
-  for a CEVT template: X rearward, Y right, Z up), L body (optional: knuckle, chassis,
-  rack or strut for a point that is not one of the engine's, so it moves with that body;
-  blank = carried through unchanged).
+  for a CEVT template: X rearward, Y right, Z up), L body (optional: a body of the
+  suspension type - MacPherson knuckle, chassis, rack or strut; double wishbone knuckle,
+  chassis, rack, lower_wishbone or upper_wishbone - for a point that is not one of the
+  engine's, so it moves with that body; blank = carried through unchanged).
+
+The suspension type and its options are settings too (``suspension``, ``axle``,
+``steered``, ``damper_on``, ``spring_on``; and ``template_sheet``, the template sheet the
+hardpoints came from): Read sets them from the template sheet it reads
+(:func:`template_settings`), and they may be edited like any other setting.
 
 The cells a user edits (setting values, coordinates, bodies) have Excel's Input style.
 The sheet prints on one landscape page.
@@ -21,14 +27,19 @@ The sheet prints on one landscape page.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
+from engine.design import AXLES
 from engine.errors import quoted
+from engine.mechanisms import DEFAULT, MECHANISMS
+from engine.mechanisms.double_wishbone import ON
 
 from addin.errors import WorkbookError
+from addin.sheets import suspension as types
 from addin.sheets.layout import fit
 from addin.sheets.spec import Block, ButtonSpec, SheetSpec, Validation, Value, cell
-from addin.templateio.template import HardpointRow, HardpointTable, hardpoints_from_grid, number
+from addin.templateio.template import (DESIGN_KEYS, HardpointRow, HardpointTable, hardpoints_from_grid,
+                                       number)
 from addin.sheets.tables import Grid
 
 COVER = "Cover"
@@ -38,9 +49,9 @@ SETTINGS_COL = 1          # column A
 HARDPOINTS_ROW = 6        # header row of the hardpoint table
 HARDPOINTS_COL = 6        # column F
 BODY_COL = HARDPOINTS_COL + 6
-BODIES = ("knuckle", "chassis", "rack", "strut")
 FRAMES = ("cevt", "iso")
 STEER_MODES = ("ground", "thesis")
+YES_NO = ("yes", "no")
 BUTTON_ROW = 3
 BUTTON_GAP_PX = 126       # buttons 120 px wide, 6 px apart, from the left edge
 
@@ -49,9 +60,12 @@ BUTTON_GAP_PX = 126       # buttons 120 px wide, 6 px apart, from the left edge
 class Setting:
     """One row of the settings table: engine key, label, unit, default and explanation.
 
-    ``choices``: the words a text setting may take; ``limits``: (min, max) of a number
-    (either may be None), ``whole``: a whole number; ``engine``: passed to the engine
-    (False for the steering mode, which chooses the analysis instead)."""
+    ``choices``: the words a text setting may take (``blank_default``: a blank cell is
+    the default); ``limits``: (min, max) of a number
+    (either may be None), ``whole``: a whole number; ``text``: free text (no
+    validation); ``engine``: an engine setting (False for the frame, the steering mode
+    and the design's type and options, which go into the design JSON beside the settings
+    or choose the analysis)."""
 
     key: str
     label: str
@@ -63,9 +77,38 @@ class Setting:
     limits: tuple[float | None, float | None] = (None, None)
     whole: bool = False
     engine: bool = True
+    text: bool = False
+    blank_default: bool = True
 
-    def validation(self, ref: str) -> Validation:
-        """The data validation of this setting's value cell ``ref``."""
+    def parse(self, value: Value, where: str) -> Value:
+        """The value of a cell of this setting, checked (``where`` names the cell in the
+        error): a word of ``choices`` in lower case (yes / no also from a TRUE / FALSE
+        cell), the text of a free-text setting, a number (an int if ``whole``); a blank
+        cell gives None for an optional setting and the default for a required one with
+        a blank default, and is refused otherwise."""
+        if isinstance(value, bool) and self.choices == YES_NO:
+            return "yes" if value else "no"
+        if value is None or isinstance(value, str) and not value.strip():
+            if not self.required:
+                return None
+            if self.choices and self.blank_default:
+                return self.default
+            unit = "" if self.unit == "-" or self.choices else f" in {self.unit}"
+            raise WorkbookError(f"{where}: the cell is empty, a value{unit} is needed")
+        if self.text:
+            return str(value).strip()
+        if self.choices:
+            word = str(value).strip().lower()
+            if word not in self.choices:
+                raise WorkbookError(f"{where}: {quoted(value)} is not one of {', '.join(self.choices)}")
+            return word
+        x = number(value, where)
+        return int(x) if self.whole and x == int(x) else x
+
+    def validation(self, ref: str) -> Validation | None:
+        """The data validation of this setting's value cell ``ref`` (None for free text)."""
+        if self.text:
+            return None
         if self.choices:
             return Validation(ref, "list", self.choices, title=self.label,
                               prompt=f"One of: {', '.join(self.choices)}",
@@ -84,7 +127,7 @@ SETTINGS = (
     Setting("frame", "Coordinate frame", "-", "cevt",
             "Frame of the hardpoint table: cevt = CEVT design axes (X rearward, Y right, "
             "Z up), as in the CEVT template; iso = ISO 8855 (X forward, Y left, Z up).",
-            choices=FRAMES, engine=False),
+            choices=FRAMES, engine=False, blank_default=False),
     Setting("bump_mm", "Bump travel", "mm", 80,
             "Wheel-centre travel upward from the design position to full bump (positive).",
             limits=(0, 1000)),
@@ -131,7 +174,39 @@ SETTINGS = (
             "Constraint of the steering run: ground = the tyre contact centre stays at ground "
             "height (default); thesis = the ball joint keeps its height, as the thesis did.",
             choices=STEER_MODES, engine=False),
+    # the design's type and options (design JSON keys); Read sets them from the template
+    Setting("suspension", "Suspension type", "-", DEFAULT,
+            "Suspension type: macpherson (strut: hp7 top mount, hp44 damper bottom) or "
+            "double_wishbone (upper wishbone hp53/hp54/hp56, damper hp94-hp57, spring "
+            "hp60-hp61). Read sets it from the template sheet (HP list Front MacP Current, "
+            "HP list Front DW Current, HP list Rear DW Current).",
+            choices=tuple(MECHANISMS), engine=False),
+    Setting("axle", "Axle", "-", None,
+            "front or rear. A rear axle reports anti-squat (% with CoG height and drive force "
+            "on front axle) instead of anti-dive / anti-lift. Blank: front, or rear when the "
+            "design is not steered. Read sets it from the template sheet.",
+            required=False, choices=AXLES, engine=False),
+    Setting("steered", "Steered (tie rod on a rack)", "-", None,
+            "yes: hp14 is the tie rod's inner point on the steering rack; no: hp14 is a toe "
+            "link's inner point fixed to the body (a rear axle) - there is no steering run. "
+            "Blank: yes for a front axle, no for a rear one.",
+            required=False, choices=YES_NO, engine=False),
+    Setting("damper_on", "Damper lower end on", "-", None,
+            "Double wishbone only: the body carrying the damper's lower end hp94 - lower "
+            "(wishbone), upper (wishbone) or knuckle. Blank: lower. Leave blank for a "
+            "MacPherson.", required=False, choices=tuple(ON), engine=False),
+    Setting("spring_on", "Spring lower end on", "-", None,
+            "Double wishbone only: the body carrying the spring's lower end hp60 - lower, "
+            "upper or knuckle. Blank: where the damper is. Leave blank for a MacPherson.",
+            required=False, choices=tuple(ON), engine=False),
+    Setting("template_sheet", "Template sheet", "-", None,
+            "The template sheet Read reads and Export writes; Read sets it to the sheet it "
+            "read. Blank: found in the template (HP list Front MacP Current, else its one "
+            "HP list Front/Rear DW Current sheet); type a name to choose among several.",
+            required=False, engine=False, text=True),
 )
+#: Input's settings that Read always takes from the template (blank when not stated).
+FROM_TEMPLATE = (*DESIGN_KEYS, "template_sheet")
 
 INPUT_BUTTONS = tuple(ButtonSpec(label, command, f"A{BUTTON_ROW}", i * BUTTON_GAP_PX)
                       for i, (label, command) in enumerate((
@@ -139,11 +214,14 @@ INPUT_BUTTONS = tuple(ButtonSpec(label, command, f"A{BUTTON_ROW}", i * BUTTON_GA
                           ("Export", "export"))))
 
 COVER_TEXT = [
-    "Suspension kinematics - MacPherson front suspension (after Yang, Chalmers 2019)",
+    "Suspension kinematics - MacPherson and double wishbone (after Yang, Chalmers 2019)",
     "",
     "How to use it",
-    "1. Input: click Read and pick the CEVT template (sheet 'HP list Front MacP Current');",
-    "   its hardpoints appear in the hardpoint table. Check the settings (each has a note).",
+    "1. Input: click Read and pick the CEVT template (sheet 'HP list Front MacP Current', for",
+    "   a double wishbone 'HP list Front DW Current' or 'HP list Rear DW Current'); its",
+    "   hardpoints appear in the hardpoint table, the suspension type and its options in the",
+    "   settings. Check the settings (each has a note). A rear axle with a toe link has no",
+    "   steering run.",
     "2. Click Vertical or Steering and type a comment (left empty, it lists what changed",
     "   since the previous run). Each run lands on its own sheet, named from its finish",
     "   time and kind ('13 05 01 v' = vertical run at 13:05:01, 's' = steering): charts,",
@@ -163,41 +241,57 @@ COVER_TEXT = [
     "wheel-centre X and rack travel agree in sign with the hardpoint columns. Each sheet",
     "states its frame; its '+ means' column and axis titles give every sign (camber +",
     "top outward, toe + toe-in, KPI + top inward, caster + top rearward, ...).",
-    "The bundled example vehicle is a SYNTHETIC STAND-IN, not CEVT data.",
+    "The bundled example vehicle is a SYNTHETIC STAND-IN, not CEVT data; the double-wishbone",
+    "examples are Project Chrono's generic front set (BSD-3-Clause) and a SYNTHETIC rear axle.",
 ]
+DESIGN_LINE = "Design on Input: "
 
 
-def cover_spec() -> SheetSpec:
-    """The Cover sheet: what the tool does and how to use it."""
+def cover_spec(design: tuple[str, str] = ("", "")) -> SheetSpec:
+    """The Cover sheet: what the tool does and how to use it; ``design``: what Read put on
+    Input - (its type and axle, where it came from) - said in the lines below the title."""
+    kind, source = design
+    lines = [COVER_TEXT[0], DESIGN_LINE + (kind or "none yet - click Read on Input"), source, *COVER_TEXT[1:]]
+
     def style(i: int, line: str) -> str:
         if i == 0:
             return "title"
-        if line == "How to use it":
+        if line == "How to use it" or line.startswith(DESIGN_LINE):
             return "heading"
-        return "warning" if "STAND-IN" in line else "body"
+        return "warning" if "STAND-IN" in line or "SYNTHETIC" in line else "body"
     return SheetSpec(COVER, blocks=[Block(cell(i + 1, 1), [[line]], style(i, line), fit=False)
-                                    for i, line in enumerate(COVER_TEXT) if line],
-                     column_widths={"A": 100}, print_areas=[f"A1:A{len(COVER_TEXT)}"])
+                                    for i, line in enumerate(lines) if line],
+                     column_widths={"A": 100}, print_areas=[f"A1:A{len(lines)}"])
+
+
+def cover_design(table: HardpointTable, settings: dict[str, Value], source: str) -> tuple[str, str]:
+    """The Cover's design lines after Read: ("double wishbone, rear axle", "13 hardpoints
+    from example.xlsx, sheet 'HP list Rear DW Current'") (``settings``: Input's after Read)."""
+    axle = settings.get("axle") or ("rear" if settings.get("steered") == "no" else "front")
+    return (types.words(table.suspension, axle),
+            f"{len(table.rows)} hardpoints from {source}, sheet '{table.sheet}'")
 
 
 def input_spec(settings: dict[str, Value], hardpoints: list[HardpointRow],
                bodies: dict[str, str] | None = None, source: str = "") -> SheetSpec:
-    """The Input sheet with ``settings`` (key -> value) and the hardpoint rows."""
+    """The Input sheet with ``settings`` (key -> value) and the hardpoint rows; the Body
+    column offers the bodies of the suspension type in ``settings``."""
     bodies = bodies or {}
     first = SETTINGS_ROW + 1
     notes = {cell(first + i, SETTINGS_COL + 1): f"{s.label} [{s.unit}]: {s.note}"
              for i, s in enumerate(SETTINGS)}
+    choices = body_choices(settings.get("suspension"))
     notes[cell(HARDPOINTS_ROW, BODY_COL)] = (
-        "Optional body of a point the engine does not know (" + ", ".join(BODIES) +
+        "Optional body of a point the engine does not know (" + ", ".join(choices) +
         "): it then moves with that body. Blank: carried through unchanged.")
     last_hp = HARDPOINTS_ROW + max(len(hardpoints), 1)
     last_setting = SETTINGS_ROW + len(SETTINGS)
     value_col, x_col = SETTINGS_COL + 1, HARDPOINTS_COL + 3
-    validations = [s.validation(cell(first + i, value_col)) for i, s in enumerate(SETTINGS)]
+    validations = [v for i, s in enumerate(SETTINGS) if (v := s.validation(cell(first + i, value_col)))]
     validations.append(Validation(f"{cell(HARDPOINTS_ROW + 1, BODY_COL)}:{cell(last_hp, BODY_COL)}",
-                                  "list", BODIES, title="Body",
-                                  prompt="Optional: " + ", ".join(BODIES),
-                                  error="Body: one of " + ", ".join(BODIES) + ", or blank"))
+                                  "list", choices, title="Body",
+                                  prompt="Optional: " + ", ".join(choices),
+                                  error="Body: one of " + ", ".join(choices) + ", or blank"))
     spec = SheetSpec(
         INPUT,
         blocks=[
@@ -232,25 +326,68 @@ def input_spec(settings: dict[str, Value], hardpoints: list[HardpointRow],
     return fit(spec)
 
 
+def body_choices(suspension: Value) -> tuple[str, ...]:
+    """The bodies a point of suspension type ``suspension`` may be put on (engine's list;
+    the default type's for an unknown one)."""
+    return MECHANISMS.get(str(suspension or "").strip().lower(), MECHANISMS[DEFAULT]).BODIES
+
+
 @dataclass(frozen=True)
 class InputData:
     """What Input holds: the engine's settings (key -> value, blanks of optional ones
-    left out), the frame, the hardpoint table, the bodies of extra points and the
-    steering mode."""
+    left out), the frame, the hardpoint table, the bodies of extra points, the steering
+    mode, the design's type and options (design JSON keys: suspension, axle, steered and
+    the type's options) and the template sheet the hardpoints came from (or None)."""
 
     frame: str
     settings: dict[str, float | int]
     table: HardpointTable
     bodies: dict[str, str]
     steer_mode: str = "ground"
+    design: dict = field(default_factory=lambda: {"suspension": DEFAULT})
+    template_sheet: str | None = None
+
+    @property
+    def suspension(self) -> str:
+        return self.design["suspension"]
+
+    @property
+    def axle(self) -> str:
+        """"front" or "rear", as the engine takes it (blank: rear when not steered)."""
+        return self.design.get("axle") or ("front" if self.design.get("steered", True) else "rear")
 
     def design_dict(self) -> dict:
         """The design in the engine's dict form (design JSON)."""
-        design = {"frame": self.frame, "hardpoints": self.table.points(),
+        design = {"frame": self.frame, **self.design, "hardpoints": self.table.points(),
                   "settings": dict(self.settings)}
         if self.bodies:
             design["bodies"] = dict(self.bodies)
         return design
+
+
+def design_keys(values: dict[str, tuple[Value, str]]) -> dict:
+    """The design JSON's type keys from setting values (key -> (value, where)): suspension
+    (default macpherson), axle, steered (True/False; blank: a rear axle is not steered)
+    and the type's options; blanks left out. An option of another type is refused,
+    naming where it is."""
+    words = {}
+    for s in SETTINGS:
+        if s.key in DESIGN_KEYS and s.key in values:
+            word = s.parse(*values[s.key])
+            if word is not None:
+                words[s.key] = word
+    suspension = words.pop("suspension", DEFAULT)
+    own = MECHANISMS[suspension].OPTION_NAMES
+    for key in words:
+        if key not in ("axle", "steered") and key not in own:
+            raise WorkbookError(f"{values[key][1]}: {quoted(words[key])} applies to another "
+                                f"suspension type, not to {suspension}; clear the cell")
+    design = {"suspension": suspension, **words}
+    if "steered" in words:
+        design["steered"] = words["steered"] == "yes"
+    elif words.get("axle") == "rear":
+        design["steered"] = False
+    return design
 
 
 def raw_settings(grid: Grid) -> dict[str, tuple[Value, str]]:
@@ -269,42 +406,56 @@ def read_input(grid: Grid) -> InputData:
     """Settings and hardpoints of the Input sheet; errors name the cell and setting."""
     raw = raw_settings(grid)
     settings: dict[str, float | int] = {}
-    words: dict[str, str] = {}
+    words: dict[str, Value] = {}
+    where = {key: f"{INPUT}!{ref} ({key})" for key, (_, ref) in raw.items()}
     for s in SETTINGS:
         if s.key not in raw:
-            if s.key == "steer_mode":     # Input sheets made before it existed
+            if s.key == "steer_mode" or s.key in FROM_TEMPLATE:   # Input sheets made before them
                 continue
             raise WorkbookError(f"{INPUT}: setting '{s.label}' ({s.key}) not found in column D")
-        value, ref = raw[s.key]
-        where = f"{INPUT}!{ref} ({s.key})"
-        if s.choices:
-            word = str(value if value is not None else "").strip().lower() or (
-                "" if s.key == "frame" else str(s.default))
-            if word not in s.choices:
-                raise WorkbookError(f"{where}: {quoted(value)} is not one of {', '.join(s.choices)}")
-            words[s.key] = word
+        if s.key in DESIGN_KEYS:
             continue
-        if value is None or str(value).strip() == "":
-            if s.required:
-                unit = "" if s.unit == "-" else f" in {s.unit}"
-                raise WorkbookError(f"{where}: the cell is empty, a value{unit} is needed")
-            continue
-        x = number(value, where)
-        settings[s.key] = int(x) if s.key in ("steps", "max_iterations") and x == int(x) else x
+        value = s.parse(raw[s.key][0], where[s.key])
+        if value is not None:
+            (settings if s.engine else words)[s.key] = value
+    design = design_keys({key: (raw[key][0], where[key]) for key in DESIGN_KEYS if key in raw})
     codes = [row[HARDPOINTS_COL] for row in grid[HARDPOINTS_ROW:] if len(row) > HARDPOINTS_COL]
     if not any(isinstance(code, str) and code.strip() for code in codes):
         raise WorkbookError(f"{INPUT}: no hardpoints in the table at "
                             f"{cell(HARDPOINTS_ROW, HARDPOINTS_COL)} - read a template first "
                             "(Read, or suskin read TEMPLATE TOOL)")
-    table = hardpoints_from_grid(grid, INPUT)
+    suspension = design["suspension"]
+    table = hardpoints_from_grid(grid, INPUT, MECHANISMS[suspension].REQUIRED_CODES)
+    choices = body_choices(suspension)
     bodies = {}
     for row in table.rows:
         value = grid[row.row - 1][BODY_COL - 1] if len(grid[row.row - 1]) >= BODY_COL else None
         if value not in (None, ""):
             body = str(value).strip().lower()
-            if body not in BODIES:
+            if body not in choices:
                 raise WorkbookError(f"{INPUT}!{cell(row.row, BODY_COL)} ({row.code} body): "
-                                    f"{quoted(value)} is not one of {', '.join(BODIES)}")
+                                    f"{quoted(value)} is not one of {', '.join(choices)} "
+                                    f"(the bodies of a {types.name(suspension)})")
             bodies[row.code] = body
     return InputData(words.get("frame", "cevt"), settings, table, bodies,
-                     words.get("steer_mode", "ground"))
+                     words.get("steer_mode", "ground"), design, words.get("template_sheet"))
+
+
+def template_settings(table: HardpointTable) -> dict[str, Value]:
+    """The Input settings Read takes from a template sheet (key -> cell value): the design's
+    type and options (what the sheet states, else its type and the axle its name gives;
+    blanks for the rest), the sheet's name as ``template_sheet``, and every other setting
+    the sheet states. Each value is checked as Input checks it, naming the template's
+    cell; a stated key that is not an Input setting is refused."""
+    by_key = {s.key: s for s in SETTINGS}
+    values: dict[str, Value] = {key: None for key in FROM_TEMPLATE}
+    values.update(suspension=table.suspension, axle=table.axle, template_sheet=table.sheet)
+    for key, (value, ref) in table.stated.items():
+        where = f"{ref} ({key})"
+        if key not in by_key:
+            raise WorkbookError(f"{where}: {key} is not a setting on Input; remove the row or "
+                                "the key")
+        values[key] = by_key[key].parse(value, where)
+    design_keys({key: (values[key], f"{table.stated[key][1] if key in table.stated else table.sheet} ({key})")
+                 for key in DESIGN_KEYS})
+    return values

@@ -34,8 +34,7 @@ from xml.sax.saxutils import escape
 from addin import safe_write
 from addin.errors import WorkbookError
 from addin.sheets.spec import cell, column_index, column_letter
-from addin.templateio.template import (TEMPLATE_SHEET, HardpointTable, cell_text, find_sheet_name, not_readable,
-                                       read_template)
+from addin.templateio.template import HardpointTable, cell_text, find_sheet_name, not_readable, read_template
 
 _NS_REL = "http://schemas.openxmlformats.org/officeDocument/2006/relationships"
 MAX_COLUMN = 16384   # XFD, Excel's last column
@@ -52,9 +51,11 @@ class ExportResult:
 
 
 def export_hardpoints(template: Path, points: dict[str, tuple[float, float, float]],
-                      comment: str, when: datetime,
-                      sheet: str = TEMPLATE_SHEET) -> ExportResult:
-    """Write ``points`` (code -> CEVT x, y, z in mm) into the template's hardpoint sheet.
+                      comment: str, when: datetime, sheet: str | None = None,
+                      prefer: tuple[str | None, ...] = ()) -> ExportResult:
+    """Write ``points`` (code -> CEVT x, y, z in mm) into the template's hardpoint sheet:
+    ``sheet``, else the one found as Read finds it, ``prefer`` first
+    (``addin.templateio.template.choose_sheet``).
 
     Every code of the template's table must be in ``points`` and vice versa, so that an
     export is a complete hardpoint set; anything else is refused before writing. The file
@@ -63,7 +64,7 @@ def export_hardpoints(template: Path, points: dict[str, tuple[float, float, floa
     """
     template = Path(template)
     with safe_write.locked(template):
-        table = read_template(template, sheet)
+        table = read_template(template, sheet, prefer=prefer)
         check_complete(table, points, f"{template}: ")
         try:
             with zipfile.ZipFile(template) as zin:

@@ -7,6 +7,23 @@ position: the code column is the column holding most ``hp<n>`` codes, the coordi
 columns are found from the header row above the first code (cells ``X``, ``Y``, ``Z``,
 optionally followed by a unit such as ``X [mm]``); name and comment are the columns left
 and right of the code. So inserted or moved rows, and a table moved as a whole, still read.
+
+Which sheet (:func:`choose_sheet`): the one asked for by name; else the first of the
+preferred names present (the tool passes Input's ``template_sheet`` setting); else
+``HP list Front MacP Current`` (the thesis's template); else the one other known sheet
+``HP list <Front|Rear> <MacP|DW> Current`` (``HP list Front DW Current``, ``HP list Rear
+DW Current`` for a double wishbone); several of those: refused, naming them.
+
+The suspension type of the table (:func:`read_table`): stated on the sheet (a
+``suspension`` key, below), else the known sheet's, else the type whose required codes
+the table holds (``engine.mechanisms``: each type's ``REQUIRED_CODES`` - the one list of
+them); its required codes must be there. A sheet may also state the design's other
+options and the vehicle's settings as rows *label | value | unit | key* (the Input
+sheet's order), found by the key cell, e.g. ``Damper lower end on | knuckle | - |
+damper_on`` or ``Wheelbase | 2800 | mm | wheelbase_mm``: the keys are the design JSON's
+``suspension``, ``axle``, ``steered`` and the types' options, and every engine setting
+(``engine.Settings``). :attr:`HardpointTable.stated` holds them as found (checked when
+Read puts them on Input).
 """
 
 from __future__ import annotations
@@ -14,20 +31,28 @@ from __future__ import annotations
 import re
 import zipfile
 from collections import Counter
-from dataclasses import dataclass
+from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from xml.etree.ElementTree import ParseError
 
-from engine.errors import DesignError, finite_number
+from engine.design import AXLES
+from engine.errors import DesignError, finite_number, quoted
+from engine.mechanisms import DEFAULT, MECHANISMS
+from engine.settings import Settings
 
 from addin.errors import WorkbookError
+from addin.sheets import suspension as types
 from addin.sheets.spec import Value, cell, column_letter
 from addin.sheets.tables import Grid
 
-TEMPLATE_SHEET = "HP list Front MacP Current"
-
-#: Codes the engine needs; every other row is carried through (spring seats, ...).
-REQUIRED_CODES = ("hp3", "hp4", "hp6", "hp7", "hp9", "hp12", "hp14", "hp44")
+TEMPLATE_SHEET = types.template_sheet(DEFAULT, "front")    # "HP list Front MacP Current"
+#: The CEVT-style hardpoint sheets the tool knows -> (suspension type, axle).
+TEMPLATE_SHEETS = {types.template_sheet(s, a): (s, a) for s in MECHANISMS for a in AXLES}
+#: Keys a template sheet may state (rows label | value | unit | key): the design's type
+#: and options, then every engine setting.
+DESIGN_KEYS = ("suspension", "axle", "steered",
+               *dict.fromkeys(n for m in MECHANISMS.values() for n in m.OPTION_NAMES))
+TEMPLATE_KEYS = DESIGN_KEYS + tuple(f.name for f in fields(Settings))
 
 _CODE_RE = re.compile(r"^\s*hp\d+\s*$", re.IGNORECASE)
 _AXIS_RE = re.compile(r"^\s*([xyz])(\s*\[.*\])?\s*$", re.IGNORECASE)
@@ -53,6 +78,11 @@ class HardpointTable:
     code_col: int
     xyz_cols: tuple[int, int, int]
     rows: list[HardpointRow]
+    #: the suspension type (engine.mechanisms) and, when the sheet's name says, the axle
+    suspension: str = DEFAULT
+    axle: str | None = None
+    #: what the sheet states by key: key -> (value, "sheet!C7")
+    stated: dict[str, tuple[Value, str]] = field(default_factory=dict)
 
     def points(self) -> dict[str, list[float]]:
         """code -> [x, y, z], in the table's frame."""
@@ -100,8 +130,7 @@ def cell_text(text: str, what: str) -> str:
     return text
 
 
-def hardpoints_from_grid(grid: Grid, sheet: str,
-                         required: tuple[str, ...] = REQUIRED_CODES) -> HardpointTable:
+def hardpoints_from_grid(grid: Grid, sheet: str, required: tuple[str, ...] = ()) -> HardpointTable:
     """Find the hardpoint table in a sheet's cells (``grid[0][0]`` is A1) and read it.
 
     Raises WorkbookError naming the sheet, cell and code for a missing or duplicated
@@ -203,21 +232,92 @@ def find_sheet_name(names: list[str], wanted: str, path: Path) -> str:
                         f"{', '.join(repr(n) if n != n.strip() else n for n in names)})")
 
 
-def read_template(path: Path, sheet: str = TEMPLATE_SHEET, source=None) -> HardpointTable:
+def choose_sheet(names: list[str], path: Path, sheet: str | None = None,
+                 prefer: tuple[str | None, ...] = ()) -> str:
+    """The hardpoint sheet of a workbook with sheets ``names`` (rule: the module doc).
+
+    ``sheet``: this one or an error; ``prefer``: names taken first when present (blank
+    ones skipped)."""
+    if sheet:
+        return find_sheet_name(names, sheet, path)
+    present = {n.strip().casefold(): n for n in reversed(names)}
+    for wanted in (*prefer, TEMPLATE_SHEET):
+        if wanted and wanted.strip().casefold() in present:
+            return present[wanted.strip().casefold()]
+    known = [present[k.casefold()] for k in TEMPLATE_SHEETS if k.casefold() in present]
+    if len(known) == 1:
+        return known[0]
+    if known:
+        raise WorkbookError(f"{path}: {len(known)} hardpoint sheets ({', '.join(map(repr, known))}): "
+                            "say which one - suskin: --sheet NAME; tool workbook: type it into "
+                            "Input's setting template_sheet")
+    shown = ", ".join(repr(n) if n != n.strip() else n for n in names)
+    raise WorkbookError(f"{path}: sheet '{TEMPLATE_SHEET}' not found (sheets: {shown}); the tool "
+                        f"reads {', '.join(repr(k) for k in TEMPLATE_SHEETS)} or the sheet named "
+                        "by --sheet or Input's template_sheet")
+
+
+def stated_values(grid: Grid, sheet: str) -> dict[str, tuple[Value, str]]:
+    """key -> (value, "sheet!C7") of every row *label | value | unit | key* on the sheet
+    whose key is one of TEMPLATE_KEYS; a key stated twice is refused."""
+    found: dict[str, tuple[Value, str]] = {}
+    keys = set(TEMPLATE_KEYS)
+    for r, values in enumerate(grid, start=1):
+        for c, v in enumerate(values, start=1):
+            if not (isinstance(v, str) and v.strip() in keys and c > 2):
+                continue
+            key = v.strip()
+            if key in found:
+                raise WorkbookError(f"{sheet}!{cell(r, c)}: key {key} appears twice "
+                                    f"(value also in {found[key][1]})")
+            found[key] = (_at(grid, r, c - 2), f"{sheet}!{cell(r, c - 2)}")
+    return found
+
+
+def _suspension_of(grid: Grid, sheet: str, stated: dict[str, tuple[Value, str]]) -> tuple[str, str | None]:
+    """(suspension type, axle or None) of a sheet: stated, else the known sheet's, else the
+    type whose required codes are all on the sheet (the default type when none or both)."""
+    known = {k.casefold(): v for k, v in TEMPLATE_SHEETS.items()}.get(sheet.strip().casefold())
+    axle = known[1] if known else None
+    if "suspension" in stated:
+        value, where = stated["suspension"]
+        word = _text(value).lower()
+        if word not in MECHANISMS:
+            raise WorkbookError(f"{where} (suspension): {quoted(value)} is not one of {', '.join(MECHANISMS)}")
+        return word, axle
+    if known:
+        return known
+    codes = {v.strip().lower() for row in grid for v in row if isinstance(v, str) and _CODE_RE.match(v)}
+    fits = [n for n, m in MECHANISMS.items() if set(m.REQUIRED_CODES) <= codes]
+    return (fits[0] if len(fits) == 1 else DEFAULT), axle
+
+
+def read_table(grid: Grid, sheet: str) -> HardpointTable:
+    """The hardpoint table of a template sheet with its suspension type and stated values;
+    the type's required codes (``engine.mechanisms``) must be in it."""
+    stated = stated_values(grid, sheet)
+    suspension, axle = _suspension_of(grid, sheet, stated)
+    table = hardpoints_from_grid(grid, sheet, MECHANISMS[suspension].REQUIRED_CODES)
+    return replace(table, suspension=suspension, axle=axle, stated=stated)
+
+
+def read_template(path: Path, sheet: str | None = None, source=None,
+                  prefer: tuple[str | None, ...] = ()) -> HardpointTable:
     """The hardpoint table of a CEVT template file (coordinates in the CEVT frame).
 
-    ``source``: a file object to read instead of ``path`` (used to check a file written
-    under a temporary name).
+    ``sheet``: read this sheet (else it is found by :func:`choose_sheet`, ``prefer``
+    first); ``source``: a file object to read instead of ``path`` (used to check a file
+    written under a temporary name).
     """
     wb = open_workbook_values(path, source)
     try:
-        name = find_sheet_name(wb.sheetnames, sheet, path)
+        name = choose_sheet(wb.sheetnames, path, sheet, prefer)
         try:
             grid = sheet_grid(wb[name])
         except Exception as exc:  # read-only mode parses the sheet only now
             raise not_readable(path, exc, name) from None
         try:
-            return hardpoints_from_grid(grid, name)
+            return read_table(grid, name)
         except WorkbookError as exc:
             raise WorkbookError(f"{path}: {exc}") from None
     finally:
