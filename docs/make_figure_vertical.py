@@ -9,6 +9,14 @@ empty, so it lists those changes), a steering run, and both figures plotted.
 * docs/sheets/cover.png, input.png, run_vertical-1.png / -2.png (the two printed pages of a run
   sheet), run_steering-1.png / -2.png, figure_vertical.png, figure_steering.png.
 
+and the double wishbone, on the bundled rear example (templates/example_template_rear_dw.xlsx,
+SYNTHETIC): a vertical run as designed and one with the upper wishbone's rear pivot hp54
+15 mm higher, the Vertical figure comparing them, and on the front example (Chrono's generic
+set, BSD-3-Clause) a steering run:
+
+* docs/sheets/dw_figure_vertical.png, dw_input.png, dw_run_vertical-1.png / -2.png,
+  dw_front_run_steering-1.png / -2.png.
+
 Needs LibreOffice (soffice) and poppler-utils (pdftoppm, pdfinfo).
 
     python docs/make_figure_vertical.py
@@ -20,7 +28,7 @@ from pathlib import Path
 
 import openpyxl
 
-from addin.commands import (EXAMPLE_TEMPLATE, plot_command, read_command, steering_command,
+from addin.commands import (EXAMPLE_TEMPLATE, TEMPLATES, plot_command, read_command, steering_command,
                             vertical_command)
 from addin.sheets.libreoffice import render_sheet_png, render_sheet_pngs
 
@@ -47,19 +55,48 @@ def example_tool(folder: Path) -> tuple[Path, list[str]]:
     return tool, [first.name, second.name, steer.name]
 
 
+def double_wishbone_tools(folder: Path) -> tuple[Path, list[str], Path, str]:
+    """(rear tool, its vertical runs, front tool, its steering run): the DW scenario."""
+    rear = folder / "rear.xlsx"
+    read_command(TEMPLATES / "example_template_rear_dw.xlsx", rear)
+    first = vertical_command(rear, "as designed")
+    wb = openpyxl.load_workbook(rear)
+    ws = wb["Input"]
+    row = next(r for r in range(7, ws.max_row + 1) if ws.cell(row=r, column=7).value == "hp54")
+    ws.cell(row=row, column=11).value += 15.0          # hp54 Z (column K), mm
+    wb.save(rear)
+    second = vertical_command(rear)                    # comment: what changed
+    plot_command(rear, [first.name, second.name])
+    front = folder / "front.xlsx"
+    read_command(TEMPLATES / "example_template_front_dw.xlsx", front)
+    steer = steering_command(front, "Chrono generic, as designed")
+    return rear, [first.name, second.name], front, steer.name
+
+
+def _render(tool: Path, sheets) -> list[Path]:
+    """PNGs of ``sheets`` ((sheet, file stem), ...): stem.png for one page, stem-1.png, ... else."""
+    made = []
+    for sheet, stem in sheets:
+        pages = render_sheet_pngs(tool, sheet, SHEETS / stem)
+        if len(pages) == 1:
+            shutil.move(str(pages[0]), SHEETS / f"{stem}.png")
+            pages = [SHEETS / f"{stem}.png"]
+        made += pages
+    return made
+
+
 def main() -> list[Path]:
     SHEETS.mkdir(exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:
         tool, (v1, v2, s1) = example_tool(Path(tmp))
         made = [render_sheet_png(tool, "Vertical figure", OUT)]
-        for sheet, stem in (("Cover", "cover"), ("Input", "input"), (v2, "run_vertical"), (s1, "run_steering"),
-                            ("Vertical figure", "figure_vertical"),
-                            ("Steering figure", "figure_steering")):
-            pages = render_sheet_pngs(tool, sheet, SHEETS / stem)
-            if len(pages) == 1:
-                shutil.move(str(pages[0]), SHEETS / f"{stem}.png")
-                pages = [SHEETS / f"{stem}.png"]
-            made += pages
+        made += _render(tool, (("Cover", "cover"), ("Input", "input"), (v2, "run_vertical"),
+                               (s1, "run_steering"), ("Vertical figure", "figure_vertical"),
+                               ("Steering figure", "figure_steering")))
+        rear, (_, dw2), front, steer = double_wishbone_tools(Path(tmp))
+        made += _render(rear, (("Input", "dw_input"), (dw2, "dw_run_vertical"),
+                               ("Vertical figure", "dw_figure_vertical")))
+        made += _render(front, ((steer, "dw_front_run_steering"),))
     return made
 
 

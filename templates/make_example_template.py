@@ -366,7 +366,7 @@ def build_double_wishbone(axle: str, path: Path | None = None) -> Path:
     p = {code: (xyz[1], xyz[2]) for code, xyz in points.items()}
     links = [("hp3", "hp6", BLUE, 2), ("hp4", "hp6", BLUE, 1), ("hp53", "hp56", BLUE, 2),
              ("hp54", "hp56", BLUE, 1), ("hp6", "hp56", BLUE, 1), ("hp6", "hp9", BLUE, 1),
-             ("hp14", "hp12", BLUE, 1), ("hp60", "hp61", GREEN, 2), ("hp94", "hp57", RED, 3)]
+             ("hp14", "hp12", BLUE, 1), ("hp94", "hp57", RED, 3), ("hp60", "hp61", GREEN, 1)]
     y0 = 100.0 * ((min(v[0] for v in p.values()) - 140) // 100)
     picture = front_view_png(p, links, tuple(codes), design.settings.tyre_loaded_radius_mm, y0, -200.0)
     ws.insert_image("I2", "front_view.png", {"image_data": io.BytesIO(picture), "x_scale": 1, "y_scale": 1})
@@ -379,9 +379,9 @@ def build_double_wishbone(axle: str, path: Path | None = None) -> Path:
         row = TABLE_ROW + i
         if comment is None:
             comment = "rack" if design.steered else "chassis (toe link inner point)"
-        name = HARDPOINT_NAMES[code]
-        if not design.steered and code in ("hp12", "hp14"):
-            name = name.replace("tie rod", "toe link").split(" (")[0]
+        name = HARDPOINT_NAMES[code].split(" (")[0]       # "tie rod outer (toe link outer)"
+        if not design.steered:
+            name = name.replace("tie rod", "toe link")
         ws.write(row, 1, name[:1].upper() + name[1:])
         ws.write(row, 2, code)
         ws.write(row, 3, on.get(comment, comment))
