@@ -165,21 +165,29 @@ def front_view_png(p: dict, links: list, dots: tuple, radius: float, y0: float, 
 
 # --- workbook -----------------------------------------------------------------------
 
-def build(path: Path = OUTPUT) -> Path:
-    """Write the example template to ``path`` (same bytes on every run)."""
+def _workbook(path: Path, sheet: str, subject: str, comments: str):
+    """A new xlsxwriter workbook with its document properties and the formats (title,
+    warning, heading, header, coord) every example template uses."""
     wb = xlsxwriter.Workbook(str(path))
     wb.set_properties({
-        "title": "HP list Front MacP Current - example template",
-        "subject": STANDIN_NOTE,
+        "title": f"{sheet} - example template",
+        "subject": subject,
         "author": "suspension-kinematics project",
-        "comments": "Hardpoints are synthetic (fitted to the thesis's published results).",
+        "comments": comments,
         "created": datetime(2026, 1, 1, 12, 0, 0),
     })
-    title = wb.add_format({"bold": True, "font_size": 14})
-    warning = wb.add_format({"bold": True, "font_color": "#C00000"})
-    heading = wb.add_format({"bold": True, "font_size": 11})
-    header = wb.add_format({"bold": True, "bg_color": "#D9E1F2", "bottom": 1})
-    coord = wb.add_format({"num_format": "0.0"})
+    formats = [wb.add_format({"bold": True, "font_size": 14}),
+               wb.add_format({"bold": True, "font_color": "#C00000"}),
+               wb.add_format({"bold": True, "font_size": 11}),
+               wb.add_format({"bold": True, "bg_color": "#D9E1F2", "bottom": 1}),
+               wb.add_format({"num_format": "0.0"})]
+    return wb, formats
+
+
+def build(path: Path = OUTPUT) -> Path:
+    """Write the example template to ``path`` (same bytes on every run)."""
+    wb, (title, warning, heading, header, coord) = _workbook(
+        path, SHEET, STANDIN_NOTE, "Hardpoints are synthetic (fitted to the thesis's published results).")
 
     ws = wb.add_worksheet(SHEET)
     ws.set_landscape()
@@ -312,20 +320,9 @@ def build_double_wishbone(axle: str, path: Path | None = None) -> Path:
     raw, points, dz = dw_design(axle)
     design = load_design(raw)
     title_text, note, source, origin = DW_TEXT[axle]
-    wb = xlsxwriter.Workbook(str(path))
-    wb.set_properties({
-        "title": f"{sheet} - example template",
-        "subject": note,
-        "author": "suspension-kinematics project",
-        "comments": "Double-wishbone example for the suspension-kinematics tool; not CEVT data.",
-        "created": datetime(2026, 1, 1, 12, 0, 0),
-    })
-    title = wb.add_format({"bold": True, "font_size": 14})
-    warning = wb.add_format({"bold": True, "font_color": "#C00000"})
-    heading = wb.add_format({"bold": True, "font_size": 11})
-    header = wb.add_format({"bold": True, "bg_color": "#D9E1F2", "bottom": 1})
+    wb, (title, warning, heading, header, coord) = _workbook(
+        path, sheet, note, "Double-wishbone example for the suspension-kinematics tool; not CEVT data.")
     key = wb.add_format({"font_color": "#808080", "font_size": 8})
-    coord = wb.add_format({"num_format": "0.0"})
 
     ws = wb.add_worksheet(sheet)
     ws.set_landscape()
