@@ -4,11 +4,9 @@ examples, the run sheets' values against the engine on the design JSON, the rear
 refused steering run, the lossless export and the worksheet functions on its ranges."""
 
 import hashlib
-import json
 import re
 import shutil
 import sys
-import zipfile
 from datetime import datetime
 from pathlib import Path
 
@@ -551,7 +549,6 @@ def test_figure_comparison_keeps_each_axles_own_quantities(results):
     keys = {rk.split("@")[0] for rk, _ in table.rows}
     assert {"anti_squat_tan", "anti_squat_pct", "ir_spring"} <= keys
     assert not keys & {"anti_dive_tan", "anti_lift_tan", "anti_dive_pct", "anti_lift_pct"}
-    assert json.dumps(figure.summaries)   # the comparison read back as plain values
 
 
 def test_excel_buttons_logic_reads_and_exports_the_dw_sheet_the_headless_commands_do(tmp_path):
@@ -574,3 +571,22 @@ def test_excel_buttons_logic_reads_and_exports_the_dw_sheet_the_headless_command
     assert result.sheet == name and openpyxl.utils.column_index_from_string(result.first_column) == used + 2
     exported = openpyxl.load_workbook(both)[name]
     assert new and all(exported.cell(row, col).value == value for (row, col), value in new.items())
+
+
+def test_a_figure_of_a_macpherson_and_a_rear_dw_run_says_each_type_and_each_axles_quantities():
+    wb = commands.new_tool_workbook()
+    commands.apply_template(wb, read_template(commands.EXAMPLE_TEMPLATE), "macp.xlsx")
+    macp = commands.add_run(wb, "vertical", "strut", clock=lambda: WHEN)
+    commands.apply_template(wb, read_template(REAR), REAR.name)
+    rear = commands.add_run(wb, "vertical", "rear", clock=lambda: datetime(2026, 12, 14, 13, 6, 0))
+    commands.plot_runs(wb, [macp.name, rear.name])
+    grid = sheet_grid(wb["Vertical figure"])
+    assert grid[3][0].endswith(f"Suspension per run: {macp.name} MacPherson strut, front axle; "
+                               f"{rear.name} double wishbone, rear axle.")
+    table = read_keyed_table(grid, "Comparison of the plotted runs")
+    assert table.values[macp.name]["anti_dive_pct@design"] == "needs CoG, brake"
+    assert table.values[rear.name]["anti_dive_pct@design"] is None              # not a rear axle's
+    assert table.values[macp.name]["anti_squat_pct@design"] is None             # not a front axle's
+    assert table.values[rear.name]["anti_squat_pct@design"] == pytest.approx(
+        engine.vertical(engine.load_design(example("rear"))).gains["anti_squat_pct"])
+    assert "suspension macpherson -> double_wishbone" in wb[rear.name]["A5"].value

@@ -120,9 +120,10 @@ def comparison(figure: Figure, frame: str) -> tuple[KeyedTable, dict[tuple[str, 
     entries = {r.name: r for r in figure.runs}
     runs = [t.run for t in figure.tables]
     frames = {t.run: t.frame for t in figure.tables}
+    axles = {t.run: t.axle for t in figure.tables}
     values = {run: _summary_in_frame(figure.kind, figure.summaries.get(run, {}), frame, frames[run])
               for run in runs}
-    rows = [r for r in comparison_rows(figure.kind) if for_axles(r[3], [t.axle for t in figure.tables])]
+    rows = [r for r in comparison_rows(figure.kind) if for_axles(r[3], axles.values())]
     present = [r for r in rows if any(values[run].get(r[0]) not in (None, "") for run in runs)
                or r[3] in MISSING]
     columns = [(run, _header(entries.get(run), run)) for run in runs]
@@ -134,7 +135,7 @@ def comparison(figure: Figure, frame: str) -> tuple[KeyedTable, dict[tuple[str, 
         fmt = quantity(key).fmt
         for run in runs:
             v = values[run].get(row_key)
-            if v is None and key in MISSING and not gain:
+            if v is None and key in MISSING and not gain and for_axles(key, [axles[run]]):
                 table_values[run][row_key] = MISSING[key]
             formats[(row_key, run)] = gain_format(v) if gain and isinstance(v, (int, float)) else fmt
         base = values[runs[0]].get(row_key) if runs else None
