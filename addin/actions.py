@@ -20,14 +20,23 @@ from datetime import datetime
 
 import engine
 from engine.frames import from_iso, to_iso
+from engine.sensitivity import SETTING_PARAMETERS
 from addin.errors import WorkbookError
 from addin.templateio.export import check_complete, hardpoint_columns
 from addin.sheets.figures import (FIGURE_SHEETS, PLOT_COL, RUNS_ROW, Figure, RunEntry, figure_spec,
                                   plotted_copy, read_figure, run_summary)
 from addin.sheets.runsheet import (DERIVED_NAMES, Run, describe_changes, previous_run, read_run_inputs,
                                    run_sheet_name, run_sheet_spec)
-from addin.sheets.spec import SheetSpec, cell
-from addin.sheets.tables import Grid, read_data_tables
+from addin.sheets.proposal import HARDPOINTS_MARKER as PROPOSAL_HARDPOINTS
+from addin.sheets.proposal import Proposal, headline, proposal_name, proposal_spec, read_proposal
+from addin.sheets.sensitivity import SHEET as SENSITIVITY_SHEET
+from addin.sheets.sensitivity import Sensitivity, default_tolerance, read_tolerances, sensitivity_spec
+from addin.sheets.sensitivity import empty_spec as empty_sensitivity_spec
+from addin.sheets.sensitivity import columns as sensitivity_columns
+from addin.sheets.spec import SheetSpec, cell, parse_cell
+from addin.sheets.tables import Grid, find_marker, read_data_tables
+from addin.sheets.targets import SHEET as TARGETS_SHEET
+from addin.sheets.targets import read_problem, targets_spec
 from addin.templateio.template import HardpointTable, cell_text, hardpoints_from_grid
 from addin.sheets.toolbook import INPUT, SETTINGS, InputData, cover_spec, input_spec, raw_settings, read_input
 
@@ -75,17 +84,23 @@ def cevt_points(data) -> dict[str, tuple[float, float, float]]:
 def read_specs(table: HardpointTable, cells: Cells, source: str) -> list[SheetSpec]:
     """Read: the template's hardpoints into Input, keeping the settings typed there.
 
-    A workbook without an Input sheet gets the whole tool (Cover, Input, figure sheets),
-    which is how the add-in's Read works on any open workbook; a missing figure sheet is
-    added again.
+    A workbook without an Input sheet gets the whole tool (Cover, Input, figure sheets,
+    Sensitivity, Targets), which is how the add-in's Read works on any open workbook; a
+    missing one of those sheets is added again.
     """
     if INPUT in cells.grids:
         kept = {key: value for key, (value, _) in raw_settings(cells.grid(INPUT)).items()}
         specs = [input_spec(kept, table.rows, source=source)]
     else:
         specs = [cover_spec(), input_spec({}, table.rows, source=source)]
-    return specs + [figure_spec(Figure(kind, [], [])) for kind, sheet in FIGURE_SHEETS.items()
-                    if sheet not in cells.grids]
+    return specs + [spec for spec in blank_sheets() if spec.name not in cells.grids]
+
+
+def blank_sheets() -> list[SheetSpec]:
+    """The tool's sheets after Input as a new tool workbook holds them: the figure sheets
+    without runs, Sensitivity before its first computation, Targets with the example."""
+    return ([figure_spec(Figure(kind, [], [])) for kind in FIGURE_SHEETS]
+            + [empty_sensitivity_spec(), targets_spec()])
 
 
 def input_design(cells: Cells) -> tuple[InputData, engine.Design]:
@@ -122,6 +137,12 @@ def _changes(kind: str, cells: Cells, figure: Figure, frame: str, settings: dict
                                       to_now if old_frame != frame else None)
 
 
+def setting_rows(data: InputData, mode: str) -> list[tuple[str, object, str, str]]:
+    """Input's settings as a run sheet lists them: (label, value, unit, key)."""
+    words = {"frame": data.frame, "steer_mode": mode}
+    return [(s.label, words.get(s.key, data.settings.get(s.key)), s.unit, s.key) for s in SETTINGS]
+
+
 def run_outcome(kind: str, comment: str, cells: Cells, finished: datetime,
                 mode: str | None = None) -> RunOutcome:
     """Vertical or Steering: solve Input's design; its run sheet and the updated figure sheet.
@@ -141,8 +162,7 @@ def run_outcome(kind: str, comment: str, cells: Cells, finished: datetime,
         raise WorkbookError(f"{INPUT}: {exc}") from None
     result = res.to_dict()
     names = {row.code: row.name for row in data.table.rows}
-    words = {"frame": data.frame, "steer_mode": mode}
-    settings = [(s.label, words.get(s.key, data.settings.get(s.key)), s.unit, s.key) for s in SETTINGS]
+    settings = setting_rows(data, mode)
     previous, changes = _changes(kind, cells, figure, data.frame,
                                  {key: value for _, value, _, key in settings}, data.table.points())
     if not comment.strip():
@@ -219,3 +239,105 @@ def export_cells(cells: Cells, template_sheet: str, template_grid: Grid, used_co
     points = cevt_points(data)
     check_complete(table, points, f"{INPUT} -> {template_sheet}: ")
     return hardpoint_columns(table, points, comment, when, used_columns + 2)
+
+
+# --- design assistance: the Sensitivity sheet, Solve targets, Apply proposal --------------
+
+def _coordinates(data: InputData) -> tuple[list[str], dict[str, str], dict[str, float]]:
+    """Input's coordinates in its order ("hp3.x", ..., then the static camber and toe),
+    code -> name, and coordinate -> value as on Input."""
+    order = [f"{r.code}.{a}" for r in data.table.rows for a in "xyz"] + list(SETTING_PARAMETERS)
+    values = {f"{r.code}.{a}": v for r in data.table.rows for a, v in zip("xyz", r.xyz)}
+    values.update({k: float(data.settings[k]) for k in SETTING_PARAMETERS if k in data.settings})
+    return order, {r.code: r.name for r in data.table.rows}, values
+
+
+def sensitivity_outcome(cells: Cells, finished: datetime) -> tuple[SheetSpec, str]:
+    """Sensitivity: the Sensitivity sheet for Input's design (the tolerances typed on the
+    present sheet kept), and a one-line summary."""
+    data, design = input_design(cells)
+    typed = read_tolerances(cells.grids.get(SENSITIVITY_SHEET, []))
+    try:
+        res = engine.sensitivity(design, data.steer_mode)
+    except engine.DesignError as exc:
+        raise WorkbookError(f"{INPUT}: {exc}") from None
+    order, names, values = _coordinates(data)
+    tolerances = {c: typed.get(c, default_tolerance(c)) for c in res.coordinates}
+    sens = Sensitivity(res, order, names, values, tolerances, finished, design.side_name)
+    shown, _ = sensitivity_columns(sens)
+    summary = f"sheet '{SENSITIVITY_SHEET}': {len(shown)} values x {len(res.coordinates)} coordinates"
+    toe = next((c for c in shown if (c.of, c.key) == ("gains", "toe_deg")), None)
+    if toe is not None and toe.levers(order):
+        name, entry = toe.levers(order)[0]
+        summary += f"; strongest lever of the toe gain: {name} {entry:+.3g} deg/m per mm"
+    return sensitivity_spec(sens), summary + ("" if res.success else f"; INCOMPLETE: {res.message}")
+
+
+@dataclass(frozen=True)
+class ProposalOutcome:
+    """Solve targets: the proposal sheet, a summary and the engine's result."""
+
+    name: str
+    specs: list[SheetSpec]
+    summary: str
+    result: engine.TargetResult
+
+
+def targets_outcome(comment: str, cells: Cells, finished: datetime) -> ProposalOutcome:
+    """Solve targets: the targets and free coordinates of the Targets sheet for Input's
+    design; a new proposal sheet. Input is not changed."""
+    cell_text(comment, "comment")
+    data, design = input_design(cells)
+    targets, free, options = read_problem(cells.grid(TARGETS_SHEET), design)
+    try:
+        res = engine.solve_targets(design, targets, free, options)
+        runs = (engine.vertical(design).to_dict(), engine.vertical(res.design).to_dict())
+    except engine.DesignError as exc:
+        raise WorkbookError(f"{TARGETS_SHEET}: {exc}") from None
+    name = proposal_name(finished, cells.names)
+    _, names, _ = _coordinates(data)
+    proposal = Proposal(name, comment, finished, data.frame, design.side_name, res, free,
+                        {r.code: r.xyz for r in data.table.rows}, names, setting_rows(data, data.steer_mode), runs)
+    summary = f"proposal '{name}': {'met' if res.success else 'NOT MET'} - {res.message}; {headline(proposal)}"
+    return ProposalOutcome(name, [proposal_spec(proposal)], summary, res)
+
+
+def latest_proposal(cells: Cells) -> str:
+    """The last proposal sheet of the workbook (sheet order); WorkbookError if there is none."""
+    for name in reversed(cells.names):
+        if find_marker(cells.grids[name], PROPOSAL_HARDPOINTS):
+            return name
+    raise WorkbookError("no proposal sheet in this workbook yet: click Solve targets (suskin targets TOOL) first")
+
+
+def apply_cells(name: str, cells: Cells) -> tuple[str, dict[tuple[int, int], float], list[str]]:
+    """Apply proposal: (the proposal sheet, (row, col) -> value of every Input cell that
+    changes, the changes in words "hp14 z 271.5 -> 277.632") for the proposal ``name``
+    (blank: the last one): its coordinates and static settings. Only differing cells
+    are written."""
+    name = name.strip() or latest_proposal(cells)
+    sheet = next((n for n in cells.names if n.strip().casefold() == name.casefold()), name)
+    proposal = read_proposal(sheet, cells.grids.get(sheet))
+    grid = cells.grid(INPUT)
+    data = read_input(grid)
+    if data.frame != proposal.frame:
+        raise WorkbookError(f"{INPUT}: the frame is {data.frame}, proposal '{sheet}' is in {proposal.frame}: set "
+                            f"the frame back to {proposal.frame}, or solve the targets again")
+    rows = {r.code: r for r in data.table.rows}
+    missing = [code for code in proposal.hardpoints if code not in rows]
+    if missing:
+        raise WorkbookError(f"{INPUT}: hardpoint {', '.join(missing)} of proposal '{sheet}' is not on Input")
+    writes, changes = {}, []
+    for code, xyz in proposal.hardpoints.items():
+        row = rows[code]
+        for axis, col, old, new in zip("xyz", data.table.xyz_cols, row.xyz, xyz):
+            if new != old:
+                writes[(row.row, col)] = new
+                changes.append(f"{code} {axis} {old:g} -> {new:.6g}")
+    raw = raw_settings(grid)
+    for key, new in proposal.settings.items():
+        old, ref = data.settings[key], raw[key][1]
+        if new != old:
+            writes[parse_cell(ref)] = new
+            changes.append(f"{key} {old:g} -> {new:.6g}")
+    return sheet, writes, changes

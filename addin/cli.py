@@ -6,6 +6,9 @@
     suskin steering TOOL [--comment TEXT] [--steer-mode ground|thesis]
     suskin plot TOOL [--figure vertical|steering] [--runs NAME ...] [--delete]
     suskin export TOOL TEMPLATE [--comment TEXT]
+    suskin sensitivity TOOL
+    suskin targets TOOL [--comment TEXT]
+    suskin apply TOOL RUN
     suskin solve DESIGN.json --analysis vertical|steering|roll|map|sensitivity [--steer-mode ...] --json
     suskin solve DESIGN.json --targets TARGETS.json --json
 
@@ -84,6 +87,21 @@ def _cmd_export(args) -> None:
     done = commands.export_command(args.tool, args.template, args.comment)
     _say(f"exported {done.rows} hardpoints to '{done.sheet}' columns {done.first_column}.. "
          f"of {done.path}")
+
+
+def _cmd_sensitivity(args) -> None:
+    _say("sensitivity: " + commands.sensitivity_command(args.tool))
+
+
+def _cmd_targets(args) -> None:
+    outcome = commands.targets_command(args.tool, args.comment)
+    _say(f"targets: {outcome.summary}. Input unchanged: suskin apply {args.tool} '{outcome.name}' copies it")
+
+
+def _cmd_apply(args) -> None:
+    name, changes = commands.apply_command(args.tool, args.run)
+    _say(f"apply: proposal '{name}' into Input: " + ("; ".join(changes) if changes else
+                                                     "nothing to change, Input already holds it"))
 
 
 def _solve_summary(analysis, res) -> str:
@@ -173,6 +191,22 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("template", type=Path)
     comment(p)
     p.set_defaults(func=_cmd_export)
+
+    p = sub.add_parser("sensitivity", help="the Sensitivity sheet: d(characteristic, gain)/d(coordinate) "
+                                           "of Input's design, tolerance spread")
+    p.add_argument("tool", type=Path)
+    p.set_defaults(func=_cmd_sensitivity)
+
+    p = sub.add_parser("targets", help="solve the Targets sheet for Input's design onto a new proposal sheet "
+                                       "(Input is not changed)")
+    p.add_argument("tool", type=Path)
+    comment(p)
+    p.set_defaults(func=_cmd_targets)
+
+    p = sub.add_parser("apply", help="copy a proposal sheet's hardpoints into Input")
+    p.add_argument("tool", type=Path)
+    p.add_argument("run", help="the proposal sheet, e.g. '13 05 01 t'")
+    p.set_defaults(func=_cmd_apply)
 
     p = sub.add_parser("solve", help="solve a design JSON file (no workbook)")
     p.add_argument("design", type=Path)

@@ -7,6 +7,9 @@
 ``plot_command``               flagged (or named) runs -> figure sheets
 ``export_command``             Input hardpoints -> template (lossless, addin.templateio.export)
 ``run_command``                read + vertical + steering + plot into a new file
+``sensitivity_command``        Input -> engine.sensitivity -> the Sensitivity sheet
+``targets_command``            Targets + Input -> engine.solve_targets -> new proposal sheet
+``apply_command``              a proposal sheet's hardpoints -> Input (changed cells only)
 =============================  =================================================
 
 Every command holds the workbook's lock (``addin.safe_write``) while it loads the workbook,
@@ -31,7 +34,7 @@ import engine
 from addin import actions, safe_write
 from addin.errors import WorkbookError
 from addin.templateio.export import ExportResult, export_hardpoints
-from addin.sheets.figures import FIGURE_SHEETS, Figure, figure_spec, read_figure
+from addin.sheets.figures import FIGURE_SHEETS, read_figure
 from addin.sheets.render_openpyxl import render_sheet, restore_charts
 from addin.templateio.template import HardpointTable, not_readable, read_template, sheet_grid
 from addin.sheets.toolbook import INPUT, cover_spec, input_spec, raw_settings, read_input
@@ -63,13 +66,12 @@ class RunResult:
 # --- workbook files -------------------------------------------------------------------
 
 def new_tool_workbook() -> Workbook:
-    """A fresh tool workbook: Cover, Input (default settings, no hardpoints), figures."""
+    """A fresh tool workbook: Cover, Input (default settings, no hardpoints), figures,
+    Sensitivity and Targets (``actions.blank_sheets``)."""
     wb = Workbook()
     wb.remove(wb.active)
-    render_sheet(wb, cover_spec())
-    render_sheet(wb, input_spec({}, []))
-    for kind in FIGURE_SHEETS:
-        render_sheet(wb, figure_spec(Figure(kind, [], [])))
+    for spec in [cover_spec(), input_spec({}, [])] + actions.blank_sheets():
+        render_sheet(wb, spec)
     return wb
 
 
@@ -120,9 +122,13 @@ def save_workbook(wb: Workbook, path: Path) -> None:
 # --- in-memory operations ---------------------------------------------------------------
 
 def apply_template(wb: Workbook, table: HardpointTable, source: str) -> None:
-    """Put a template's hardpoints into Input (redrawn), keeping the settings typed there."""
+    """Put a template's hardpoints into Input (redrawn), keeping the settings typed there;
+    a tool sheet the workbook lacks (one added in a later version) is added."""
     kept = {key: value for key, (value, _) in raw_settings(sheet_grid(wb[INPUT])).items()}
     render_sheet(wb, input_spec(kept, table.rows, source=source))
+    for spec in actions.blank_sheets():
+        if spec.name not in wb.sheetnames:
+            render_sheet(wb, spec)
 
 
 def snapshot(wb: Workbook) -> actions.Cells:
@@ -222,6 +228,44 @@ def export_command(tool: Path, template: Path, comment: str = "",
     wb = load_tool_workbook(tool)
     data = read_input(sheet_grid(wb[INPUT]))
     return export_hardpoints(Path(template), actions.cevt_points(data), comment, clock())
+
+
+def sensitivity_command(tool: Path, clock: Callable[[], datetime] = datetime.now) -> str:
+    """``suskin sensitivity``: the Sensitivity sheet for Input's design (its tolerances
+    kept); returns the summary line."""
+    with safe_write.locked(tool):
+        wb = load_tool_workbook(tool)
+        spec, summary = actions.sensitivity_outcome(snapshot(wb), clock())
+        render_sheet(wb, spec)
+        save_workbook(wb, tool)
+    return summary
+
+
+def targets_command(tool: Path, comment: str = "",
+                    clock: Callable[[], datetime] = datetime.now) -> actions.ProposalOutcome:
+    """``suskin targets``: solve the Targets sheet's problem for Input's design; a new
+    proposal sheet (Input stays as it is)."""
+    with safe_write.locked(tool):
+        wb = load_tool_workbook(tool)
+        outcome = actions.targets_outcome(comment, snapshot(wb), clock())
+        for spec in outcome.specs:
+            render_sheet(wb, spec)
+        save_workbook(wb, tool)
+    return outcome
+
+
+def apply_command(tool: Path, run: str) -> tuple[str, list[str]]:
+    """``suskin apply``: the proposal ``run``'s hardpoints (and static settings) into
+    Input, only the cells that change; returns (proposal, changes in words)."""
+    with safe_write.locked(tool):
+        wb = load_tool_workbook(tool)
+        name, writes, changes = actions.apply_cells(run, snapshot(wb))
+        ws = wb[INPUT]
+        for (row, col), value in writes.items():
+            ws.cell(row=row, column=col).value = value
+        if writes:
+            save_workbook(wb, tool)
+    return name, changes
 
 
 def run_command(template: Path | None, output: Path, comment: str = "",

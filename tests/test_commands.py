@@ -22,7 +22,7 @@ from xlsx_inspect import charts_by_sheet
 STANDIN = Path(__file__).resolve().parent.parent.parent / "shared" / "reference" / "thesis_standin.json"
 VERTICAL_CHARTS, STEERING_CHARTS = 10, 9
 STEERING_SERIES = [2, 2] + [1] * (STEERING_CHARTS - 2)   # inner/outer; inner/ideal
-FIXED_SHEETS = ["Cover", "Input", "Vertical figure", "Steering figure"]
+FIXED_SHEETS = ["Cover", "Input", "Vertical figure", "Steering figure", "Sensitivity", "Targets"]
 
 
 def digest(path: Path) -> str:

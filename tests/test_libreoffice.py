@@ -67,15 +67,16 @@ def pages(results, tmp_path_factory):
 
 def test_results_print_on_few_pages(results, pages):
     """suskin run -o results.xlsx: Cover and Input one page each, a figure sheet one,
-    a run sheet two (charts; design values and the per-step table). It was 97."""
+    Sensitivity (not computed yet) and Targets one each, a run sheet two (charts; design
+    values and the per-step table). It was 97."""
     names = openpyxl.load_workbook(results, read_only=True).sheetnames
     runs = [n for n in names if re.fullmatch(r"\d\d \d\d \d\d [vs]", n)]
     heads = [next((line.strip() for line in text.splitlines() if line.strip()), "") for text in pages]
-    expected = ["Suspension kinematics", "Input", "Vertical figure", "Steering figure"]
+    expected = ["Suspension kinematics", "Input", "Vertical figure", "Steering figure", "Sensitivity:", "Targets:"]
     for run in runs:
         kind = "Vertical" if run.endswith("v") else "Steering"
         expected += [f"{kind} run {run}", f"{run}: design values and per-step results"]
-    assert len(pages) == len(expected) == 8
+    assert len(pages) == len(expected) == 10
     for head, start in zip(heads, expected):
         assert head.startswith(start), (head, start)
 
@@ -85,7 +86,7 @@ def test_no_cell_prints_as_hashes(pages):
     for number, text in enumerate(pages, start=1):
         assert "###" not in text, f"page {number}"
     # the table headers print whole (wrapped), with their units
-    steps = pages[5]
+    steps = next(text for text in pages if "design values and per-step results" in text)
     for header in ("Wheel travel [mm]", "Roll centre height [mm]", "Constraint residual [mm]",
                    "Wheel centre X displacement [mm]", "Caster trail [mm]"):
         words = header.split()

@@ -28,10 +28,9 @@ from pathlib import Path
 import xlwings
 from openpyxl import Workbook
 
-from addin import commands
+from addin import actions, commands
 from addin.build import vbaproject
 from addin.build import xlsm
-from addin.sheets.figures import FIGURE_SHEETS, Figure, figure_spec
 from addin.sheets.toolbook import input_spec
 
 VBA_DIR = Path(__file__).resolve().parent / "vba"
@@ -42,7 +41,10 @@ XLAM_NAME = f"{PROJECT_NAME}.xlam"
 
 #: headless command of a ButtonSpec -> the VBA macro its form button runs
 BUTTON_MACROS = {"read": "SK_Read", "vertical": "SK_Vertical", "steering": "SK_Steering",
-                 "export": "SK_Export", "plot": "SK_Plot", "delete": "SK_Delete"}
+                 "export": "SK_Export", "plot": "SK_Plot", "delete": "SK_Delete",
+                 "sensitivity": "SK_Sensitivity",
+                 "targets": "SK_Targets",
+                 "apply": "SK_Apply"}
 XLSM_MODULES = ("SuspensionButtons", "xlwings_udfs")
 XLAM_MODULES = ("SuspensionButtons", "SuspensionRibbon", "xlwings_udfs")
 
@@ -124,7 +126,7 @@ def _vba_project(xlsx: bytes, names: tuple[str, ...]) -> tuple[bytes, list[vbapr
 
 def tool_buttons() -> list[xlsm.FormButton]:
     """The form buttons of the tool workbook, from the sheet specs that lay it out."""
-    specs = [input_spec({}, [])] + [figure_spec(Figure(kind, [], [])) for kind in FIGURE_SHEETS]
+    specs = [input_spec({}, [])] + actions.blank_sheets()
     return [xlsm.FormButton(spec.name, b.anchor, b.label, BUTTON_MACROS[b.command], dx_px=b.dx_px)
             for spec in specs for b in spec.buttons]
 

@@ -91,6 +91,42 @@ def export(path: str, comment: str = "") -> None:
     _button("Export", work)
 
 
+def sensitivity() -> None:
+    """Sensitivity: the Sensitivity sheet for Input's design (the tolerances typed on it kept)."""
+    def work(book: xw.Book) -> str:
+        book.app.status_bar = f"{TITLE}: computing the sensitivity table ..."
+        spec, summary = actions.sensitivity_outcome(_cells(book), datetime.now())
+        render_all(book, [spec])
+        book.sheets[spec.name].activate()
+        return summary
+    _button("Sensitivity", work)
+
+
+def targets(comment: str = "") -> None:
+    """Solve targets: the Targets sheet's problem for Input's design onto a new proposal
+    sheet; Input is not changed."""
+    def work(book: xw.Book) -> str:
+        book.app.status_bar = f"{TITLE}: solving the targets ..."
+        outcome = actions.targets_outcome(comment, _cells(book), datetime.now())
+        render_all(book, outcome.specs)
+        book.sheets[outcome.name].activate()
+        return outcome.summary
+    _button("Solve targets", work)
+
+
+def apply(name: str = "") -> None:
+    """Apply proposal: the proposal sheet ``name``'s hardpoints (blank: the last proposal)
+    into Input, only the cells that change."""
+    def work(book: xw.Book) -> str:
+        sheet, writes, changes = actions.apply_cells(name, _cells(book))
+        target = book.sheets[INPUT]
+        for (row, col), value in writes.items():
+            target.range((row, col)).value = value
+        target.activate()
+        return f"proposal {sheet} applied to Input: " + ("; ".join(changes) or "nothing to change")
+    _button("Apply proposal", work)
+
+
 # --- the edges ------------------------------------------------------------------------
 
 def _run(book: xw.Book, kind: str, comment: str) -> str:

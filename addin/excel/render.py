@@ -4,7 +4,8 @@ The counterpart of ``addin.sheets.render_openpyxl`` for the open workbook, follo
 conventions in ``addin.sheets.spec``: values written as they are (a text starting with
 "=" gets a leading apostrophe, so it stays text), the cell styles (``input`` is Excel's
 built-in "Input" style), number formats, cell notes, column widths and row heights,
-frozen panes, print areas (landscape, fitted to pages), data validation, and native XY
+frozen panes, print areas (landscape, fitted to pages, print title columns), data
+validation, colour scales (conditional formatting), and native XY
 scatter charts with straight lines, no markers, axis limits, major units, label
 formats, gridlines, the y axis at the design position and the labels at the low
 edges. What has no xlwings API goes through ``.api`` (Excel's object model, not an
@@ -20,7 +21,7 @@ from __future__ import annotations
 
 import xlwings as xw
 
-from addin.sheets.spec import WRAPPED, AxisSpec, Block, ChartSpec, SheetSpec, Validation
+from addin.sheets.spec import WRAPPED, AxisSpec, Block, ChartSpec, ColourScale, SheetSpec, Validation
 
 # Excel object-model constants (XlBordersIndex, XlAxisType, XlAxisCrosses, ...)
 _XL_EDGE_BOTTOM, _XL_CONTINUOUS = 9, 1
@@ -33,6 +34,7 @@ _AXIS_LINE_RGB = 0x404040
 _XL_VALIDATE = {"whole": 1, "decimal": 2, "list": 3}
 _XL_BETWEEN, _XL_GREATER_EQUAL, _XL_LESS_EQUAL = 1, 7, 8
 _XL_VALID_ALERT_STOP = 1
+_XL_CONDITION_NUMBER = 0          # XlConditionValueTypes.xlConditionValueNumber
 _FILL = {"header": "#D9E1F2"}
 _INPUT_LOOK = ("#FFCC99", "#3F3F76")   # Excel's Input style, if the workbook lacks it
 _FONT = {  # style -> (bold, italic, size, colour)
@@ -67,6 +69,7 @@ def render_sheet(book: xw.Book, spec: SheetSpec) -> xw.Sheet:
             chart.delete()
         sheet.cells.api.ClearComments()
         sheet.cells.api.Validation.Delete()
+        sheet.cells.api.FormatConditions.Delete()
         sheet.cells.clear()
         sheet.cells.api.UseStandardHeight = True   # row heights of the last drawing go
         sheet.cells.api.UseStandardWidth = True
@@ -84,6 +87,8 @@ def render_sheet(book: xw.Book, spec: SheetSpec) -> xw.Sheet:
         sheet.range(f"{row}:{row}").row_height = height
     for rule in spec.validations:
         _validate(sheet, rule)
+    for scale in spec.colour_scales:
+        _colour_scale(sheet, scale)
     _page_setup(sheet, spec)
     if spec.freeze:
         _freeze(book, sheet, spec.freeze)
@@ -125,7 +130,9 @@ def _write_block(sheet: xw.Sheet, block: Block) -> None:
 def _validate(sheet: xw.Sheet, rule: Validation) -> None:
     validation = sheet.range(rule.ref).api.Validation
     validation.Delete()
-    if rule.kind == "list":
+    if rule.kind == "list" and rule.source:
+        validation.Add(_XL_VALIDATE["list"], _XL_VALID_ALERT_STOP, _XL_BETWEEN, "=" + rule.source_formula)
+    elif rule.kind == "list":
         validation.Add(_XL_VALIDATE["list"], _XL_VALID_ALERT_STOP, _XL_BETWEEN, ",".join(rule.choices))
     elif rule.minimum is not None and rule.maximum is not None:
         validation.Add(_XL_VALIDATE[rule.kind], _XL_VALID_ALERT_STOP, _XL_BETWEEN,
@@ -142,11 +149,30 @@ def _validate(sheet: xw.Sheet, rule: Validation) -> None:
     validation.ShowInput = validation.ShowError = True
 
 
+def _bgr(rgb: str) -> int:
+    """Excel's colour number (blue, green, red bytes) of an RGB hex text."""
+    r, g, b = (int(rgb[i:i + 2], 16) for i in (0, 2, 4))
+    return r + 256 * g + 65536 * b
+
+
+def _colour_scale(sheet: xw.Sheet, scale: ColourScale) -> None:
+    rule = sheet.range(scale.ref).api.FormatConditions.AddColorScale(3)
+    for i, (value, colour) in enumerate(((scale.low, scale.low_colour), (scale.mid, scale.mid_colour),
+                                         (scale.high, scale.high_colour)), start=1):
+        criterion = rule.ColorScaleCriteria(i)
+        criterion.Type = _XL_CONDITION_NUMBER
+        criterion.Value = value
+        criterion.FormatColor.Color = _bgr(colour)
+
+
 def _page_setup(sheet: xw.Sheet, spec: SheetSpec) -> None:
     if not spec.print_areas:
         return
     setup = sheet.api.PageSetup
     setup.PrintArea = ",".join(spec.print_areas)
+    if spec.print_title_columns:
+        first, _, last = spec.print_title_columns.partition(":")
+        setup.PrintTitleColumns = f"${first}:${last or first}"
     setup.Orientation = _XL_LANDSCAPE
     setup.Zoom = False
     setup.FitToPagesWide, setup.FitToPagesTall = spec.fit_pages

@@ -1,4 +1,4 @@
-"""Worksheet functions SK_CHAR, SK_GAIN and SK_SWEEP (xlwings UDFs) over the engine.
+"""Worksheet functions SK_CHAR, SK_GAIN, SK_SWEEP and SK_SENS (xlwings UDFs) over the engine.
 
 Excel passes ranges as 2-D lists with blanks as None; the functions read them as the
 Input sheet lays them out:
@@ -14,9 +14,9 @@ Input sheet lays them out:
 
 Bad input gives an Excel-style error text naming the problem, e.g.
 ``"#VALUE! hp7: y is not a number"``; a value the engine leaves undefined or a travel
-outside the solved range gives ``"#N/A ..."``. Solved sweeps are cached by their inputs
-(the raw cell values), so recalculating a sheet of these functions solves each distinct
-design once; a repeated call only looks the result up.
+outside the solved range gives ``"#N/A ..."``. Solved sweeps (and sensitivity tables)
+are cached by their inputs (the raw cell values), so recalculating a sheet of these
+functions solves each distinct design once; a repeated call only looks the result up.
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ import xlwings as xw
 
 import engine
 from engine.errors import finite_number, quoted
-from addin.sheets.kinds import X_KEYS
+from addin.sheets.kinds import X_KEYS, quantity
 from addin.sheets.toolbook import FRAMES, SETTINGS, STEER_MODES
 
 CACHE_SIZE = 64
@@ -153,10 +153,21 @@ class Solved:
 
 
 _cache: OrderedDict[tuple, Solved] = OrderedDict()
+_sensitivity_cache: OrderedDict[tuple, engine.SensitivityResult] = OrderedDict()
 
 
 def _frozen(values) -> tuple:
     return tuple(tuple(row) for row in _rows(values))
+
+
+def design_of(hardpoints, settings) -> tuple[engine.Design, str]:
+    """(the engine's design, the steering mode) of a hardpoint range and a settings range."""
+    points, bodies = parse_hardpoints(hardpoints)
+    frame, values, mode = parse_settings(settings)
+    design = {"frame": frame, "hardpoints": points, "settings": values}
+    if bodies:
+        design["bodies"] = bodies
+    return engine.load_design(design), mode
 
 
 def solved(hardpoints, settings, analysis: str = "vertical") -> Solved:
@@ -168,12 +179,7 @@ def solved(hardpoints, settings, analysis: str = "vertical") -> Solved:
     if hit is not None:
         _cache.move_to_end(key)
         return hit
-    points, bodies = parse_hardpoints(hardpoints)
-    frame, values, mode = parse_settings(settings)
-    design = {"frame": frame, "hardpoints": points, "settings": values}
-    if bodies:
-        design["bodies"] = bodies
-    design = engine.load_design(design)
+    design, mode = design_of(hardpoints, settings)
     result = (engine.vertical(design) if analysis == "vertical"
               else engine.steering(design, mode=mode))
     entry = Solved(analysis, design, np.asarray(result.travel, dtype=float),
@@ -185,9 +191,25 @@ def solved(hardpoints, settings, analysis: str = "vertical") -> Solved:
     return entry
 
 
+def sensitivity_of(hardpoints, settings) -> engine.SensitivityResult:
+    """The sensitivity table of these ranges' design, computed once and then served from
+    the cache."""
+    key = (_frozen(hardpoints), _frozen(settings))
+    hit = _sensitivity_cache.get(key)
+    if hit is not None:
+        _sensitivity_cache.move_to_end(key)
+        return hit
+    design, mode = design_of(hardpoints, settings)
+    result = _sensitivity_cache[key] = engine.sensitivity(design, mode)
+    if len(_sensitivity_cache) > CACHE_SIZE:
+        _sensitivity_cache.popitem(last=False)
+    return result
+
+
 def clear_cache() -> None:
-    """Forget every solved sweep."""
+    """Forget every solved sweep and sensitivity table."""
     _cache.clear()
+    _sensitivity_cache.clear()
 
 
 # --- the values -------------------------------------------------------------------------
@@ -242,6 +264,25 @@ def sweep_table(sweep: Solved, keys) -> list[list]:
     return [[X_KEYS[sweep.analysis], *wanted], *body.tolist()]
 
 
+SENSITIVITY_TABLES = {"design": "design", "gain": "gains", "gains": "gains", "roll": "roll", "steering": "steering"}
+
+
+def sensitivity_entry(res: engine.SensitivityResult, key, coordinate, of="design") -> float:
+    """d(key)/d(coordinate) as the Sensitivity sheet shows it: per mm of the coordinate in
+    the design's frame (per deg for static_camber_deg / static_toe_deg), a value along X
+    or Y in that frame's sign. ``of``: design (value at design), gain, roll or steering."""
+    table = SENSITIVITY_TABLES.get(str(of or "design").strip().lower())
+    if table is None:
+        raise UdfInputError(f"of {quoted(of)} is not one of design, gain, roll, steering")
+    if not res.tables[table] and not res.success:
+        raise NotAvailable(f"no {table} table: {res.message}")
+    key, coordinate = str(key or "").strip(), str(coordinate or "").strip()
+    value = res.derivative(key, coordinate, table)
+    if not np.isfinite(value):
+        raise NotAvailable(f"d {key} / d {coordinate} is not defined for this design")
+    return 0.0 + quantity(key).in_frame(1.0, res.frame) * value
+
+
 def _excel(compute):
     """Run ``compute`` and turn a user's mistake into an Excel-style error text."""
     try:
@@ -278,3 +319,11 @@ def SK_SWEEP(hardpoints, settings, keys=None, analysis="vertical"):
     """The per-step table (spills): travel (or rack) and the characteristics named in keys (all if blank)."""
     return _excel(lambda: sweep_table(solved(hardpoints, settings, str(analysis or "vertical").strip().lower()),
                                       keys))
+
+
+@xw.func
+@xw.arg("hardpoints", ndim=2)
+@xw.arg("settings", ndim=2)
+def SK_SENS(hardpoints, settings, key, coordinate, of="design"):
+    """d(key)/d(coordinate), e.g. ("toe_deg", "hp14.z", "gain"): per mm of the coordinate in the hardpoints' frame."""
+    return _excel(lambda: sensitivity_entry(sensitivity_of(hardpoints, settings), key, coordinate, of))

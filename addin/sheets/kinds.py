@@ -118,12 +118,20 @@ QUANTITIES: dict[str, Quantity] = {q.key: q for q in (
     _q("arm_angle_deg", "track rod to steering arm"),
     _q("residual_mm", "largest constraint error", fmt=RESIDUAL_FORMAT),
     # the steering run's summary (engine.STEERING_SUMMARY): single values of the run
-    _q("rack_gain_deg_per_mm", {"iso": "steers left for rack to +Y", "cevt": "steers right for rack to +Y"},
-       axis="y", fmt="0.000"),
+    # + = rack to +Y steers left in both frames: the value turns sign with the rack axis
+    _q("rack_gain_deg_per_mm", {"iso": "steers left for rack to +Y (vehicle left)",
+                                "cevt": "steers left for rack to +Y (vehicle right)"},
+       "steers left for rack to +Y", axis="y", fmt="0.000"),
     _q("steering_ratio", "wheel turn / mean steer; needs rack_travel_per_rev_mm", fmt="0.0"),
     *(_q(f"{turn}_lock_{key}", plus, axis=axis) for turn in ("left", "right") for key, plus, axis in (
         ("rack_mm", "rack position at that lock", "y"), ("inner_deg", "magnitude", None),
         ("outer_deg", "magnitude", None), ("radius_mm", "", None), ("kerb_diameter_mm", "", None))),
+    # components along X / Y of the roll run (engine.ROLL_KEYS), for the sensitivity and
+    # targets sheets: their roll coefficients follow the sheet's frame too
+    _q("rc_y_mm", {"iso": "left (+Y, ISO)", "cevt": "right (+Y, CEVT)"}, {"iso": "left", "cevt": "right"},
+       "y", label="Roll centre lateral position"),
+    _q("wc_x_left_mm", _PER_FRAME_X, {"iso": "forward", "cevt": "rearward"}, "x"),
+    _q("wc_x_right_mm", _PER_FRAME_X, {"iso": "forward", "cevt": "rearward"}, "x"),
 )}
 
 #: Quantities a design-value table sums up over the whole run instead of at a step:

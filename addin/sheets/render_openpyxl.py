@@ -2,7 +2,8 @@
 
 Follows the conventions of ``addin.sheets.spec``: cell styles (``input`` is Excel's
 built-in "Input" cell style), number formats, notes, column widths and row heights,
-frozen panes, print areas (landscape, fitted to pages), data validation, and native
+frozen panes, print areas (landscape, fitted to pages, print title columns), data
+validation, colour scales (conditional formatting), and native
 XY scatter charts (``openpyxl.chart.ScatterChart``): lines without markers, two-cell
 anchored so they move and size with their cells, axes with the spec's limits, major
 units and label formats, gridlines both ways, the y axis drawn as a dark line at the
@@ -26,13 +27,15 @@ from openpyxl.comments import Comment
 from openpyxl.drawing.line import LineProperties
 from openpyxl.drawing.spreadsheet_drawing import AnchorMarker, TwoCellAnchor
 from openpyxl.drawing.text import CharacterProperties, Paragraph, ParagraphProperties, RegularTextRun
+from openpyxl.formatting.rule import ColorScaleRule
 from openpyxl.styles import Alignment, Border, Font, PatternFill, Side
 from openpyxl.workbook import Workbook
 from openpyxl.worksheet.datavalidation import DataValidation
 from openpyxl.worksheet.worksheet import Worksheet
 
 from addin.sheets.charts import charts_for_grid
-from addin.sheets.spec import WRAPPED, AxisSpec, Block, ChartSpec, SheetSpec, Validation, parse_cell
+from addin.sheets.spec import (WRAPPED, AxisSpec, Block, ChartSpec, ColourScale, SheetSpec, Validation,
+                               parse_cell)
 from addin.sheets.tables import CHARTS_MARKER, find_marker
 from addin.templateio.template import sheet_grid
 
@@ -87,6 +90,8 @@ def render_sheet(wb: Workbook, spec: SheetSpec) -> Worksheet:
         ws.freeze_panes = spec.freeze
     for rule in spec.validations:
         ws.add_data_validation(_validation(rule))
+    for scale in spec.colour_scales:
+        ws.conditional_formatting.add(scale.ref, _colour_scale(scale))
     _page_setup(ws, spec)
     render_charts(ws, spec.charts)
     return ws
@@ -115,7 +120,9 @@ def write_blocks(ws: Worksheet, blocks: list[Block]) -> None:
 
 
 def _validation(rule: Validation) -> DataValidation:
-    if rule.kind == "list":
+    if rule.kind == "list" and rule.source:
+        dv = DataValidation(type="list", formula1=rule.source_formula)
+    elif rule.kind == "list":
         dv = DataValidation(type="list", formula1='"' + ",".join(rule.choices) + '"')
     else:
         lo, hi = rule.minimum, rule.maximum
@@ -135,10 +142,18 @@ def _validation(rule: Validation) -> DataValidation:
     return dv
 
 
+def _colour_scale(scale: ColourScale) -> ColorScaleRule:
+    return ColorScaleRule(start_type="num", start_value=scale.low, start_color=scale.low_colour,
+                          mid_type="num", mid_value=scale.mid, mid_color=scale.mid_colour,
+                          end_type="num", end_value=scale.high, end_color=scale.high_colour)
+
+
 def _page_setup(ws: Worksheet, spec: SheetSpec) -> None:
     if not spec.print_areas:
         return
     ws.print_area = spec.print_areas
+    if spec.print_title_columns:
+        ws.print_title_cols = spec.print_title_columns
     ws.page_setup.orientation = "landscape"
     ws.page_setup.fitToWidth, ws.page_setup.fitToHeight = spec.fit_pages
     ws.sheet_properties.pageSetUpPr.fitToPage = True

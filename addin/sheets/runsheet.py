@@ -83,7 +83,12 @@ class Run:
 
 def run_sheet_name(finished: datetime, kind: str, taken) -> str:
     """"13 05 01 v", or with a number appended if ``taken`` already holds that name."""
-    base = f"{finished:%H %M %S} {RUN_KINDS[kind].letter}"
+    return unique_sheet_name(f"{finished:%H %M %S} {RUN_KINDS[kind].letter}", taken)
+
+
+def unique_sheet_name(base: str, taken) -> str:
+    """``base``, or ``base`` with 2, 3, ... appended until no name of ``taken`` is it
+    (ignoring case, as Excel does)."""
     taken = {t.casefold() for t in taken}
     name, n = base, 1
     while name.casefold() in taken:
@@ -346,8 +351,10 @@ def describe_changes(before: tuple[dict, dict], after: tuple[dict, dict],
 
 
 def previous_run(grids: dict[str, Grid], names: list[str], kind: str) -> str | None:
-    """The last of ``names`` (in run order) that is a run sheet of ``kind`` in ``grids``."""
+    """The last of ``names`` (in run order) that is a run sheet of ``kind`` in ``grids``:
+    a sheet holding its own per-step table of that kind (not a figure sheet's or a
+    proposal sheet's copies of other runs)."""
     for name in reversed(names):
-        if name in grids and any(t.kind == kind for t, _, _ in read_data_tables(grids[name])):
+        if name in grids and any(t.kind == kind and t.run == name for t, _, _ in read_data_tables(grids[name])):
             return name
     return None

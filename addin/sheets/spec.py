@@ -36,6 +36,10 @@ Conventions a renderer must follow:
 * ``SheetSpec.print_areas`` print landscape, each area on its own page(s), the whole
   sheet scaled to ``SheetSpec.fit_pages`` (pages wide, pages tall) per area;
 * ``SheetSpec.validations``: data validation of cells (:class:`Validation`);
+* ``SheetSpec.colour_scales``: conditional formatting of cells by a three-colour scale
+  (:class:`ColourScale`), drawn by the application from the cell values;
+* ``SheetSpec.print_title_columns``: columns (``"A:D"``) repeated at the left of every
+  printed page that does not hold them already;
 * ``ButtonSpec`` describes a form button of the Excel tool workbook (label, anchor, a
   pixel offset right of the anchor's left edge, and the headless command it stands for,
   see ``addin.commands``); a headless renderer leaves buttons out, since a file without
@@ -155,9 +159,10 @@ class ButtonSpec:
 
 @dataclass(frozen=True)
 class Validation:
-    """Data validation of the cells ``ref``: ``kind`` "list" (one of ``choices``),
-    "decimal" or "whole" (between ``minimum`` and ``maximum``, either may be None);
-    ``prompt`` is shown when the cell is selected, ``error`` when a value is refused."""
+    """Data validation of the cells ``ref``: ``kind`` "list" (one of ``choices``, or of
+    the values in the cells ``source``, an A1 range on the same sheet), "decimal" or
+    "whole" (between ``minimum`` and ``maximum``, either may be None); ``prompt`` is
+    shown when the cell is selected, ``error`` when a value is refused."""
 
     ref: str
     kind: str
@@ -167,12 +172,38 @@ class Validation:
     title: str = ""
     prompt: str = ""
     error: str = ""
+    source: str = ""
 
     def __post_init__(self) -> None:
         if self.kind not in ("list", "decimal", "whole"):
             raise ValueError(f"unknown validation kind {self.kind!r}")
-        if self.kind == "list" and not self.choices:
-            raise ValueError("a list validation needs choices")
+        if self.kind == "list" and not (self.choices or self.source):
+            raise ValueError("a list validation needs choices or a source range")
+
+    @property
+    def source_formula(self) -> str:
+        """The source range as an absolute reference without sheet: ``$H$8:$H$60``."""
+        return ":".join(f"${column_letter(c)}${r}" for r, c in map(parse_cell, self.source.split(":")))
+
+
+@dataclass(frozen=True)
+class ColourScale:
+    """Conditional formatting of the cells ``ref`` by a three-colour scale: a cell
+    holding ``low`` is filled ``low_colour``, ``mid`` ``mid_colour``, ``high``
+    ``high_colour`` (RGB hex); between them the colours blend, beyond the ends they
+    stay. Cells that are blank or text are not coloured."""
+
+    ref: str
+    low: float
+    mid: float
+    high: float
+    low_colour: str = "5B9BD5"
+    mid_colour: str = "FFFFFF"
+    high_colour: str = "F8696B"
+
+    def __post_init__(self) -> None:
+        if not self.low < self.mid < self.high:
+            raise ValueError(f"a colour scale needs low < mid < high, got {self.low}, {self.mid}, {self.high}")
 
 
 @dataclass
@@ -186,7 +217,8 @@ class SheetSpec:
     ``freeze``: top-left cell of the scrolling pane, or None;
     ``print_areas``: A1 ranges printed landscape, each on its own page(s), scaled to
     ``fit_pages`` = (pages wide, pages tall);
-    ``validations``: data validation rules.
+    ``validations``: data validation rules; ``colour_scales``: conditional formatting;
+    ``print_title_columns``: columns repeated on every printed page (``"A:D"``) or None.
     """
 
     name: str
@@ -201,6 +233,8 @@ class SheetSpec:
     freeze: str | None = None
     fit_pages: tuple[int, int] = (1, 1)
     validations: list[Validation] = field(default_factory=list)
+    colour_scales: list[ColourScale] = field(default_factory=list)
+    print_title_columns: str | None = None
 
 
 # --- A1 helpers (1-based rows and columns) -------------------------------------------

@@ -2,8 +2,8 @@
 
 Input holds, as in the thesis:
 
-* the buttons Read, Vertical, Steering and Export in row 3 (left, in view on a small
-  screen);
+* the buttons Read, Vertical, Steering, Export, Sensitivity and Solve targets in row 3
+  (left, in view on a small screen);
 * the settings table at A6 (header row 6, one setting per row from row 7): A setting,
   B value, C unit, D key (the engine's setting name; read back by key, so rows may be
   moved). Every value cell carries a note explaining the setting, its unit and sign,
@@ -136,7 +136,9 @@ SETTINGS = (
 INPUT_BUTTONS = tuple(ButtonSpec(label, command, f"A{BUTTON_ROW}", i * BUTTON_GAP_PX)
                       for i, (label, command) in enumerate((
                           ("Read", "read"), ("Vertical", "vertical"), ("Steering", "steering"),
-                          ("Export", "export"))))
+                          ("Export", "export"),
+                          ("Sensitivity", "sensitivity"),
+                          ("Solve targets", "targets"))))
 
 COVER_TEXT = [
     "Suspension kinematics - MacPherson front suspension (after Yang, Chalmers 2019)",
@@ -153,9 +155,15 @@ COVER_TEXT = [
     "   the plotted data.",
     "4. Export writes the hardpoints of Input back into the template, in the next free",
     "   columns with the date and a comment; nothing in the template is overwritten.",
+    "5. Which hardpoint to move: Sensitivity lists, per coordinate, how much each value",
+    "   changes per mm (colours: the strong levers), and the spread for your tolerances.",
+    "   Targets: type what to reach and what may move, click Solve targets; the proposal",
+    "   sheet ('13 05 01 t') shows the move and the curves before/after; Apply proposal",
+    "   copies it into Input.",
     "",
     "Headless (no Excel): suskin read TEMPLATE TOOL | suskin vertical TOOL --comment TEXT |",
     "suskin steering TOOL | suskin plot TOOL | suskin export TOOL TEMPLATE |",
+    "suskin sensitivity TOOL | suskin targets TOOL | suskin apply TOOL RUN |",
     "suskin run TEMPLATE -o RESULTS.xlsx (all in one go).",
     "",
     "Frames and signs: every number on a run or figure sheet is in the frame of the",

@@ -39,6 +39,25 @@ Sub SK_Delete()
     RunPython "import addin.excel.entry; addin.excel.entry.delete()"
 End Sub
 
+Sub SK_Sensitivity()
+    RunPython "import addin.excel.entry; addin.excel.entry.sensitivity()"
+End Sub
+
+Sub SK_Targets()
+    Dim comment As String
+    If Not SK_AskComment("Solve targets", comment) Then Exit Sub
+    RunPython "import addin.excel.entry; addin.excel.entry.targets(" & SK_PyText(comment) & ")"
+End Sub
+
+Sub SK_Apply()
+    ' The proposal to copy into Input: the active sheet when it is one, else typed (blank: the last).
+    Dim answer As Variant, proposal As String
+    If ActiveSheet.Name Like "## ## ## t*" Then proposal = ActiveSheet.Name
+    answer = Application.InputBox("Proposal sheet to copy into Input (blank: the last one):", "Apply proposal", proposal, Type:=2)
+    If VarType(answer) = vbBoolean Then Exit Sub
+    RunPython "import addin.excel.entry; addin.excel.entry.apply(" & SK_PyText(CStr(answer)) & ")"
+End Sub
+
 Private Function SK_AskWorkbook(ByVal title As String, ByRef path As String) As Boolean
     ' Excel's file dialog; False when the user cancels.
     Dim answer As Variant

@@ -13,6 +13,9 @@ Sub SK_RibbonAction(control As Object)
         Case "export": SK_Export
         Case "plot": SK_Plot
         Case "delete": SK_Delete
+        Case "sensitivity": SK_Sensitivity
+        Case "targets": SK_Targets
+        Case "apply": SK_Apply
         Case Else: MsgBox "Unknown ribbon command '" & control.Tag & "'.", vbCritical, "Suspension Kinematics"
     End Select
 End Sub

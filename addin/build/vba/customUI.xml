@@ -32,6 +32,20 @@
                   screentip="Delete figures"
                   supertip="Remove the charts and plotted data from the active figure sheet."/>
         </group>
+        <group id="SK_DesignGroup" label="Design assistance">
+          <button id="SK_SensitivityButton" label="Sensitivity" size="large" imageMso="MacroPlay" tag="sensitivity"
+                  onAction="SuspensionRibbon.SK_RibbonAction"
+                  screentip="Sensitivity table"
+                  supertip="Which hardpoint coordinate moves which characteristic and gain, and by how much (per mm); the spread of each for the tolerances on the Sensitivity sheet."/>
+          <button id="SK_TargetsButton" label="Solve targets" size="large" imageMso="MacroPlay" tag="targets"
+                  onAction="SuspensionRibbon.SK_RibbonAction"
+                  screentip="Solve targets"
+                  supertip="Move the free coordinates of the Targets sheet, within their bounds, until its targets are met; the proposal lands on its own sheet and Input is not changed."/>
+          <button id="SK_ApplyButton" label="Apply proposal" size="large" imageMso="Paste" tag="apply"
+                  onAction="SuspensionRibbon.SK_RibbonAction"
+                  screentip="Apply proposal"
+                  supertip="Copy a proposal sheet's hardpoints into Input (its Input values stay listed on the proposal sheet, to go back)."/>
+        </group>
       </tab>
     </tabs>
   </ribbon>

@@ -27,6 +27,19 @@ failed:
     SK_GAIN = Err.Description
 End Function
 
+Function SK_SENS(hardpoints, settings, key, coordinate, Optional of)
+    #If App = "Microsoft Excel" Then
+        If TypeOf Application.Caller Is Range Then On Error GoTo failed
+        SK_SENS = XLPy.CallUDF("addin.excel.udf", "SK_SENS", Array(hardpoints, settings, key, coordinate, of), ThisWorkbook, Application.Caller)
+        Exit Function
+    #Else
+        SK_SENS = XLPy.CallUDF("addin.excel.udf", "SK_SENS", Array(hardpoints, settings, key, coordinate, of))
+        Exit Function
+    #End If
+failed:
+    SK_SENS = Err.Description
+End Function
+
 Function SK_SWEEP(hardpoints, settings, Optional keys, Optional analysis)
     #If App = "Microsoft Excel" Then
         If TypeOf Application.Caller Is Range Then On Error GoTo failed
