@@ -33,6 +33,7 @@ from addin.sheets.sensitivity import SHEET as SENSITIVITY_SHEET
 from addin.sheets.sensitivity import Sensitivity, default_tolerance, read_tolerances, sensitivity_spec
 from addin.sheets.sensitivity import empty_spec as empty_sensitivity_spec
 from addin.sheets.sensitivity import columns as sensitivity_columns
+from addin.sheets.sensitivity import listed
 from addin.sheets.spec import SheetSpec, cell, parse_cell
 from addin.sheets.tables import Grid, find_marker, read_data_tables
 from addin.sheets.targets import SHEET as TARGETS_SHEET
@@ -265,7 +266,9 @@ def sensitivity_outcome(cells: Cells, finished: datetime) -> tuple[SheetSpec, st
     tolerances = {c: typed.get(c, default_tolerance(c)) for c in res.coordinates}
     sens = Sensitivity(res, order, names, values, tolerances, finished, design.side_name)
     shown, _ = sensitivity_columns(sens)
-    summary = f"sheet '{SENSITIVITY_SHEET}': {len(shown)} values x {len(res.coordinates)} coordinates"
+    rows, idle = listed(sens, shown)
+    summary = (f"sheet '{SENSITIVITY_SHEET}': {len(shown)} values x {len(rows)} coordinates"
+               + (f" ({len(idle)} more move nothing)" if idle else ""))
     toe = next((c for c in shown if (c.of, c.key) == ("gains", "toe_deg")), None)
     if toe is not None and toe.levers(order):
         name, entry = toe.levers(order)[0]

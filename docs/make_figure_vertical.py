@@ -9,6 +9,12 @@ empty, so it lists those changes), a steering run, and both figures plotted.
 * docs/sheets/cover.png, input.png, run_vertical-1.png / -2.png (the two printed pages of a run
   sheet), run_steering-1.png / -2.png, figure_vertical.png, figure_steering.png.
 
+The design assistance, on a second tool workbook of the example as read (the README's
+worked example, zero bump steer by moving hp14 z): the Sensitivity sheet
+(sensitivity-1..4.png: gains, at design, roll, steering), the Targets sheet as a new tool
+workbook holds it (targets.png) and the proposal Solve targets makes (proposal-1.png:
+the changes and tables, proposal-2.png: the curves before and after).
+
 Needs LibreOffice (soffice) and poppler-utils (pdftoppm, pdfinfo).
 
     python docs/make_figure_vertical.py
@@ -20,8 +26,8 @@ from pathlib import Path
 
 import openpyxl
 
-from addin.commands import (EXAMPLE_TEMPLATE, plot_command, read_command, steering_command,
-                            vertical_command)
+from addin.commands import (EXAMPLE_TEMPLATE, plot_command, read_command, sensitivity_command,
+                            steering_command, targets_command, vertical_command)
 from addin.sheets.libreoffice import render_sheet_png, render_sheet_pngs
 
 DOCS = Path(__file__).resolve().parent
@@ -47,6 +53,24 @@ def example_tool(folder: Path) -> tuple[Path, list[str]]:
     return tool, [first.name, second.name, steer.name]
 
 
+def design_tool(folder: Path) -> tuple[Path, str]:
+    """The worked example's tool workbook (the example as read, its Sensitivity sheet and
+    the proposal of the Targets sheet it starts with) and the proposal's name."""
+    tool = folder / "design.xlsx"
+    read_command(EXAMPLE_TEMPLATE, tool)
+    sensitivity_command(tool)
+    return tool, targets_command(tool, "zero bump steer").name
+
+
+def sheet_pngs(workbook: Path, sheet: str, stem: str) -> list[Path]:
+    """docs/sheets/<stem>.png, or <stem>-1.png, -2.png, ... for a sheet of several pages."""
+    pages = render_sheet_pngs(workbook, sheet, SHEETS / stem)
+    if len(pages) == 1:
+        shutil.move(str(pages[0]), SHEETS / f"{stem}.png")
+        pages = [SHEETS / f"{stem}.png"]
+    return pages
+
+
 def main() -> list[Path]:
     SHEETS.mkdir(exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:
@@ -55,11 +79,10 @@ def main() -> list[Path]:
         for sheet, stem in (("Cover", "cover"), ("Input", "input"), (v2, "run_vertical"), (s1, "run_steering"),
                             ("Vertical figure", "figure_vertical"),
                             ("Steering figure", "figure_steering")):
-            pages = render_sheet_pngs(tool, sheet, SHEETS / stem)
-            if len(pages) == 1:
-                shutil.move(str(pages[0]), SHEETS / f"{stem}.png")
-                pages = [SHEETS / f"{stem}.png"]
-            made += pages
+            made += sheet_pngs(tool, sheet, stem)
+        design, proposal = design_tool(Path(tmp))
+        for sheet, stem in (("Sensitivity", "sensitivity"), ("Targets", "targets"), (proposal, "proposal")):
+            made += sheet_pngs(design, sheet, stem)
     return made
 
 

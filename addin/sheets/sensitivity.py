@@ -15,7 +15,8 @@ Layout (rows 1-10 and columns A-E stay in view)::
     A1 title | A2 when and how to recompute | row 3 the button Sensitivity |
     A4 frame and signs | A5 the method, or why a table is missing
     A6  "Sensitivity table" and the group of each column ("At design (travel 0)", ...)
-    row 7  key row: #coordinate #name #value #unit #tolerance, then "<table>.<key>"
+    row 7  key row: #coordinate #name #value #unit #tolerance, then each column's key (its
+           table: the group heading of row 6 at or left of it)
     row 8  header: Coordinate | Hardpoint | Value on Input | Unit | Tolerance +- | <label [unit], + sign> ...
     row 9  the design's value of each column
     row 10 its spread +- (root-sum-square of entry x tolerance over the rows)
@@ -42,8 +43,8 @@ from engine.sensitivity import (DEFAULT_TOLERANCE_DEG, DEFAULT_TOLERANCE_MM, SET
 
 from addin.errors import WorkbookError
 from addin.sheets.kinds import FRAME_NAMES, gain_format, quantity
-from addin.sheets.layout import fit
-from addin.sheets.spec import Block, ButtonSpec, ColourScale, SheetSpec, Value, cell, column_letter
+from addin.sheets.layout import PADDING, fit, text_width
+from addin.sheets.spec import Block, ButtonSpec, ColourScale, SheetSpec, Validation, Value, cell, column_letter
 from addin.sheets.tables import Grid, find_marker
 from addin.templateio.template import number
 
@@ -61,6 +62,7 @@ FIRST_COL = len(LABEL_KEYS) + 1                         # column F
 TOP = 5
 NO_LEVER = 1e-12           # |entry| at or below this: round-off, not a lever
 MIN_SHARE = 0.005          # shares of the spread below 0.5 % are not listed
+KEY_SIZE = 8.0 / 11.0      # the key row's font size against the body's
 #: the column groups, in sheet order (the gains first: the slopes are what moving a
 #: hardpoint is mostly for), and their headings
 GROUPS = {"gains": "Gains: per m of wheel travel (+-10 mm)",
@@ -163,6 +165,14 @@ def columns(sens: Sensitivity) -> tuple[list[Column], list[str]]:
     return shown, left_out
 
 
+def listed(sens: Sensitivity, cols: list[Column]) -> tuple[list[str], list[str]]:
+    """(the coordinates the sheet lists: those that move a shown column, in Input's
+    order; those that move nothing)."""
+    known = [c for c in sens.order if c in sens.result.coordinates]
+    rows = [c for c in known if any(abs(col.entries[c]) > NO_LEVER for col in cols)]
+    return rows, [c for c in known if c not in rows]
+
+
 def _decimals(magnitude: float) -> int:
     fmt = gain_format(magnitude)
     return len(fmt.split(".")[1]) if "." in fmt else 0
@@ -191,8 +201,7 @@ def sensitivity_spec(sens: Sensitivity) -> SheetSpec:
     """The complete Sensitivity sheet of ``sens``."""
     res, frame = sens.result, sens.frame
     cols, left_out = columns(sens)
-    rows = [c for c in sens.order if c in res.coordinates and any(abs(col.entries[c]) > NO_LEVER for col in cols)]
-    idle = [c for c in sens.order if c in res.coordinates and c not in rows]
+    rows, idle = listed(sens, cols)
     hardpoint_rows = [c for c in rows if coordinate_unit(c) == "mm"]
     last = FIRST_ROW + len(rows) - 1
     decimals = {(c.of, c.key): _decimals(max(abs(c.entries[r]) for r in hardpoint_rows)) for c in cols}
@@ -212,7 +221,7 @@ def sensitivity_spec(sens: Sensitivity) -> SheetSpec:
         Block("A5", [[method if res.success else f"INCOMPLETE: {res.message}"]],
               "body" if res.success else "warning", fit=False),
         Block(cell(GROUP_ROW, 1), [[MARKER]], "heading", fit=False),
-        Block(cell(KEY_ROW, 1), [list(LABEL_KEYS) + [f"{c.of}.{c.key}" for c in cols]], "key", fit=False),
+        Block(cell(KEY_ROW, 1), [list(LABEL_KEYS) + [c.key for c in cols]], "key", fit=False),
         Block(cell(HEADER_ROW, 1), [["Coordinate", "Hardpoint", "Value on Input", "Unit", "Tolerance +-"]
                                     + [c.heading for c in cols]], "header"),
         Block(cell(VALUE_ROW, 1), [["Value of the design"]], "heading", fit=False),
@@ -238,6 +247,9 @@ def sensitivity_spec(sens: Sensitivity) -> SheetSpec:
         scales.append(ColourScale(f"{letter}{FIRST_ROW}:{letter}{FIRST_ROW + len(hardpoint_rows) - 1}",
                                   -big, 0.0, big))
     blocks += [Block(cell(GROUP_ROW, col), [[GROUPS[of]]], "heading", fit=False) for of, col in groups.items()]
+    # the key row is small print (8 pt): its columns need about 8/11 of a normal text's width
+    widths = {"A": 10.0, **{column_letter(FIRST_COL + i): text_width(c.key) * KEY_SIZE + PADDING + 0.5
+                            for i, c in enumerate(cols)}}
     for i, r in enumerate(rows):
         formats[cell(FIRST_ROW + i, 3)] = "0.0" if coordinate_unit(r) == "mm" else "0.00"
     formats[f"E{FIRST_ROW}:E{last}"] = "0.0##"
@@ -262,7 +274,11 @@ def sensitivity_spec(sens: Sensitivity) -> SheetSpec:
         notes.append("Not shown, no hardpoint moves them: " + ", ".join(left_out)
                      + ". (Camber and toe at design are the static settings.)")
     if idle:
-        notes.append("Not listed, they move nothing (points the mechanism does not use): " + ", ".join(idle) + ".")
+        whole = [code for code in dict.fromkeys(c.split(".")[0] for c in idle)
+                 if all(f"{code}.{a}" in idle for a in "xyz")]       # every axis of the point
+        single = [c for c in idle if c.split(".")[0] not in whole]
+        notes.append("Not listed, they move nothing (points the mechanism does not use): "
+                     + ", ".join(whole + single) + ".")
     notes.append("Exact values: the worksheet function SK_SENS(hardpoints, settings, key, coordinate, of) or "
                  "suskin solve DESIGN.json --analysis sensitivity --json.")
     blocks.append(Block(cell(row, 1), [[n] for n in notes], "note", fit=False))
@@ -270,9 +286,13 @@ def sensitivity_spec(sens: Sensitivity) -> SheetSpec:
     areas, ends = [], list(groups.values())[1:] + [FIRST_COL + len(cols)]
     for start, end in zip(groups.values(), ends):
         areas.append(f"{cell(1, 1 if start == FIRST_COL else start)}:{cell(last_row, end - 1)}")
-    spec = SheetSpec(SHEET, blocks, formats, {}, {"A": 10.0}, [], [ButtonSpec("Sensitivity", "sensitivity", "A3")],
+    spec = SheetSpec(SHEET, blocks, formats, {}, widths, [], [ButtonSpec("Sensitivity", "sensitivity", "A3")],
                      print_areas=areas, row_heights={3: 27.0}, freeze=cell(FIRST_ROW, FIRST_COL),
-                     colour_scales=scales, print_title_columns="A:E")
+                     colour_scales=scales, print_title_columns="A:E",
+                     validations=[Validation(f"E{FIRST_ROW}:E{last}", "decimal", minimum=0.0, maximum=1000.0,
+                                             title="Tolerance", prompt="+- tolerance of this coordinate, "
+                                             "mm (deg for the static settings); blank: the default",
+                                             error="Tolerance: a number from 0 to 1000 (the +- half-width)")])
     return fit(spec)
 
 
@@ -315,12 +335,15 @@ def table_values(grid: Grid) -> dict[tuple[str, str], Value]:
     if not marks:
         return {}
     row, col = marks[0]
-    keys = grid[row - 1]
+    tables = {heading: of for of, heading in GROUPS.items()}
+    keys, of = {}, None
+    for j, (group, key) in enumerate(zip(grid[row - 2], grid[row - 1])):
+        of = tables.get(group, of)
+        if isinstance(key, str) and not key.startswith("#") and of:
+            keys[j] = f"{of}.{key}"
     out = {}
     for values in grid[row + 1:]:
         name = values[col - 1] if len(values) >= col else None
         if isinstance(name, str) and (_COORDINATE.match(name) or name in SETTING_PARAMETERS):
-            for j, key in enumerate(keys):
-                if isinstance(key, str) and "." in key and not key.startswith("#") and j < len(values):
-                    out[(name, key)] = values[j]
+            out.update({(name, key): values[j] for j, key in keys.items() if j < len(values)})
     return out

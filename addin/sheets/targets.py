@@ -43,7 +43,7 @@ FREE_MARKER = "Free coordinates"
 OPTIONS_MARKER = "Solver options"
 KEYS_MARKER = "What you can target"
 TARGET_HEADER = ("Key", "Of", "Value", "Weight", "Tolerance", "Travel [mm] (curve)")
-FREE_HEADER = ("Coordinate", "Lower bound", "Upper bound")
+FREE_HEADER = ("Coordinate (hp14.z)", "Lower bound", "Upper bound")
 TARGET_ROWS = 10
 FREE_ROWS = 8
 FIRST_ROW = 6
@@ -109,8 +109,9 @@ def targets_spec(targets=DEFAULT_TARGETS, free=DEFAULT_FREE, options: dict | Non
                       "a proposal sheet 'HH MM SS t' shows the changes and the curves before and after; Input "
                       "stays as it is until Apply proposal (suskin apply TOOL RUN)."]], fit=False),
         Block("A4", [["Values in the frame of Input: one along X or Y (wheel-centre X, roll-centre Y, rack gain) has "
-                      "the sign of that frame; travel + bump. Bounds: offsets from the coordinate's value on Input, "
-                      "mm (static_camber_deg / static_toe_deg: deg)."]], "note", fit=False),
+                      "the sign of that frame; travel + bump. A free coordinate: code.axis of Input (hp14.z) or "
+                      "static_camber_deg / static_toe_deg; its bounds: offsets from its value on Input, mm (deg)."]],
+              "note", fit=False),
         Block("A5", [["Weight: what 1 unit of this target is worth against the others (default 1); tolerance: "
                       f"met within it (default {DEFAULT_TOLERANCE:g} in its unit). A curve: values (one for all, or "
                       "one per travel) at the travels in column F, e.g. -50, 0, 50."]], "note", fit=False),
@@ -119,8 +120,6 @@ def targets_spec(targets=DEFAULT_TARGETS, free=DEFAULT_FREE, options: dict | Non
         Block(cell(t0 + 2, 1), target_rows, "input"),
         Block(cell(f0, 1), [[FREE_MARKER]], "heading", fit=False),
         Block(cell(f0 + 1, 1), [list(FREE_HEADER)], "header"),
-        Block(cell(f0, 4), [["hp14.z = code.axis in Input's frame, or static_camber_deg / static_toe_deg"]],
-              "note", fit=False),
         Block(cell(f0 + 2, 1), free_rows, "input"),
         Block(cell(o0, 1), [[OPTIONS_MARKER]], "heading", fit=False),
         Block(cell(o0 + 1, 1), [["Option", "Value", "Meaning"]], "header"),
@@ -154,7 +153,7 @@ def targets_spec(targets=DEFAULT_TARGETS, free=DEFAULT_FREE, options: dict | Non
     ]
     # no cell notes: the explanations are the validation prompts (and openpyxl numbers the
     # note drawings of two sheets alike, which a macro workbook's button drawings must not share)
-    spec = SheetSpec(SHEET, blocks, {}, {}, {"B": 13.0, "C": 13.0, "F": 18.0, column_letter(KEYS_COL - 1): 2.0},
+    spec = SheetSpec(SHEET, blocks, {}, {}, {"B": 15.0, "C": 15.0, "F": 18.0, column_letter(KEYS_COL - 1): 2.0},
                      buttons=[ButtonSpec("Solve targets", "targets", "A3"),
                               ButtonSpec("Apply proposal", "apply", "A3", 126)],
                      print_areas=[f"A1:{cell(max(o0 + 1 + len(OPTIONS), ref0 + len(reference) - 1), KEYS_COL + 6)}"],
