@@ -373,3 +373,35 @@ def test_text_for_run_python_survives_cmd_and_reads_back_in_python(tmp_path):
         assert re.fullmatch(r"'[A-Za-z0-9 .,:;_+=/()#@$~{}\\'-]*'", literal), literal
         assert ast.literal_eval(literal) == text
         ast.parse(f"import addin.excel.entry; addin.excel.entry.read({literal})")
+
+
+def test_design_assistance_is_wired_from_buttons_and_ribbon_to_python(vba):
+    """Sensitivity, Solve targets and Apply proposal: form-button macros, ribbon tags and
+    the Python entry points they run; the SK_SENS wrapper with its optional ``of``."""
+    from addin.excel import entry
+
+    macros = {"sensitivity": "SK_Sensitivity", "targets": "SK_Targets", "apply": "SK_Apply"}
+    for command, macro in macros.items():
+        assert build.BUTTON_MACROS[command] == macro
+        body = re.search(rf"Sub {macro}\(\)(.*?)End Sub", vba["xlsm"]["SuspensionButtons"], re.S).group(1)
+        [(module, function, arguments)] = run_python_calls(body)
+        assert (module, function) == ("addin.excel.entry", command)
+        inspect.signature(getattr(entry, function)).bind(*["text"] * arguments)
+        assert f'Case "{command}": {macro}' in vba["xlam"]["SuspensionRibbon"]
+    assert [b.macro for b in build.tool_buttons() if b.sheet == "Input"][-2:] == ["SK_Sensitivity", "SK_Targets"]
+    wrapper = re.search(r"^Function SK_SENS\(([^)]*)\)", vba["xlsm"]["xlwings_udfs"], re.M).group(1)
+    assert wrapper == "hardpoints, settings, key, coordinate, Optional of"
+
+
+def test_design_assistance_buttons_draw_what_the_headless_commands_draw(tool):
+    spec, _ = actions.sensitivity_outcome(cells_of(tool), CLOCK)
+    assert spec.colour_scales and spec.print_title_columns == "A:E"
+    outcome = actions.targets_outcome("", cells_of(tool), CLOCK)
+    assert outcome.name == "13 05 01 t" and outcome.result.success
+    before = sheet_grid(tool[INPUT])
+    drawn = grids_after(outcome.specs, tool)
+    assert sheet_grid(tool[INPUT]) == before           # Solve targets leaves Input alone
+    name, writes, changes = actions.apply_cells("13 05 01 t", cells_of(tool))
+    assert len(writes) == 1 and changes == ["hp14 z 271.5 -> 277.632"]
+    [(row, col)] = writes
+    assert drawn[outcome.name] and before[row - 1][6] == "hp14" and col == 11
