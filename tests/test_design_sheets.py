@@ -434,11 +434,19 @@ def test_read_adds_the_design_sheets_to_an_older_tool_workbook(tmp_path):
         [INPUT, SENSITIVITY, TARGETS]
 
 
-def test_sensitivity_and_its_sheet_do_not_import_scipy_optimize(tmp_path):
-    path = tmp_path / "tool.xlsx"
-    commands.save_workbook(tool_workbook(), path)
-    code = ("import sys; from addin.cli import main; assert main(['sensitivity', sys.argv[1]]) == 0; "
+def test_only_solve_targets_imports_scipy_optimize(tmp_path):
+    """read, vertical, steering, plot, export and sensitivity in one Python: no
+    scipy.optimize; then targets: it is there (the check can fail)."""
+    template, path = tmp_path / "template.xlsx", tmp_path / "tool.xlsx"
+    template.write_bytes(TEMPLATE.read_bytes())
+    code = ("import sys; from addin.cli import main; t, x = sys.argv[1:3]\n"
+            "for argv in (['read', x, t], ['vertical', t], ['steering', t], ['plot', t], ['export', t, x],\n"
+            "             ['sensitivity', t]):\n"
+            "    assert main(argv) == 0, argv\n"
+            "print('scipy.optimize' in sys.modules)\n"
+            "assert main(['targets', t]) == 0\n"
             "print('scipy.optimize' in sys.modules)")
-    out = subprocess.run([sys.executable, "-c", code, str(path)], capture_output=True, text=True, timeout=120)
+    out = subprocess.run([sys.executable, "-c", code, str(path), str(template)], capture_output=True, text=True,
+                         timeout=240)
     assert out.returncode == 0, out.stderr
-    assert out.stdout.strip() == "False"
+    assert out.stdout.split() == ["False", "True"]
