@@ -24,7 +24,8 @@ from addin.sheets.charts import charts_for_grid
 from addin.sheets.kinds import quantity
 from addin.sheets.proposal import ACHIEVED_MARKER, CHANGES_MARKER, EFFECTS_MARKER, HARDPOINTS_MARKER
 from addin.sheets.render_openpyxl import render_sheet
-from addin.sheets.sensitivity import FIRST_COL, FIRST_ROW, SHEET as SENSITIVITY, table_values
+from addin.sheets.sensitivity import FIRST_COL, FIRST_ROW, SHEET as SENSITIVITY, Sensitivity, sensitivity_spec
+from addin.sheets.sensitivity import table_values
 from addin.sheets.tables import DESIGN_MARKER, read_keyed_table
 from addin.sheets.targets import SHEET as TARGETS
 from addin.sheets.toolbook import INPUT, input_spec, read_input
@@ -213,6 +214,21 @@ def test_colour_scales_print_pages_and_readable_cells(tmp_path):
     assert len(rules) == len([k for k in keys if k and not k.startswith("#")])
     assert len(str(ws.print_area).split(",")) == 4 and ws.print_title_cols == "$A:$E"
     assert ws.freeze_panes == f"F{FIRST_ROW}"
+
+
+def test_an_undefined_entry_is_a_blank_cell(tmp_path):
+    """A derivative that is not finite (a roll centre at infinity) is left blank; the
+    column's colour scale and levers use the finite entries."""
+    wb = tool_workbook()
+    data = read_input(sheet_grid(wb[INPUT]))
+    res = engine.sensitivity(engine.load_design(data.design_dict()))
+    res.tables["gains"]["toe_deg"][res.coordinates.index("hp3.x")] = float("nan")
+    order, names, values = actions._coordinates(data)
+    sens = Sensitivity(res, order, names, values, {}, CLOCK, "left")
+    render_sheet(wb, sensitivity_spec(sens))
+    commands.save_workbook(wb, tmp_path / "tool.xlsx")
+    shown = table_values(sheet_grid(openpyxl.load_workbook(tmp_path / "tool.xlsx")[SENSITIVITY]))
+    assert shown[("hp3.x", "gains.toe_deg")] is None and shown[("hp14.z", "gains.toe_deg")] > 1
 
 
 # --- SK_SENS -------------------------------------------------------------------------------

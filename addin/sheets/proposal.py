@@ -25,6 +25,7 @@ writing one.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from datetime import datetime
 
@@ -149,12 +150,14 @@ def achieved_table(p: Proposal) -> tuple[KeyedTable, dict[tuple[str, str], str]]
             label = UNITS_LABEL.get((row["of"], row["key"]), q.label)
             rows.append((key, [label, row["of"] + (f" at {travel:g} mm" if curve else ""), row["unit"]]))
             for column in ("target", "before", "after", "error"):
-                values[column][key] = q.in_frame(float(at(row[column])), p.frame)
+                value = at(row[column])
+                finite = isinstance(value, (int, float)) and math.isfinite(value)
+                values[column][key] = q.in_frame(float(value), p.frame) if finite else None
             values["tolerance"][key] = row["tolerance"]
-            met = abs(at(row["error"])) <= row["tolerance"]
+            met = values["error"][key] is not None and abs(values["error"][key]) <= row["tolerance"]
             values["met"][key] = "yes" if met else "NO"
             plus[key] = sign_text(row["key"], p.frame)
-            fmt = gain_format(max(abs(values[c][key]) for c in ("target", "before", "after")) or 1.0)
+            fmt = gain_format(max(abs(values[c][key] or 0.0) for c in ("target", "before", "after")) or 1.0)
             for column in ("target", "before", "after"):
                 formats[(key, column)] = fmt
             formats[(key, "error")] = "0.0E+00"

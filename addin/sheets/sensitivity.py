@@ -151,7 +151,7 @@ def columns(sens: Sensitivity) -> tuple[list[Column], list[str]]:
                 continue
             unit, label = UNITS_AND_LABELS[of][key]
             d = np.asarray(col, float)
-            if not np.any(np.abs(d[hardpoints]) > NO_LEVER):
+            if not np.any(np.abs(np.nan_to_num(d[hardpoints])) > NO_LEVER):
                 left_out.append(f"{label} ({of})")
                 continue
             q = quantity(key)
@@ -178,9 +178,17 @@ def _decimals(magnitude: float) -> int:
     return len(fmt.split(".")[1]) if "." in fmt else 0
 
 
-def _shown(value: float, decimals: int) -> float:
-    """``value``, or 0 when it rounds to 0 at the column's decimals (no "-0.00")."""
+def _shown(value: float, decimals: int) -> float | None:
+    """``value``, 0 when it rounds to 0 at the column's decimals (no "-0.00"), blank when
+    it is not finite (a roll centre at infinity)."""
+    if not math.isfinite(value):
+        return None
     return 0.0 if abs(value) < 0.5 * 10.0 ** -decimals else value
+
+
+def _largest(col: Column, rows: list[str]) -> float:
+    """The largest finite |entry| of ``col`` over ``rows`` (0 when there is none)."""
+    return max((abs(col.entries[r]) for r in rows if math.isfinite(col.entries[r])), default=0.0)
 
 
 def _lever_text(name: str, entry: float, decimals: int) -> str:
@@ -204,7 +212,7 @@ def sensitivity_spec(sens: Sensitivity) -> SheetSpec:
     rows, idle = listed(sens, cols)
     hardpoint_rows = [c for c in rows if coordinate_unit(c) == "mm"]
     last = FIRST_ROW + len(rows) - 1
-    decimals = {(c.of, c.key): _decimals(max(abs(c.entries[r]) for r in hardpoint_rows)) for c in cols}
+    decimals = {(c.of, c.key): _decimals(_largest(c, hardpoint_rows)) for c in cols}
     note = (f"Each entry: change of the column's value per +1 mm of the row's coordinate, in the frame of "
             f"Input: {frame} ({FRAME_NAMES.get(frame, frame)}); the static camber/toe rows per +1 deg. A value "
             "along X or Y (wheel-centre X, roll-centre Y, rack gain) has the sign of that frame. Red: the value "
@@ -226,7 +234,8 @@ def sensitivity_spec(sens: Sensitivity) -> SheetSpec:
                                     + [c.heading for c in cols]], "header"),
         Block(cell(VALUE_ROW, 1), [["Value of the design"]], "heading", fit=False),
         Block(cell(SPREAD_ROW, 1), [["Spread +- (tolerances in column E)"]], "heading", fit=False),
-        Block(cell(VALUE_ROW, FIRST_COL), [[c.value for c in cols], [c.spread for c in cols]]),
+        Block(cell(VALUE_ROW, FIRST_COL), [[c.value for c in cols],
+                                           [c.spread if math.isfinite(c.spread) else None for c in cols]]),
         Block(cell(FIRST_ROW, 1), [[r, _row_name(r, sens.names), sens.values.get(r), coordinate_unit(r)]
                                    for r in rows]),
         Block(cell(FIRST_ROW, TOLERANCE_COL), [[sens.tolerances.get(r, default_tolerance(r))] for r in rows], "input"),
@@ -243,9 +252,10 @@ def sensitivity_spec(sens: Sensitivity) -> SheetSpec:
         formats[cell(VALUE_ROW, col)] = gain_format(c.value) if c.unit.endswith("/m") or c.of != "design" \
             else quantity(c.key).fmt
         formats[cell(SPREAD_ROW, col)] = gain_format(c.spread)
-        big = max(abs(c.entries[r]) for r in hardpoint_rows)
-        scales.append(ColourScale(f"{letter}{FIRST_ROW}:{letter}{FIRST_ROW + len(hardpoint_rows) - 1}",
-                                  -big, 0.0, big))
+        big = _largest(c, hardpoint_rows)
+        if big > 0:
+            scales.append(ColourScale(f"{letter}{FIRST_ROW}:{letter}{FIRST_ROW + len(hardpoint_rows) - 1}",
+                                      -big, 0.0, big))
     blocks += [Block(cell(GROUP_ROW, col), [[GROUPS[of]]], "heading", fit=False) for of, col in groups.items()]
     # the key row is small print (8 pt): its columns need about 8/11 of a normal text's width
     widths = {"A": 10.0, **{column_letter(FIRST_COL + i): text_width(c.key) * KEY_SIZE + PADDING + 0.5

@@ -153,7 +153,8 @@ def targets_spec(targets=DEFAULT_TARGETS, free=DEFAULT_FREE, options: dict | Non
     ]
     # no cell notes: the explanations are the validation prompts (and openpyxl numbers the
     # note drawings of two sheets alike, which a macro workbook's button drawings must not share)
-    spec = SheetSpec(SHEET, blocks, {}, {}, {"B": 15.0, "C": 15.0, "F": 18.0, column_letter(KEYS_COL - 1): 2.0},
+    widths = {"A": 22.0, "B": 15.0, "C": 15.0, "F": 18.0, column_letter(KEYS_COL - 1): 2.0}
+    spec = SheetSpec(SHEET, blocks, {}, {}, widths,
                      buttons=[ButtonSpec("Solve targets", "targets", "A3"),
                               ButtonSpec("Apply proposal", "apply", "A3", 126)],
                      print_areas=[f"A1:{cell(max(o0 + 1 + len(OPTIONS), ref0 + len(reference) - 1), KEYS_COL + 6)}"],
