@@ -34,7 +34,7 @@ from addin.sheets.layout import fit
 from addin.sheets.spec import Block, ButtonSpec, SheetSpec, Value, cell, column_letter
 from addin.sheets.tables import (CHARTS_MARKER, COMPARISON_MARKER, DESIGN_MARKER, RUNS_MARKER,
                                  DataTable, Grid, KeyedTable, find_marker, read_data_tables,
-                                 read_keyed_table)
+                                 read_keyed_table, side_by_side)
 
 HEAD_ROWS = 6
 RUNS_ROW = 5            # "Runs" heading; header below, entries from RUNS_ROW + 2
@@ -185,15 +185,9 @@ def figure_spec(figure: Figure) -> SheetSpec:
         col = last_col + 2
         blocks.append(Block(cell(1, col), [["Plotted data (copies of the run sheets; the charts "
                                             "use these)"]], "heading", fit=False))
-    placed = []
-    for t in tables:
-        blocks += t.blocks(COMPARISON_ROW, col)
-        placed.append((t, COMPARISON_ROW, col))
-        body0, body1 = COMPARISON_ROW + 3, COMPARISON_ROW + 2 + max(len(t.rows), 1)
-        for i, key in enumerate(t.keys):
-            letter = column_letter(col + i)
-            formats[f"{letter}{body0}:{letter}{body1}"] = quantity(key).fmt
-        col += len(t.keys) + 1
+    copies, placed, copy_formats = side_by_side(tables, COMPARISON_ROW, col)
+    blocks += copies
+    formats.update(copy_formats)
     charts = chart_specs(name, kind, placed, CHARTS_CELL, FIGURE_GRID, always_legend=True)
     last_row = max(CHARTS_CELL[0] + FIGURE_GRID.rows(len(charts)), RUNS_ROW + 2 + len(figure.runs),
                    COMPARISON_ROW + 3 + (len(table.rows) if tables else 0))

@@ -40,7 +40,7 @@ from addin.sheets.layout import fit
 from addin.sheets.runsheet import Run, design_table, frame_line, results_table, unique_sheet_name
 from addin.sheets.sensitivity import sign_text
 from addin.sheets.spec import Block, SheetSpec, Value, cell, column_letter
-from addin.sheets.tables import CHARTS_MARKER, Grid, KeyedTable, find_marker, read_keyed_table
+from addin.sheets.tables import CHARTS_MARKER, Grid, KeyedTable, find_marker, read_keyed_table, side_by_side
 
 LETTER = "t"
 CHANGES_MARKER = "Proposed changes"
@@ -264,15 +264,10 @@ def proposal_spec(p: Proposal) -> SheetSpec:
     # the two per-step tables the charts draw, right of the charts and below every
     # table on the left (their wrapped headers make their own row tall)
     data_row, data_col = max(last_row, chart_end) + 2, chart_col + RUN_GRID.per_row + 1
-    tables = [plotted_copy(results_table(_run(p, which))) for which in (0, 1)]
-    placed = []
-    for table in tables:
-        blocks += table.blocks(data_row, data_col)
-        placed.append((table, data_row, data_col))
-        for i, key in enumerate(table.keys):
-            letter = column_letter(data_col + i)
-            formats[f"{letter}{data_row + 3}:{letter}{data_row + 2 + len(table.rows)}"] = quantity(key).fmt
-        data_col += len(table.keys) + 1
+    copies, placed, copy_formats = side_by_side([plotted_copy(results_table(_run(p, which))) for which in (0, 1)],
+                                                data_row, data_col)
+    blocks += copies
+    formats.update(copy_formats)
     blocks.append(Block(cell(*heading), [[CHARTS_MARKER]], "heading", fit=False))
     charts = chart_specs(p.name, "vertical", placed, heading, RUN_GRID)
     column_widths = {**RUN_GRID.widths(chart_col), column_letter(chart_col - 1): 2.0}

@@ -30,7 +30,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from addin.sheets.kinds import RUN_KINDS, quantity
-from addin.sheets.spec import Block, Value, cell
+from addin.sheets.spec import Block, Value, cell, column_letter
 
 RESULTS_MARKER = "Per-step results"
 RUNS_MARKER = "Runs"
@@ -121,6 +121,23 @@ class DataTable:
             Block(cell(row + 2, col), [list(self.labels)], "header"),
             Block(cell(row + 3, col), [list(r) for r in self.rows]),
         ]
+
+
+def side_by_side(tables: list[DataTable], row: int, col: int
+                 ) -> tuple[list[Block], list[tuple[DataTable, int, int]], dict[str, str]]:
+    """Per-step tables side by side, the first's marker at (row, col), one blank column
+    between them: their blocks, (table, row, col) of each (what the charts read) and the
+    number format of each of their columns."""
+    blocks, placed, formats = [], [], {}
+    for table in tables:
+        blocks += table.blocks(row, col)
+        placed.append((table, row, col))
+        body0, body1 = row + 3, row + 2 + max(len(table.rows), 1)
+        for i, key in enumerate(table.keys):
+            letter = column_letter(col + i)
+            formats[f"{letter}{body0}:{letter}{body1}"] = quantity(key).fmt
+        col += len(table.keys) + 1
+    return blocks, placed, formats
 
 
 @dataclass
