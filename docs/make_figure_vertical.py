@@ -9,7 +9,13 @@ empty, so it lists those changes), a steering run, and both figures plotted.
 * docs/sheets/cover.png, input.png, run_vertical-1.png / -2.png (the two printed pages of a run
   sheet), run_steering-1.png / -2.png, figure_vertical.png, figure_steering.png.
 
-and the double wishbone, on the bundled rear example (templates/example_template_rear_dw.xlsx,
+The design assistance, on a second tool workbook of the example as read (the README's
+worked example, zero bump steer by moving hp14 z): the Sensitivity sheet
+(sensitivity-1..4.png: gains, at design, roll, steering), the Targets sheet as a new tool
+workbook holds it (targets.png) and the proposal Solve targets makes (proposal-1.png:
+the changes and tables, proposal-2.png: the curves before and after).
+
+The double wishbone, on the bundled rear example (templates/example_template_rear_dw.xlsx,
 SYNTHETIC): a vertical run as designed and one with the upper wishbone's rear pivot hp54
 15 mm higher, the Vertical figure comparing them, and on the front example (Chrono's generic
 set, BSD-3-Clause) a steering run:
@@ -28,8 +34,8 @@ from pathlib import Path
 
 import openpyxl
 
-from addin.commands import (EXAMPLE_TEMPLATE, TEMPLATES, plot_command, read_command, steering_command,
-                            vertical_command)
+from addin.commands import (EXAMPLE_TEMPLATE, TEMPLATES, plot_command, read_command, sensitivity_command,
+                            steering_command, targets_command, vertical_command)
 from addin.sheets.libreoffice import render_sheet_png, render_sheet_pngs
 
 DOCS = Path(__file__).resolve().parent
@@ -73,16 +79,22 @@ def double_wishbone_tools(folder: Path) -> tuple[Path, list[str], Path, str]:
     return rear, [first.name, second.name], front, steer.name
 
 
-def _render(tool: Path, sheets) -> list[Path]:
-    """PNGs of ``sheets`` ((sheet, file stem), ...): stem.png for one page, stem-1.png, ... else."""
-    made = []
-    for sheet, stem in sheets:
-        pages = render_sheet_pngs(tool, sheet, SHEETS / stem)
-        if len(pages) == 1:
-            shutil.move(str(pages[0]), SHEETS / f"{stem}.png")
-            pages = [SHEETS / f"{stem}.png"]
-        made += pages
-    return made
+def design_tool(folder: Path) -> tuple[Path, str]:
+    """The worked example's tool workbook (the example as read, its Sensitivity sheet and
+    the proposal of the Targets sheet it starts with) and the proposal's name."""
+    tool = folder / "design.xlsx"
+    read_command(EXAMPLE_TEMPLATE, tool)
+    sensitivity_command(tool)
+    return tool, targets_command(tool, "zero bump steer").name
+
+
+def sheet_pngs(workbook: Path, sheet: str, stem: str) -> list[Path]:
+    """docs/sheets/<stem>.png, or <stem>-1.png, -2.png, ... for a sheet of several pages."""
+    pages = render_sheet_pngs(workbook, sheet, SHEETS / stem)
+    if len(pages) == 1:
+        shutil.move(str(pages[0]), SHEETS / f"{stem}.png")
+        pages = [SHEETS / f"{stem}.png"]
+    return pages
 
 
 def main() -> list[Path]:
@@ -90,13 +102,17 @@ def main() -> list[Path]:
     with tempfile.TemporaryDirectory() as tmp:
         tool, (v1, v2, s1) = example_tool(Path(tmp))
         made = [render_sheet_png(tool, "Vertical figure", OUT)]
-        made += _render(tool, (("Cover", "cover"), ("Input", "input"), (v2, "run_vertical"),
-                               (s1, "run_steering"), ("Vertical figure", "figure_vertical"),
-                               ("Steering figure", "figure_steering")))
+        for sheet, stem in (("Cover", "cover"), ("Input", "input"), (v2, "run_vertical"), (s1, "run_steering"),
+                            ("Vertical figure", "figure_vertical"),
+                            ("Steering figure", "figure_steering")):
+            made += sheet_pngs(tool, sheet, stem)
+        design, proposal = design_tool(Path(tmp))
+        for sheet, stem in (("Sensitivity", "sensitivity"), ("Targets", "targets"), (proposal, "proposal")):
+            made += sheet_pngs(design, sheet, stem)
         rear, (_, dw2), front, steer = double_wishbone_tools(Path(tmp))
-        made += _render(rear, (("Input", "dw_input"), (dw2, "dw_run_vertical"),
-                               ("Vertical figure", "dw_figure_vertical")))
-        made += _render(front, ((steer, "dw_front_run_steering"),))
+        for sheet, stem in (("Input", "dw_input"), (dw2, "dw_run_vertical"), ("Vertical figure", "dw_figure_vertical")):
+            made += sheet_pngs(rear, sheet, stem)
+        made += sheet_pngs(front, steer, "dw_front_run_steering")
     return made
 
 

@@ -590,3 +590,20 @@ def test_a_figure_of_a_macpherson_and_a_rear_dw_run_says_each_type_and_each_axle
     assert table.values[rear.name]["anti_squat_pct@design"] == pytest.approx(
         engine.vertical(engine.load_design(example("rear"))).gains["anti_squat_pct"])
     assert "suspension macpherson -> double_wishbone" in wb[rear.name]["A5"].value
+
+
+def test_design_sheets_work_on_a_rear_dw_with_its_own_columns(tmp_path):
+    """Sensitivity (and its worksheet function) on the rear axle: the DW's coordinates,
+    its anti-squat and spring-ratio columns, no front-axle anti-dive / anti-lift columns."""
+    tool = tmp_path / "tool.xlsx"
+    commands.read_command(REAR, tool)
+    commands.sensitivity_command(tool)
+    grid = sheet_grid(openpyxl.load_workbook(tool)["Sensitivity"])
+    cells = {v for row in grid for v in row if isinstance(v, str)}
+    assert {"hp53.z", "hp56.z", "hp94.y", "hp60.z"} <= cells and "hp7.z" not in cells
+    assert {"anti_squat_pct", "ir_spring"} <= cells
+    assert not cells & {"anti_dive_tan", "anti_lift_tan", "anti_dive_pct", "anti_lift_pct"}
+    hardpoints, settings = excel_ranges(sheet_grid(openpyxl.load_workbook(tool)[INPUT]))
+    sens = engine.sensitivity(engine.load_design(example("rear")))
+    want = sens.derivative("anti_squat_pct", "hp54.z", of="gain")
+    assert udf.SK_SENS(hardpoints, settings, "anti_squat_pct", "hp54.z", "gain") == pytest.approx(want, rel=1e-9)
