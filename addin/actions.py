@@ -14,12 +14,16 @@ The layouts are the headless ones (``addin.sheets.toolbook``, ``addin.sheets.run
 
 from __future__ import annotations
 
+import re
 import time
 from dataclasses import dataclass
 from datetime import datetime
 
+import numpy as np
+
 import engine
 from engine.frames import from_iso, to_iso
+from engine.results import GAIN_TRAVEL_MM
 from addin.errors import WorkbookError
 from addin.templateio.export import check_complete, hardpoint_columns
 from addin.sheets.figures import (FIGURE_SHEETS, PLOT_COL, RUNS_ROW, Figure, RunEntry, figure_spec,
@@ -31,9 +35,35 @@ from addin.sheets.tables import Grid, read_data_tables
 from addin.templateio.template import HardpointTable, cell_text, hardpoints_from_grid
 from addin.sheets.toolbook import INPUT, SETTINGS, InputData, cover_spec, input_spec, raw_settings, read_input
 
+@dataclass(frozen=True)
+class MapRun:
+    """A bump-steer map with its gains: per characteristic and rack position the secant
+    between -GAIN_TRAVEL_MM and +GAIN_TRAVEL_MM of wheel travel, per m (as the vertical
+    run's gains), from a second exact solve at those two travels."""
+
+    map: engine.MapResult
+    ends: engine.MapResult
+
+    def to_dict(self) -> dict:
+        chars = self.ends.characteristics
+        span = 2 * GAIN_TRAVEL_MM / 1000.0
+        gains = {key: [None if not np.isfinite(g) else float(g) for g in (chars[key][:, 1] - chars[key][:, 0]) / span]
+                 for key in chars}
+        return {**self.map.to_dict(), "gains": gains}
+
+
+def bump_steer_map(design: engine.Design) -> MapRun:
+    """The bump-steer map of ``design`` and its gains at the same rack positions."""
+    res = engine.bump_steer_map(design)
+    g = GAIN_TRAVEL_MM
+    return MapRun(res, engine.bump_steer_map(design, travel_mm=[-g, g], rack_mm=res.rack_mm))
+
+
 #: How each run kind is solved: kind -> f(design, steering mode) -> engine result.
 SOLVERS = {"vertical": lambda design, mode: engine.vertical(design),
-           "steering": lambda design, mode: engine.steering(design, mode=mode)}
+           "steering": lambda design, mode: engine.steering(design, mode=mode),
+           "roll": lambda design, mode: engine.roll(design),
+           "map": lambda design, mode: bump_steer_map(design)}
 
 
 @dataclass
@@ -90,11 +120,26 @@ def read_specs(table: HardpointTable, cells: Cells, source: str) -> list[SheetSp
 
 def input_design(cells: Cells) -> tuple[InputData, engine.Design]:
     """Input's data and the engine's design built from it; errors name Input's cells."""
-    data = read_input(cells.grid(INPUT))
+    grid = cells.grid(INPUT)
+    data = read_input(grid)
     try:
         return data, engine.load_design(data.design_dict())
     except engine.DesignError as exc:
-        raise WorkbookError(f"{INPUT}: {exc}") from None
+        raise WorkbookError(input_error(exc, grid)) from None
+
+
+_SETTING = re.compile(r"^settings? (\w+)")
+
+
+def input_error(error: engine.DesignError, grid: Grid) -> str:
+    """The engine's message about Input's design, naming the cell of the setting it is
+    about ("Input!B24 (roll_deg): 20 must be ..."), else the sheet."""
+    text = str(error)
+    match = _SETTING.match(text)
+    found = raw_settings(grid).get(match.group(1)) if match else None
+    if found is None:
+        return f"{INPUT}: {text}"
+    return f"{INPUT}!{found[1]} ({match.group(1)}){text[match.end():]}"
 
 
 def check_run_input(comment: str, cells: Cells) -> None:
@@ -124,7 +169,8 @@ def _changes(kind: str, cells: Cells, figure: Figure, frame: str, settings: dict
 
 def run_outcome(kind: str, comment: str, cells: Cells, finished: datetime,
                 mode: str | None = None) -> RunOutcome:
-    """Vertical or Steering: solve Input's design; its run sheet and the updated figure sheet.
+    """A run of ``kind`` (vertical, steering, roll, map): solve Input's design; its run
+    sheet and the updated figure sheet.
 
     ``mode``: the steering mode (default: Input's ``steer_mode``). An empty ``comment``
     becomes the list of changes since the previous run of the same kind.
@@ -138,7 +184,7 @@ def run_outcome(kind: str, comment: str, cells: Cells, finished: datetime,
         res = SOLVERS[kind](design, mode)
         seconds = time.perf_counter() - start
     except engine.DesignError as exc:
-        raise WorkbookError(f"{INPUT}: {exc}") from None
+        raise WorkbookError(input_error(exc, cells.grid(INPUT))) from None
     result = res.to_dict()
     names = {row.code: row.name for row in data.table.rows}
     words = {"frame": data.frame, "steer_mode": mode}
@@ -156,7 +202,7 @@ def run_outcome(kind: str, comment: str, cells: Cells, finished: datetime,
         result=result, previous=previous, changes=changes,
     )
     figure.runs.append(RunEntry(run.name, comment, False, f"{finished:%Y-%m-%d}"))
-    steps = len(result["residual_mm"])
+    steps = len(run.steps["residual_mm"])
     stopped = result.get("stopped")
     summary = f"{run.name}: {kind} run, {steps} steps" + (f"; stopped early: {stopped['reason']}" if stopped else "")
     return RunOutcome(run.name, [run_sheet_spec(run), figure_spec(figure)], summary, seconds, steps, stopped)
@@ -167,8 +213,8 @@ def figure_kind(sheet: str) -> str:
     for kind, name in FIGURE_SHEETS.items():
         if name == sheet:
             return kind
-    raise WorkbookError(f"'{sheet}' is not a figure sheet: select '{FIGURE_SHEETS['vertical']}' "
-                        f"or '{FIGURE_SHEETS['steering']}' first")
+    names = [f"'{name}'" for name in FIGURE_SHEETS.values()]
+    raise WorkbookError(f"'{sheet}' is not a figure sheet: select {', '.join(names[:-1])} or {names[-1]} first")
 
 
 def plot_spec(kind: str, cells: Cells, names: list[str] | None = None) -> SheetSpec:

@@ -4,7 +4,9 @@
     suskin read TEMPLATE TOOL
     suskin vertical TOOL [--comment TEXT]
     suskin steering TOOL [--comment TEXT] [--steer-mode ground|thesis]
-    suskin plot TOOL [--figure vertical|steering] [--runs NAME ...] [--delete]
+    suskin roll TOOL [--comment TEXT]
+    suskin map TOOL [--comment TEXT]
+    suskin plot TOOL [--figure vertical|steering|roll|map] [--runs NAME ...] [--delete]
     suskin export TOOL TEMPLATE [--comment TEXT]
     suskin solve DESIGN.json --analysis vertical|steering|roll|map|sensitivity [--steer-mode ...] --json
     suskin solve DESIGN.json --targets TARGETS.json --json
@@ -46,10 +48,11 @@ def _run_summary(run: commands.RunResult) -> str:
 
 def _cmd_run(args) -> None:
     start = time.perf_counter()
-    numbers = iter(range(1, 6))  # read, vertical, steering, figures, save
+    total = 3 + len(commands.RUN_ORDER)      # read, every run, figures, save
+    numbers = iter(range(1, total + 1))
 
     def progress(step: str) -> None:
-        _say(f"[{next(numbers)}/5] {step}")
+        _say(f"[{next(numbers)}/{total}] {step}")
 
     runs = commands.run_command(args.template, args.output, args.comment, args.steer_mode,
                                 progress)
@@ -70,6 +73,14 @@ def _cmd_vertical(args) -> None:
 
 def _cmd_steering(args) -> None:
     _say(_run_summary(commands.steering_command(args.tool, args.comment, args.steer_mode)))
+
+
+def _cmd_roll(args) -> None:
+    _say(_run_summary(commands.roll_command(args.tool, args.comment)))
+
+
+def _cmd_map(args) -> None:
+    _say(_run_summary(commands.map_command(args.tool, args.comment)))
 
 
 def _cmd_plot(args) -> None:
@@ -136,7 +147,7 @@ def build_parser() -> argparse.ArgumentParser:
                        help="ground: contact centre held at ground height; thesis: the "
                             "thesis's constraint set (default: Input's steer_mode, ground)")
 
-    p = sub.add_parser("run", help="read + vertical + steering + figures into a new workbook")
+    p = sub.add_parser("run", help="read + vertical + steering + roll + map + figures into a new workbook")
     p.add_argument("template", nargs="?", type=Path,
                    help="CEVT template (default: the bundled synthetic example)")
     p.add_argument("-o", "--output", type=Path, required=True, help="results workbook (.xlsx)")
@@ -150,7 +161,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_read)
 
     for name, func, help_text in (("vertical", _cmd_vertical, "vertical (wheel travel) run"),
-                                  ("steering", _cmd_steering, "steering (rack travel) run")):
+                                  ("steering", _cmd_steering, "steering (rack travel) run"),
+                                  ("roll", _cmd_roll, "roll (both wheels, opposite travel) run"),
+                                  ("map", _cmd_map, "bump-steer map (wheel travel x rack positions)")):
         p = sub.add_parser(name, help=help_text + " of Input's design onto a new run sheet")
         p.add_argument("tool", type=Path)
         comment(p)
@@ -163,9 +176,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--runs", nargs="+", metavar="NAME",
                    help="plot exactly these runs (sets the Plot flags), e.g. '13 05 01 v'")
     p.add_argument("--figure", choices=tuple(FIGURE_KINDS),
-                   help="redraw only this figure sheet (default: both, or those listing --runs)")
+                   help="redraw only this figure sheet (default: all, or those listing --runs)")
     p.add_argument("--delete", action="store_true",
-                   help="clear the Plot flags and figures (of --figure, else of both)")
+                   help="clear the Plot flags and figures (of --figure, else of all)")
     p.set_defaults(func=_cmd_plot)
 
     p = sub.add_parser("export", help="Input hardpoints into the template's next free columns")

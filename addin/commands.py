@@ -4,9 +4,11 @@
 ``read_command``               template hardpoints -> Input (creates the tool file)
 ``vertical_command``           Input -> engine.vertical -> new run sheet
 ``steering_command``           Input -> engine.steering -> new run sheet
+``roll_command``               Input -> engine.roll (both wheels) -> new run sheet
+``map_command``                Input -> engine.bump_steer_map -> new run sheet
 ``plot_command``               flagged (or named) runs -> figure sheets
 ``export_command``             Input hardpoints -> template (lossless, addin.templateio.export)
-``run_command``                read + vertical + steering + plot into a new file
+``run_command``                read + vertical + steering + roll + map + plot into a new file
 =============================  =================================================
 
 Every command holds the workbook's lock (``addin.safe_write``) while it loads the workbook,
@@ -41,6 +43,7 @@ EXAMPLE_TEMPLATE = TEMPLATES / "example_template.xlsx"
 TOOL_XLSM = TEMPLATES / "SuspensionKinematics.xlsm"   # built by python -m addin.build
 TOOL_SUFFIXES = (".xlsx", ".xlsm")
 STEER_MODES = tuple(engine.STEER_MODES)   # "ground", "thesis"
+RUN_ORDER = ("vertical", "steering", "roll", "map")     # the runs of ``suskin run``
 
 Progress = Callable[[str], None]
 
@@ -132,8 +135,8 @@ def snapshot(wb: Workbook) -> actions.Cells:
 
 def add_run(wb: Workbook, kind: str, comment: str = "", mode: str | None = None,
             clock: Callable[[], datetime] = datetime.now) -> RunResult:
-    """Solve Input's design (``kind`` vertical or steering), add its run sheet and list it
-    on its figure sheet - the same layouts as the Vertical/Steering buttons draw.
+    """Solve Input's design (``kind`` vertical, steering, roll or map), add its run sheet
+    and list it on its figure sheet - the same layouts as the buttons of that name draw.
     ``mode``: steering mode (default: Input's steer_mode setting)."""
     outcome = actions.run_outcome(kind, comment, snapshot(wb), clock(), mode)
     for spec in outcome.specs:
@@ -194,6 +197,18 @@ def steering_command(tool: Path, comment: str = "", mode: str | None = None,
     return _add_run_command(tool, "steering", comment, mode, clock)
 
 
+def roll_command(tool: Path, comment: str = "",
+                 clock: Callable[[], datetime] = datetime.now) -> RunResult:
+    """``suskin roll``: a roll run (both wheels, opposite travel) onto a new run sheet."""
+    return _add_run_command(tool, "roll", comment, "ground", clock)
+
+
+def map_command(tool: Path, comment: str = "",
+                clock: Callable[[], datetime] = datetime.now) -> RunResult:
+    """``suskin map``: a bump-steer map (wheel travel x rack positions) onto a new run sheet."""
+    return _add_run_command(tool, "map", comment, "ground", clock)
+
+
 def _add_run_command(tool: Path, kind: str, comment: str, mode: str,
                      clock: Callable[[], datetime]) -> RunResult:
     """Load, solve, add the run sheet, save - holding the tool's lock throughout, so a
@@ -227,7 +242,8 @@ def export_command(tool: Path, template: Path, comment: str = "",
 def run_command(template: Path | None, output: Path, comment: str = "",
                 mode: str | None = None, progress: Progress = _quiet,
                 clock: Callable[[], datetime] = datetime.now) -> list[RunResult]:
-    """``suskin run``: read + vertical + steering + figures into a new results workbook.
+    """``suskin run``: read + every run kind (vertical, steering, roll, map) + figures into a
+    new results workbook.
 
     Every input is checked before the first progress line: the output file, the
     template, the design and the comment; a bad one raises WorkbookError alone.
@@ -246,7 +262,7 @@ def run_command(template: Path | None, output: Path, comment: str = "",
     actions.check_run_input(comment, snapshot(wb))
     progress(f"read {len(table.rows)} hardpoints from {template.name}")
     runs = []
-    for kind in ("vertical", "steering"):
+    for kind in RUN_ORDER:
         progress(f"{kind} run")
         runs.append(add_run(wb, kind, comment, mode=mode, clock=clock))
     progress("figures")

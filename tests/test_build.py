@@ -176,7 +176,7 @@ def test_buttons_sit_where_the_sheet_specs_put_them_and_run_existing_macros(buil
     for b in build.tool_buttons():
         expected.setdefault(b.sheet, []).append((b.label, b.macro))
     assert buttons == expected
-    assert [label for label, _ in buttons["Input"]] == ["Read", "Vertical", "Steering", "Export"]
+    assert [label for label, _ in buttons["Input"]] == ["Read", "Vertical", "Steering", "Roll", "Map", "Export"]
     assert [label for label, _ in buttons["Vertical figure"]] == ["Plot", "Delete"]
     subs = public_subs(modules_of(built["xlsm"])["SuspensionButtons"])
     for sheet, items in buttons.items():
@@ -245,7 +245,7 @@ def test_each_button_sits_where_its_anchor_says_and_in_view_on_a_small_screen(bu
             assert top == pytest.approx(row_px(r0) + dy0) and top + height == pytest.approx(row_px(r1) + dy1)
             assert left + width <= 1300 and top + height <= 450, (sheet, left, top)
             checked += 1
-    assert checked == 4 + 2 + 2
+    assert checked == 6 + 2 * 4         # Input; Plot and Delete on each figure sheet
 
 
 def test_input_cells_carry_validation_and_the_input_style(built):
@@ -270,7 +270,8 @@ def test_ribbon_tab_controls_call_the_callback_with_tags_it_handles(built):
     tab = ribbon.find(f"{ns}ribbon/{ns}tabs/{ns}tab")
     assert tab.get("label") == "Suspension"
     controls = [e for e in tab.iter(ns + "button")]
-    assert [c.get("tag") for c in controls] == ["read", "export", "vertical", "steering", "plot", "delete"]
+    assert [c.get("tag") for c in controls] == ["read", "export", "vertical", "steering", "roll", "map",
+                                                "plot", "delete"]
     vba = modules_of(built["xlam"])
     cases = dict(re.findall(r'Case "(\w+)": (\w+)', vba["SuspensionRibbon"]))
     buttons_subs = public_subs(vba["SuspensionButtons"])

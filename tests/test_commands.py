@@ -20,9 +20,11 @@ from test_template import TEMPLATE
 from xlsx_inspect import charts_by_sheet
 
 STANDIN = Path(__file__).resolve().parent.parent.parent / "shared" / "reference" / "thesis_standin.json"
-VERTICAL_CHARTS, STEERING_CHARTS = 10, 9
+VERTICAL_CHARTS, STEERING_CHARTS = 10, 10
 STEERING_SERIES = [2, 2] + [1] * (STEERING_CHARTS - 2)   # inner/outer; inner/ideal
-FIXED_SHEETS = ["Cover", "Input", "Vertical figure", "Steering figure"]
+ROLL_SERIES = [2, 2, 1, 1, 2, 1, 2, 2, 2]                # left and right wheel (the tracks: two)
+MAP_SERIES = [5] * 6                                     # one line per rack position
+FIXED_SHEETS = ["Cover", "Input", "Vertical figure", "Steering figure", "Roll figure", "Map figure"]
 
 
 def digest(path: Path) -> str:
@@ -45,7 +47,7 @@ def tool(tmp_path, template):
 
 def run_sheets(path):
     return [n for n in openpyxl.load_workbook(path, read_only=True).sheetnames
-            if re.fullmatch(r"\d\d \d\d \d\d [vs]\d*", n)]
+            if re.fullmatch(r"\d\d \d\d \d\d [vsrm]\d*", n)]
 
 
 def series_counts(path):
@@ -146,13 +148,18 @@ def test_runs_finishing_in_the_same_second_get_unique_names(tool):
 def test_run_is_the_main_job(tmp_path, capsys):
     out = tmp_path / "results.xlsx"
     assert main(["run", "-o", str(out), "--comment", "example"]) == 0
-    v, s = run_sheets(out)
+    v, s, r, m = run_sheets(out)
+    assert [v[-1], s[-1], r[-1], m[-1]] == ["v", "s", "r", "m"]
     counts = series_counts(out)
     assert counts[v] == counts["Vertical figure"] == [1] * VERTICAL_CHARTS
     assert counts[s] == counts["Steering figure"] == STEERING_SERIES
+    assert counts[r] == counts["Roll figure"] == ROLL_SERIES
+    assert counts[m] == counts["Map figure"] == MAP_SERIES
     err = capsys.readouterr().err.splitlines()
-    assert err[0] == "[1/5] read 21 hardpoints from example_template.xlsx"
-    assert err[-1].startswith(f"done: 2 runs, figures plotted, {out} written in ")
+    assert err[:7] == ["[1/7] read 21 hardpoints from example_template.xlsx", "[2/7] vertical run",
+                       "[3/7] steering run", "[4/7] roll run", "[5/7] map run", "[6/7] figures",
+                       "[7/7] saving results.xlsx"]
+    assert err[-1].startswith(f"done: 4 runs, figures plotted, {out} written in ")
     assert openpyxl.load_workbook(out)["Vertical figure"]["B7"].value == 1
 
 

@@ -72,7 +72,7 @@ def run_python_calls(code: str) -> list[tuple[str, str, int]]:
 def test_every_run_python_command_names_a_python_function_that_exists(vba, kind):
     ours = build.XLSM_MODULES if kind == "xlsm" else build.XLAM_MODULES
     calls = [call for name in ours for call in run_python_calls(vba[kind][name])]
-    assert {f for _, f, _ in calls} == {"read", "vertical", "steering", "export", "plot", "delete"}
+    assert {f for _, f, _ in calls} == {"read", "vertical", "steering", "roll", "map", "export", "plot", "delete"}
     for module_name, function, arguments in calls:
         function_object = getattr(importlib.import_module(module_name), function)
         assert callable(function_object)

@@ -42,7 +42,7 @@ def test_charts_and_all_their_series_survive_libreoffice(results, tmp_path):
     converted = convert(results, "xlsx:Calc MS Excel 2007 XML", back)
     ours, theirs = charts_by_sheet(results), charts_by_sheet(converted)
     assert set(theirs) == set(ours)
-    assert sum(len(c) for c in ours.values()) == 2 * (10 + 9)
+    assert sum(len(c) for c in ours.values()) == 2 * (10 + 10 + 9 + 6)   # vertical, steering, roll, map
     for sheet, charts in ours.items():
         assert [c.series for c in theirs[sheet]] == [c.series for c in charts], sheet
         assert [c.title for c in theirs[sheet]] == [c.title for c in charts], sheet
@@ -67,15 +67,16 @@ def pages(results, tmp_path_factory):
 
 def test_results_print_on_few_pages(results, pages):
     """suskin run -o results.xlsx: Cover and Input one page each, a figure sheet one,
-    a run sheet two (charts; design values and the per-step table). It was 97."""
+    a run sheet two (charts; design values and the per-step table), for every run kind
+    (vertical, steering, roll, map). It was 97."""
     names = openpyxl.load_workbook(results, read_only=True).sheetnames
-    runs = [n for n in names if re.fullmatch(r"\d\d \d\d \d\d [vs]", n)]
+    runs = [n for n in names if re.fullmatch(r"\d\d \d\d \d\d [vsrm]", n)]
     heads = [next((line.strip() for line in text.splitlines() if line.strip()), "") for text in pages]
-    expected = ["Suspension kinematics", "Input", "Vertical figure", "Steering figure"]
+    expected = ["Suspension kinematics", "Input", "Vertical figure", "Steering figure", "Roll figure", "Map figure"]
+    kinds = {"v": "Vertical", "s": "Steering", "r": "Roll", "m": "Map"}
     for run in runs:
-        kind = "Vertical" if run.endswith("v") else "Steering"
-        expected += [f"{kind} run {run}", f"{run}: design values and per-step results"]
-    assert len(pages) == len(expected) == 8
+        expected += [f"{kinds[run[-1]]} run {run}", f"{run}: design values and per-step results"]
+    assert len(runs) == 4 and len(pages) == len(expected) == 14
     for head, start in zip(heads, expected):
         assert head.startswith(start), (head, start)
 
@@ -85,11 +86,17 @@ def test_no_cell_prints_as_hashes(pages):
     for number, text in enumerate(pages, start=1):
         assert "###" not in text, f"page {number}"
     # the table headers print whole (wrapped), with their units
-    steps = pages[5]
-    for header in ("Wheel travel [mm]", "Roll centre height [mm]", "Constraint residual [mm]",
-                   "Wheel centre X displacement [mm]", "Caster trail [mm]"):
-        words = header.split()
-        assert all(word in steps for word in words), header
+    def printed(kind):
+        return next(p for p in pages if re.match(rf"\s*\d\d \d\d \d\d {kind}: design values", p))
+    for kind, headers in (("v", ("Wheel travel [mm]", "Roll centre height [mm]", "Constraint residual [mm]",
+                                 "Wheel centre X displacement [mm]", "Caster trail [mm]")),
+                          ("r", ("Roll angle [deg]", "Camber to ground, left wheel [deg]", "Roll steer",
+                                 "Roll centre lateral position [mm]", "Gain per deg of roll")),
+                          ("m", ("Toe change, rack \u221282.6 mm [deg]", "Toe, rack 41.3 mm", "At bump +80 mm",
+                                 "Gain per m travel"))):
+        steps = printed(kind)
+        for header in headers:
+            assert all(word in steps for word in header.split()), (kind, header)
 
 
 def test_exported_template_opens_in_libreoffice_with_picture_and_notes(tmp_path):

@@ -130,7 +130,8 @@ def test_design_values_are_the_design_and_sit_next_to_the_gains(tool):
     assert at["anti_dive_pct"] == "needs CoG, brake"
     assert "cog_height_mm" in design.plus["anti_dive_pct"]
     steering = read_keyed_table(sheet_grid(tool["13 06 30 s"]), DESIGN_MARKER)
-    assert [h for _, h in steering.columns] == ["At design", "At rack -82.6 mm", "At rack +82.6 mm"]
+    # a minus sign, not a hyphen, so that the header does not break after it
+    assert [h for _, h in steering.columns] == ["At design", "At rack \u221282.6 mm", "At rack +82.6 mm"]
     assert steering.values["design"]["steer_inner_deg"] == pytest.approx(0.0, abs=1e-9)
     assert steering.values["max"]["steer_inner_deg"] > steering.values["max"]["steer_outer_deg"] > 20
 
@@ -354,7 +355,7 @@ def test_rebuilt_charts_equal_the_charts_drawn_from_the_spec(saved, tmp_path):
     assert {k: [(c.title, c.series, c.refs) for c in v] for k, v in saved_charts.items()} == \
         {k: [(c.title, c.series, c.refs) for c in v] for k, v in resaved.items()}
     assert chart_axes(saved) == chart_axes(tmp_path / "again.xlsx")
-    assert len(saved_charts["13 05 01 v"]) == 10 and len(saved_charts["13 06 30 s"]) == 9
+    assert len(saved_charts["13 05 01 v"]) == 10 and len(saved_charts["13 06 30 s"]) == 10
 
 
 def test_axes_with_round_units():
@@ -416,7 +417,8 @@ def test_a_new_run_kind_is_a_few_lines_of_data(monkeypatch, tmp_path):
     spec = run_sheet_spec(run)
     assert spec.name == "09 00 00 r"
     rch, toe = spec.charts
-    assert (rch.x.lo, rch.x.hi, rch.design_x) == (-3.0, 3.0, 0.0) and rch.x.title == "Roll angle [deg]"
+    assert (rch.x.lo, rch.x.hi, rch.design_x) == (-3.0, 3.0, 0.0)
+    assert rch.x.title == "Roll angle [deg], + left side up"
     assert rch.title == "Roll centre height\n99.8 mm at design"
     assert [s.name for s in toe.series] == ["rack -20", "rack 20"] and toe.show_legend
     assert toe.y.title == "Toe [deg], + toe-in"

@@ -63,8 +63,10 @@ def test_characteristics_between_steps_are_solved_exactly(ranges, design):
     travel = np.array([-55.5, -12.3, 0.0, 7.7, 41.0])
     exact = engine.sweep(design, travel_mm=travel, rack_mm=0.0)   # pose characteristics, solved there
     for key in ("camber_deg", "toe_deg", "track_mm", "wc_x_mm", "kpi_deg", "caster_deg"):
+        sign = -1.0 if key == "wc_x_mm" else 1.0     # in the settings' frame, CEVT: X rearward
         for t, want in zip(travel, exact.characteristics[key]):
-            assert udf.SK_CHAR(hardpoints, settings, key, float(t)) == pytest.approx(float(want), abs=1e-9), (key, t)
+            assert udf.SK_CHAR(hardpoints, settings, key, float(t)) == pytest.approx(sign * float(want), abs=1e-9), \
+                (key, t)
     for key in ("rch_mm", "ir", "anti_dive_tan"):   # rate characteristics, against the engine
         want = engine.vertical(design, travel_mm=[7.7]).characteristics[key][0]
         assert udf.SK_CHAR(hardpoints, settings, key, 7.7) == pytest.approx(float(want), abs=1e-9)
@@ -136,9 +138,9 @@ def test_bad_arguments_give_error_values(ranges):
     assert udf.SK_CHAR(hardpoints, settings, "camber_deg", None) == "#VALUE! travel_mm is empty"
     assert udf.SK_CHAR(hardpoints, settings, "camber_deg", "up") == "#VALUE! travel_mm 'up' is not a number"
     assert udf.SK_CHAR(hardpoints, settings, "camber_deg", 500.0).startswith(
-        "#N/A travel 500 mm is outside the solved range -110..80 mm")
+        "#N/A wheel travel 500 mm is outside the solved range -110..80 mm")
     assert udf.SK_GAIN(hardpoints, settings, "anti_dive_pct").startswith("#N/A gain anti_dive_pct is not available")
-    assert udf.SK_SWEEP(hardpoints, settings, None, "roll").startswith("#VALUE! analysis: 'roll'")
+    assert udf.SK_SWEEP(hardpoints, settings, None, "sideways").startswith("#VALUE! analysis: 'sideways' is not one of")
 
 
 def test_solved_sweeps_are_cached_by_their_inputs(ranges, monkeypatch):
@@ -172,3 +174,107 @@ def test_cache_is_bounded(ranges, monkeypatch):
     for bump in (60.0, 65.0, 70.0, 75.0, 80.0):
         udf.SK_GAIN(hardpoints, _with(settings, "bump_mm", 1, bump), "camber_deg")
     assert len(udf._cache) == 3
+
+
+# --- roll, the bump-steer map and the steering package ------------------------------------
+
+CEVT_FLIP = -1.0      # the settings' frame is cevt: X rearward, Y right (ISO turned about Z)
+
+
+def test_roll_values_are_the_engines_and_mirror_between_steps(ranges, design):
+    hardpoints, settings = ranges
+    res = engine.roll(design)
+    i = int(np.flatnonzero(res.roll_deg == 3.0)[0])
+    char = lambda key, phi: udf.SK_CHAR(hardpoints, settings, key, phi, "roll")  # noqa: E731
+    assert char("camber_ground_left_deg", 3.0) == float(res.characteristics["camber_ground_left_deg"][i])
+    assert char("rc_y_mm", 3.0) == CEVT_FLIP * float(res.characteristics["rc_y_mm"][i])   # + right in CEVT
+    half_track = char("track_ground_mm", 0.0) / 2       # -(T/2) tan(phi), T: contact-centre track
+    assert char("travel_left_mm", 3.0) == pytest.approx(-half_track * np.tan(np.radians(3.0)), rel=1e-12)
+    # between steps: solved exactly; the left wheel at +phi is the right one at -phi
+    for key in ("camber_ground", "toe", "camber"):
+        assert char(f"{key}_left_deg", 1.234) == pytest.approx(char(f"{key}_right_deg", -1.234), abs=1e-9)
+    assert char("rch_mm", 1.234) == pytest.approx(char("rch_mm", -1.234), abs=1e-9)
+    assert char("rc_y_mm", 1.234) == pytest.approx(-char("rc_y_mm", -1.234), abs=1e-9)
+    assert char("rch_mm", 0.0) == pytest.approx(float(engine.vertical(design).characteristics["rch_mm"][
+        list(engine.vertical(design).travel).index(0.0)]), abs=1e-9)
+    assert char("rch_mm", 3.5).startswith("#N/A roll angle 3.5 deg is outside the solved range -3..3 deg")
+
+
+def test_single_values_of_roll_and_steering(ranges, design):
+    hardpoints, settings = ranges
+    roll = engine.roll(design).gains
+    assert udf.SK_GAIN(hardpoints, settings, "camber_ground_left_deg", "roll") == roll["camber_ground_left_deg"]
+    assert udf.SK_GAIN(hardpoints, settings, "rc_y_mm", "roll") == CEVT_FLIP * roll["rc_y_mm"]
+    steer_pct = udf.SK_GAIN(hardpoints, settings, "roll_steer_pct", "roll")
+    assert steer_pct == pytest.approx(100 * udf.SK_GAIN(hardpoints, settings, "steer_mean_deg", "roll"))
+    package = engine.steering(design).summary
+    assert udf.SK_GAIN(hardpoints, settings, "rack_gain_deg_per_mm", "steering") == \
+        CEVT_FLIP * package["rack_gain_deg_per_mm"]          # per mm of rack to +Y, the right in CEVT
+    assert udf.SK_GAIN(hardpoints, settings, "left_lock_radius_mm", "steering") == package["left_lock_radius_mm"]
+    assert udf.SK_GAIN(hardpoints, settings, "steering_ratio", "steering").startswith("#N/A gain steering_ratio")
+    assert udf.SK_GAIN(hardpoints, settings, "toe_deg", "map").startswith("#VALUE! the map run has no single values")
+
+
+def test_steering_values_at_and_between_steps(ranges, design):
+    hardpoints, settings = ranges
+    res = engine.steering(design)
+    i = 10
+    char = lambda key, rack: udf.SK_CHAR(hardpoints, settings, key, rack, "steering")  # noqa: E731
+    cevt = -float(res.travel[i])                                         # ISO rack -x = CEVT +x
+    assert char("steer_left_deg", cevt) == float(res.characteristics["steer_left_deg"][i])
+    assert char("turning_radius_mm", 0.0).startswith("#N/A turning_radius_mm is not defined at 0 mm")
+    # between steps: the pose the general sweep solves with the contact centre held (ground mode)
+    held = engine.sweep(design, rack_mm=np.array([-10.0]), hold="ground")
+    for key in ("camber_deg", "toe_deg", "kpi_deg"):
+        assert char(key, 10.0) == pytest.approx(float(held.characteristics[key][0]), abs=1e-9)
+
+
+def test_map_values_at_and_between_grid_points(ranges, design):
+    hardpoints, settings = ranges
+    res = engine.bump_steer_map(design)
+    r, t = int(np.flatnonzero(np.isclose(res.rack_mm, 41.3))[0]), int(np.flatnonzero(res.travel_mm == 80.0)[0])
+    char = lambda key, travel, rack: udf.SK_CHAR(hardpoints, settings, key, travel, "map", rack)  # noqa: E731
+    assert char("toe_deg", 80.0, -41.3) == float(res.characteristics["toe_deg"][r, t])   # rack in CEVT
+    # off the grid: the rack set at design height, then wheel travel with the rack held
+    held = engine.sweep(design, travel_mm=np.array([7.7]), rack_mm=-20.0, hold="wheel_centre")
+    for key in ("toe_deg", "camber_deg", "caster_deg"):
+        assert char(key, 7.7, 20.0) == pytest.approx(float(held.characteristics[key][0]), abs=1e-9)
+    assert char("toe_deg", 7.7, None) == "#VALUE! rack_mm is empty"
+    assert char("toe_deg", 7.7, 90.0).startswith("#N/A rack 90 mm is beyond the rack travel 82.6 mm")
+    table = udf.SK_SWEEP(hardpoints, settings, [["toe_deg"]], "map")
+    assert table[0] == ["rack_mm", "travel_mm", "toe_deg"]
+    assert len(table) == 1 + len(res.rack_mm) * len(res.travel_mm)
+    racks = [row[0] for row in table[1:]]
+    assert racks == sorted(racks) and racks[0] == -82.6        # in CEVT, ordered by rack then travel
+    first = [row for row in table[1:] if row[0] == -82.6]
+    assert [row[2] for row in first] == [float(v) for v in res.characteristics["toe_deg"][-1]]   # ISO +82.6
+
+
+def test_new_settings_are_read_and_checked(ranges, design):
+    hardpoints, settings = ranges
+    contact = _with(settings, "travel_at", 1, "contact_patch")
+    assert udf.SK_GAIN(hardpoints, contact, "camber_deg") != udf.SK_GAIN(hardpoints, settings, "camber_deg")
+    assert udf.SK_GAIN(hardpoints, contact, "camber_deg") == pytest.approx(engine.vertical(engine.load_design(
+        {**design.to_dict(), "settings": {**design.to_dict()["settings"], "travel_at": "contact_patch"}})).gains["camber_deg"])
+    three = _with(settings, "map_rack_mm", 1, "-40, 0, 40")
+    table = udf.SK_SWEEP(hardpoints, three, [["toe_deg"]], "map")
+    assert sorted({row[0] for row in table[1:]}) == [-40.0, 0.0, 40.0]
+    old = [row for row in settings if not any(k in row for k in ("travel_at", "roll_deg", "roll_steps",
+                                                                "map_rack_mm", "tyre_width_mm",
+                                                                "rack_travel_per_rev_mm"))]
+    assert udf.SK_GAIN(hardpoints, old, "camber_deg", "roll").startswith("#VALUE! gain 'camber_deg'")  # defaults
+    assert isinstance(udf.SK_GAIN(hardpoints, old, "rch_mm", "roll"), float)
+
+
+@pytest.mark.parametrize("key, value, message", [
+    ("roll_deg", 20.0, "#VALUE! setting roll_deg: 20 must be greater than 0 and at most 15 deg"),
+    ("roll_deg", 0.0, "#VALUE! setting roll_deg: 0 must be greater than 0"),
+    ("map_rack_mm", " ; ", "#VALUE! setting map_rack_mm is empty: give at least one rack position"),
+    ("map_rack_mm", "-40, 100", "#VALUE! setting map_rack_mm: 100 mm is beyond the rack travel"),
+    ("travel_at", "hub", "#VALUE! setting travel_at: 'hub' is not one of wheel_centre, contact_patch"),
+])
+def test_bad_new_settings_give_an_error_value_naming_the_setting(ranges, key, value, message):
+    hardpoints, settings = ranges
+    bad = _with(settings, key, 1, value)
+    assert udf.SK_CHAR(hardpoints, bad, "rch_mm", 0.0, "roll").startswith(message)
+    assert udf.SK_SWEEP(hardpoints, bad, None, "map").startswith(message)

@@ -42,6 +42,7 @@ XLAM_NAME = f"{PROJECT_NAME}.xlam"
 
 #: headless command of a ButtonSpec -> the VBA macro its form button runs
 BUTTON_MACROS = {"read": "SK_Read", "vertical": "SK_Vertical", "steering": "SK_Steering",
+                 "roll": "SK_Roll", "map": "SK_Map",
                  "export": "SK_Export", "plot": "SK_Plot", "delete": "SK_Delete"}
 XLSM_MODULES = ("SuspensionButtons", "xlwings_udfs")
 XLAM_MODULES = ("SuspensionButtons", "SuspensionRibbon", "xlwings_udfs")

@@ -50,6 +50,16 @@ def steering(comment: str = "") -> None:
     _button("Steering", lambda book: _run(book, "steering", comment))
 
 
+def roll(comment: str = "") -> None:
+    """Roll: solve both wheels in roll and add the run sheet."""
+    _button("Roll", lambda book: _run(book, "roll", comment))
+
+
+def map(comment: str = "") -> None:  # noqa: A001 - the button's name, as `suskin map`
+    """Map: solve the bump-steer map and add the run sheet."""
+    _button("Map", lambda book: _run(book, "map", comment))
+
+
 def plot() -> None:
     """Plot: redraw the active figure sheet for its flagged runs."""
     def work(book: xw.Book) -> str:

@@ -8,15 +8,28 @@ Input sheet lays them out:
   column is read too) or bare rows of four cells ``code, x, y, z``. Codes are ``hp<n>``;
   rows without a code are skipped.
 * ``settings``: rows holding a setting key (``bump_mm``, ``frame``, ...) and its value
-  in the second column of the range: ``Input!A7:D21`` (label, value, unit, key) or
+  in the second column of the range: ``Input!A6:D28`` (label, value, unit, key) or
   two-column ``key, value`` rows. The hardpoint frame is the ``frame`` setting
-  (default ``cevt``, as in the CEVT template).
+  (default ``cevt``, as in the CEVT template); ``map_rack_mm`` is read in that frame
+  and the settings added after the first release (``travel_at``, ``roll_deg``, ...)
+  may be left out of the range (their defaults apply).
+* ``analysis``: ``vertical`` (blank), ``steering``, ``roll`` or ``map``; the x of
+  SK_CHAR is the wheel travel (vertical, map: mm, + bump), the rack travel (steering,
+  mm) or the roll angle (roll, deg, + the body's left side up); the map also takes the
+  rack position. SK_GAIN gives a run's single values: the vertical gains (per m), the
+  roll coefficients (per deg, and ``roll_steer_pct``) or the steering package
+  (``rack_gain_deg_per_mm``, ``left_lock_radius_mm``, ...).
+
+Every number in and out is in the frame of the settings, as on the sheets: a component
+along X or Y (``wc_x_mm``, ``rc_y_mm``, rack travel and rack positions, the rack gain)
+has the sign of that frame's axis (``addin.sheets.kinds``).
 
 Bad input gives an Excel-style error text naming the problem, e.g.
 ``"#VALUE! hp7: y is not a number"``; a value the engine leaves undefined or a travel
-outside the solved range gives ``"#N/A ..."``. Solved sweeps are cached by their inputs
+outside the solved range gives ``"#N/A ..."``. Solved runs are cached by their inputs
 (the raw cell values), so recalculating a sheet of these functions solves each distinct
-design once; a repeated call only looks the result up.
+design once; a repeated call only looks the result up; a point between a run's steps is
+solved exactly, once.
 """
 
 from __future__ import annotations
@@ -30,17 +43,18 @@ import xlwings as xw
 
 import engine
 from engine.errors import finite_number, quoted
-from addin.sheets.kinds import X_KEYS
-from addin.sheets.toolbook import FRAMES, SETTINGS, STEER_MODES
+from addin.sheets.kinds import X_KEYS, quantity
+from addin.sheets.toolbook import ADDED_LATER, FRAMES, SETTINGS, STEER_MODES, rack_positions_iso
 
 CACHE_SIZE = 64
-ANALYSES = ("vertical", "steering")
+ANALYSES = ("vertical", "steering", "roll", "map")
 
 _CODE = re.compile(r"^\s*(hp\d+)\s*$", re.IGNORECASE)
 _AXIS = re.compile(r"^\s*([xyz])(\s*\[.*\])?\s*$", re.IGNORECASE)
-_SETTING_KEYS = {s.key for s in SETTINGS}
-_REQUIRED_SETTINGS = [s.key for s in SETTINGS if s.required and s.engine]
-_INTEGER_SETTINGS = ("steps", "max_iterations")
+_SETTINGS = {s.key: s for s in SETTINGS}
+_SETTING_KEYS = set(_SETTINGS)
+#: settings a range must hold (those added later may be left out: their defaults apply)
+_REQUIRED_SETTINGS = [s.key for s in SETTINGS if s.required and s.engine and s.key not in ADDED_LATER]
 
 
 class UdfInputError(ValueError):
@@ -120,14 +134,26 @@ def parse_settings(values) -> tuple[str, dict[str, float | int], str]:
     missing = [key for key in _REQUIRED_SETTINGS if key not in raw]
     if missing:
         raise UdfInputError(f"settings: {', '.join(missing)} not in the range")
-    settings: dict[str, float | int] = {}
+    settings: dict[str, float | int | str | tuple] = {}
+    racks = {}
     for key, value in raw.items():
         if value is None or isinstance(value, str) and not value.strip():
             if key in _REQUIRED_SETTINGS:
                 raise UdfInputError(f"setting {key} is empty")
             continue
-        number = _number(value, f"setting {key}")
-        settings[key] = int(number) if key in _INTEGER_SETTINGS and number == int(number) else number
+        setting = _SETTINGS[key]
+        if setting.choices:
+            word = str(value).strip().lower()
+            if word not in setting.choices:
+                raise UdfInputError(f"setting {key}: {quoted(value)} is not one of {', '.join(setting.choices)}")
+            settings[key] = word
+        elif setting.racks:
+            racks[key] = value
+        else:
+            number = _number(value, f"setting {key}")
+            settings[key] = int(number) if setting.whole and number == int(number) else number
+    for key, value in racks.items():    # typed in the frame of the hardpoints, as on Input
+        settings[key] = rack_positions_iso(value, frame, settings.get("rack_travel_mm"), f"setting {key}")
     return frame, settings, mode
 
 
@@ -135,7 +161,14 @@ def parse_settings(values) -> tuple[str, dict[str, float | int], str]:
 
 @dataclass
 class Solved:
-    """One solved sweep, its design, and what the functions need from it."""
+    """One solved run, its design, and what the functions need from it (ISO signs, as the
+    engine gives them).
+
+    ``travel``: the x values (wheel travel, rack travel or roll angle); ``characteristics``:
+    key -> values per x (the map: [rack][travel], at ``racks``); ``gains``: the run's
+    single values (the vertical gains, the roll coefficients, the steering package);
+    ``source``: the design as a dict and the steering mode, to solve points between steps.
+    """
 
     analysis: str
     design: engine.Design
@@ -144,12 +177,71 @@ class Solved:
     gains: dict[str, float | None]
     stopped: dict | None
     between: dict[float, engine.SweepResult] = field(default_factory=dict)
+    racks: np.ndarray | None = None
+    source: tuple[dict, str] | None = None
 
     def at(self, travel: float) -> engine.SweepResult:
         """The vertical solution at a wheel travel between the sweep's steps (solved once)."""
         if travel not in self.between:
             self.between[travel] = engine.vertical(self.design, travel_mm=[travel])
         return self.between[travel]
+
+    def between_steps(self, x: float, rack: float | None = None) -> dict[str, float]:
+        """Every characteristic at ``x`` (ISO) between the run's steps, solved exactly once:
+        a steering or roll run over -|x|..+|x| in one step, the map at that one grid point."""
+        key = (x, rack)
+        if key not in self.between:
+            self.between[key] = _solve_at(self, x, rack)
+        return self.between[key]
+
+
+def _solve_at(sweep: Solved, x: float, rack: float | None) -> dict[str, float]:
+    if sweep.analysis == "vertical":
+        res = sweep.at(x)
+        return {k: v[0] for k, v in res.characteristics.items()} if len(res.travel) else {}
+    if sweep.analysis == "map":
+        res = engine.bump_steer_map(sweep.design, travel_mm=[x], rack_mm=[rack])
+        return {k: v[0, 0] for k, v in res.characteristics.items()}
+    if sweep.analysis == "roll":
+        res = engine.roll(sweep.design, roll_deg=abs(x), steps=1)
+        xs = np.asarray(res.roll_deg)
+    else:   # steering: the same design with the rack travel |x|, one step each way
+        design, mode = sweep.source
+        narrow = {**design, "settings": {**design["settings"], "rack_travel_mm": abs(x), "steps": 1}}
+        res = engine.steering(engine.load_design(narrow), mode=mode)
+        xs = np.asarray(res.travel)
+    row = np.flatnonzero(np.isclose(xs, x, rtol=0, atol=1e-9))
+    chars = _characteristics(sweep.analysis, res)
+    return {k: v[row[0]] for k, v in chars.items()} if row.size else {}
+
+
+def _characteristics(analysis: str, res) -> dict[str, np.ndarray]:
+    """Key -> values of a solved run (roll: the wheel travels too)."""
+    chars = {k: np.asarray(v, dtype=float) for k, v in res.characteristics.items()}
+    if analysis == "roll":
+        chars = {"travel_left_mm": np.asarray(res.travel_mm["left"], dtype=float),
+                 "travel_right_mm": np.asarray(res.travel_mm["right"], dtype=float), **chars}
+    return chars
+
+
+def _solve(analysis: str, design: engine.Design, source: tuple[dict, str]) -> Solved:
+    """Solve ``analysis`` of ``design`` and keep what the functions read."""
+    mode = source[1]
+    if analysis == "vertical":
+        res = engine.vertical(design)
+        return Solved(analysis, design, np.asarray(res.travel, dtype=float), _characteristics(analysis, res),
+                      dict(res.gains), res.stopped, source=source)
+    if analysis == "steering":
+        res = engine.steering(design, mode=mode)
+        return Solved(analysis, design, np.asarray(res.travel, dtype=float), _characteristics(analysis, res),
+                      dict(res.summary), res.stopped, source=source)
+    if analysis == "roll":
+        res = engine.roll(design)
+        return Solved(analysis, design, np.asarray(res.roll_deg, dtype=float), _characteristics(analysis, res),
+                      dict(res.gains), res.stopped, source=source)
+    res = engine.bump_steer_map(design)
+    return Solved(analysis, design, np.asarray(res.travel_mm, dtype=float), _characteristics(analysis, res),
+                  {}, res.stopped, racks=np.asarray(res.rack_mm, dtype=float), source=source)
 
 
 _cache: OrderedDict[tuple, Solved] = OrderedDict()
@@ -159,10 +251,17 @@ def _frozen(values) -> tuple:
     return tuple(tuple(row) for row in _rows(values))
 
 
-def solved(hardpoints, settings, analysis: str = "vertical") -> Solved:
-    """The sweep for these ranges, solved once and then served from the cache."""
-    if analysis not in ANALYSES:
+def analysis_of(analysis) -> str:
+    """The analysis named by a cell (blank: vertical)."""
+    name = str(analysis or "vertical").strip().lower()
+    if name not in ANALYSES:
         raise UdfInputError(f"analysis: {quoted(analysis)} is not one of {', '.join(ANALYSES)}")
+    return name
+
+
+def solved(hardpoints, settings, analysis: str = "vertical") -> Solved:
+    """The run for these ranges, solved once and then served from the cache."""
+    analysis = analysis_of(analysis)
     key = (analysis, _frozen(hardpoints), _frozen(settings))
     hit = _cache.get(key)
     if hit is not None:
@@ -173,12 +272,7 @@ def solved(hardpoints, settings, analysis: str = "vertical") -> Solved:
     design = {"frame": frame, "hardpoints": points, "settings": values}
     if bodies:
         design["bodies"] = bodies
-    design = engine.load_design(design)
-    result = (engine.vertical(design) if analysis == "vertical"
-              else engine.steering(design, mode=mode))
-    entry = Solved(analysis, design, np.asarray(result.travel, dtype=float),
-                   {k: np.asarray(v, dtype=float) for k, v in result.characteristics.items()},
-                   dict(result.gains), result.stopped)
+    entry = _solve(analysis, engine.load_design(design), (design, mode))
     _cache[key] = entry
     if len(_cache) > CACHE_SIZE:
         _cache.popitem(last=False)
@@ -199,47 +293,89 @@ def _known(key, keys, what: str) -> str:
     return key
 
 
-def characteristic_at(sweep: Solved, key, travel_mm) -> float:
-    """A characteristic at a wheel travel within the solved sweep: the engine's value at
-    a solved step, and an exact solve at that travel between steps."""
+def _iso(sweep: Solved, key: str, value: float) -> float:
+    """A value of ``key`` given in the frame of the settings, in the engine's ISO signs."""
+    return quantity(key).in_frame(value, "iso", sweep.design.frame)
+
+
+def _shown(sweep: Solved, key: str, value: float) -> float:
+    """An engine (ISO) value of ``key`` in the frame of the settings, as the sheets show it."""
+    return quantity(key).in_frame(float(value), sweep.design.frame)
+
+
+def characteristic_at(sweep: Solved, key, at, rack_mm=None) -> float:
+    """A characteristic at ``at`` (wheel travel mm, rack travel mm or roll angle deg, by
+    the analysis; the map also at ``rack_mm``), in the frame of the settings: the
+    engine's value at a solved step, an exact solve there between steps."""
     key = _known(key, list(sweep.characteristics), "key")
-    travel = _number(travel_mm, "travel_mm")
-    low, high = sweep.travel[0], sweep.travel[-1]
-    if not low - 1e-9 <= travel <= high + 1e-9:
+    x_key = X_KEYS[sweep.analysis]
+    x_q = quantity(x_key)
+    shown_x = _number(at, x_key)
+    x = _iso(sweep, x_key, shown_x)
+    values, rack, row = sweep.characteristics[key], None, None
+    if sweep.analysis == "map":
+        rack = _iso(sweep, "rack_mm", _number(rack_mm, "rack_mm"))
+        limit = sweep.design.settings.rack_travel_mm
+        if abs(rack) > limit * (1 + 1e-12):
+            raise NotAvailable(f"rack {float(rack_mm):g} mm is beyond the rack travel {limit:g} mm")
+        row = np.flatnonzero(np.isclose(sweep.racks, rack, rtol=0, atol=1e-9))
+        values = values[row[0]] if row.size else np.full(len(sweep.travel), np.nan)
+    ends = sorted(x_q.in_frame(float(v), sweep.design.frame) for v in (sweep.travel[0], sweep.travel[-1]))
+    if not ends[0] - 1e-9 <= shown_x <= ends[1] + 1e-9:
         reason = f" ({sweep.stopped['reason']})" if sweep.stopped else ""
-        raise NotAvailable(f"travel {travel:g} mm is outside the solved range {low:g}..{high:g} mm{reason}")
-    exact = np.flatnonzero(np.isclose(sweep.travel, travel, rtol=0, atol=1e-9))
-    if exact.size:
-        value = sweep.characteristics[key][exact[0]]
+        raise NotAvailable(f"{x_q.label.lower()} {shown_x:g} {x_q.unit} is outside the solved range "
+                           f"{ends[0]:g}..{ends[1]:g} {x_q.unit}{reason}")
+    exact = np.flatnonzero(np.isclose(sweep.travel, x, rtol=0, atol=1e-9))
+    if exact.size and (sweep.analysis != "map" or row.size):
+        value = values[exact[0]]
     else:
-        point = sweep.at(travel)
-        if not len(point.travel):
-            raise NotAvailable(f"no solution at {travel:g} mm")
-        value = point.characteristics[key][0]
+        point = sweep.between_steps(x, rack)
+        if not point:
+            raise NotAvailable(f"no solution at {shown_x:g} {x_q.unit}")
+        value = point[key]
     if not np.isfinite(value):
-        raise NotAvailable(f"{key} is not defined at {travel:g} mm")
-    return float(value)
+        raise NotAvailable(f"{key} is not defined at {shown_x:g} {x_q.unit}")
+    return _shown(sweep, key, value)
 
 
 def gain(sweep: Solved, key) -> float:
-    """A gain of the vertical sweep (units: engine.GAIN_UNITS)."""
+    """A single value of the run, in the frame of the settings: a gain of the vertical
+    sweep (units: engine.GAIN_UNITS), a roll coefficient (engine.ROLL_GAIN_UNITS) or a
+    value of the steering package (engine.STEERING_SUMMARY)."""
+    if not sweep.gains:
+        raise UdfInputError(f"the {sweep.analysis} run has no single values: SK_GAIN takes vertical, "
+                            "steering or roll")
     key = _known(key, list(sweep.gains), "gain")
     value = sweep.gains[key]
     if value is None:
         raise NotAvailable(f"gain {key} is not available for these inputs")
-    return float(value)
+    return _shown(sweep, key, value)
 
 
 def sweep_table(sweep: Solved, keys) -> list[list]:
-    """Header row (x key, then ``keys``) and one row per step; undefined values blank."""
+    """Header row (x key, then ``keys``) and one row per step, in the frame of the
+    settings; undefined values blank. The map: one row per grid point, headed
+    rack_mm, travel_mm, keys."""
     wanted = [str(v).strip() for row in _rows(keys) for v in row if v not in (None, "")]
     if len(wanted) == 1 and "," in wanted[0]:
         wanted = [k.strip() for k in wanted[0].split(",") if k.strip()]
     wanted = [_known(k, list(sweep.characteristics), "key") for k in wanted] or list(sweep.characteristics)
-    table = np.column_stack([sweep.travel] + [sweep.characteristics[k] for k in wanted])
+    frame = sweep.design.frame
+    x_key = X_KEYS[sweep.analysis]
+    if sweep.analysis == "map":
+        racks = np.repeat(sweep.racks, len(sweep.travel))
+        columns = [("rack_mm", racks), (x_key, np.tile(sweep.travel, len(sweep.racks)))]
+        columns += [(k, sweep.characteristics[k].ravel()) for k in wanted]
+    else:
+        columns = [(x_key, sweep.travel)] + [(k, sweep.characteristics[k]) for k in wanted]
+    q = {k: quantity(k) for k, _ in columns}
+    sign = np.array([-1.0 if q[k].in_frame(1.0, frame) == -1.0 else 1.0 for k, _ in columns])
+    table = np.column_stack([v for _, v in columns]) * sign + 0.0
+    order = np.lexsort(tuple(table[:, i] for i in range(2 if sweep.analysis == "map" else 1))[::-1])
+    table = table[order]
     body = table.astype(object)
     body[~np.isfinite(table)] = None
-    return [[X_KEYS[sweep.analysis], *wanted], *body.tolist()]
+    return [[k for k, _ in columns], *body.tolist()]
 
 
 def _excel(compute):
@@ -257,17 +393,21 @@ def _excel(compute):
 @xw.func
 @xw.arg("hardpoints", ndim=2)
 @xw.arg("settings", ndim=2)
-def SK_CHAR(hardpoints, settings, key, travel_mm):
-    """A characteristic (e.g. "camber_deg") at a wheel travel in mm (+ bump) from the vertical sweep."""
-    return _excel(lambda: characteristic_at(solved(hardpoints, settings), key, travel_mm))
+@xw.arg("at", doc="wheel travel mm (vertical, map), rack travel mm (steering) or roll angle deg (roll)")
+@xw.arg("analysis", doc="vertical (blank), steering, roll or map")
+@xw.arg("rack_mm", doc="map only: the rack position, mm")
+def SK_CHAR(hardpoints, settings, key, at, analysis=None, rack_mm=None):
+    """A characteristic (e.g. "camber_deg") of a run at a wheel travel (mm, + bump), rack travel or roll angle."""
+    return _excel(lambda: characteristic_at(solved(hardpoints, settings, analysis), key, at, rack_mm))
 
 
 @xw.func
 @xw.arg("hardpoints", ndim=2)
 @xw.arg("settings", ndim=2)
-def SK_GAIN(hardpoints, settings, key):
-    """A gain of the vertical sweep (secant between -10 and +10 mm, per metre), e.g. "camber_deg"."""
-    return _excel(lambda: gain(solved(hardpoints, settings), key))
+@xw.arg("analysis", doc="vertical (blank): gains per m; roll: coefficients per deg; steering: the steering package")
+def SK_GAIN(hardpoints, settings, key, analysis=None):
+    """A single value of a run: a vertical gain (e.g. "camber_deg", per m), a roll coefficient or a steering-package value."""
+    return _excel(lambda: gain(solved(hardpoints, settings, analysis), key))
 
 
 @xw.func
@@ -275,6 +415,5 @@ def SK_GAIN(hardpoints, settings, key):
 @xw.arg("settings", ndim=2)
 @xw.arg("keys", ndim=2)
 def SK_SWEEP(hardpoints, settings, keys=None, analysis="vertical"):
-    """The per-step table (spills): travel (or rack) and the characteristics named in keys (all if blank)."""
-    return _excel(lambda: sweep_table(solved(hardpoints, settings, str(analysis or "vertical").strip().lower()),
-                                      keys))
+    """The per-step table (spills): travel (rack, roll angle) and the characteristics named in keys (all if blank)."""
+    return _excel(lambda: sweep_table(solved(hardpoints, settings, analysis), keys))

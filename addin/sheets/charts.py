@@ -63,13 +63,14 @@ def graph_lines(graph: Graph, keys: list[str]) -> list[tuple[str, str]]:
     """(table key, legend word) of every line ``graph`` draws from a table with ``keys``.
 
     A graph key ending in ``*`` stands for every table key starting with it (a map: one
-    line per rack position, ``toe_deg@rack -41.3``), its legend word the rest of the key.
+    line per rack position, ``toe_deg@-41.3``), its legend word what the key's label adds
+    to its quantity's ("rack -41.3 mm").
     """
     out = []
     for i, wanted in enumerate(graph.keys):
         word = graph.legend[i] if i < len(graph.legend) else wanted
         if wanted.endswith("*"):
-            out += [(k, k[len(wanted) - 1:].strip()) for k in keys if k.startswith(wanted[:-1])]
+            out += [(k, quantity(k).label.rpartition(", ")[2]) for k in keys if k.startswith(wanted[:-1])]
         elif wanted in keys:
             out.append((wanted, word))
     return out
@@ -98,8 +99,9 @@ def graph_title(graph: Graph, table: DataTable | None) -> str:
     return graph.title
 
 
-def design_line(graph: Graph, table: DataTable, gains: dict[str, object] | None) -> str:
-    """Second title line of a run sheet's chart: the value at design and the gain."""
+def design_line(graph: Graph, table: DataTable, gains: dict[str, object] | None, per: str = "m") -> str:
+    """Second title line of a run sheet's chart: the value at design and the gain (per m
+    of travel, or ``per`` the kind's x unit)."""
     if len(graph.keys) != 1 or graph.x or graph.keys[0] not in table.keys:
         return ""
     key = graph.keys[0]
@@ -111,7 +113,7 @@ def design_line(graph: Graph, table: DataTable, gains: dict[str, object] | None)
     text = f"{format_number(value, q.fmt)}{unit} at design"
     gain = (gains or {}).get(key)
     if isinstance(gain, (int, float)):
-        text += f", gain {format_number(gain, gain_format(gain))}{unit}/m"
+        text += f", gain {format_number(gain, gain_format(gain))}{unit}/{per}"
     return text
 
 
@@ -176,7 +178,7 @@ def chart_specs(sheet: str, kind: str, tables: list[tuple[DataTable, int, int]],
                             fitted_axis(y_values))
         title = graph_title(graph, data[0])
         if gains is not None and len(data) == 1:
-            line = design_line(graph, data[0], gains)
+            line = design_line(graph, data[0], gains, run_kind.gain_per)
             title = f"{title}\n{line}" if line else title
         anchor, end = grid.anchor(*heading, index)
         specs.append(ChartSpec(title, x_axis, y_axis, anchor, end, series,

@@ -24,12 +24,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-import engine
-
 from addin.errors import WorkbookError
 from addin.sheets.charts import FIGURE_GRID, chart_specs
 from addin.sheets.kinds import (FIGURE_SHEETS, FRAME_NAMES, MISSING, ONE_PER_RUN, RUN_KINDS, WHOLE_RUN,
-                                gain_format, quantity)
+                                gain_format, key_in_frame, matching, quantity)
 from addin.sheets.layout import fit
 from addin.sheets.spec import Block, ButtonSpec, SheetSpec, Value, cell, column_letter
 from addin.sheets.tables import (CHARTS_MARKER, COMPARISON_MARKER, DESIGN_MARKER, RUNS_MARKER,
@@ -69,20 +67,24 @@ class Figure:
     summaries: dict[str, dict[str, Value]] = field(default_factory=dict)
 
 
-def comparison_rows(kind: str) -> list[tuple[str, str, str, str]]:
-    """(row key, label, unit, key) of every row of the comparison table of ``kind``."""
+def comparison_rows(kind: str, available=()) -> list[tuple[str, str, str, str]]:
+    """(row key, label, unit, key) of every row of the comparison table of ``kind``; a
+    summary key ending in ``*`` (a map's) stands for the matching keys of ``available``."""
     run_kind = RUN_KINDS[kind]
+    available = list(dict.fromkeys(available))
     rows = []
-    for key in run_kind.summary_keys:
+    keys = [k for pattern in run_kind.summary_keys
+            for k in (matching(pattern, available) if pattern.endswith("*") else [pattern])]
+    for key in dict.fromkeys(keys):
         q = quantity(key)
         if key in WHOLE_RUN or key in ONE_PER_RUN:
             words = WHOLE_RUN[key][0] if key in WHOLE_RUN else ""
             rows.append((f"{key}@{run_kind.columns[0].key}", f"{q.label}{words}", q.unit, key))
             continue
         for column in run_kind.columns:
-            if column.source == "gain" and not engine.GAIN_UNITS.get(key, "").endswith("/m"):
+            if column.source == "gain" and not run_kind.gain_unit(key):
                 continue
-            unit = f"{q.unit}/m" if column.source == "gain" else q.unit
+            unit = run_kind.gain_unit(key) if column.source == "gain" else q.unit
             rows.append((f"{key}@{column.key}", f"{q.label} {column.short}", unit, key))
     return rows
 
@@ -101,10 +103,10 @@ def _summary_in_frame(kind: str, values: dict[str, Value], frame: str, source: s
     swap = quantity(RUN_KINDS[kind].x_key).axis in ("x", "y")
     out = {}
     for row_key, value in values.items():
-        key, _, where = row_key.partition("@")
+        key, _, where = row_key.rpartition("@")
         if swap and where in ("min", "max"):
             where = "max" if where == "min" else "min"
-        out[f"{key}@{where}"] = quantity(key).in_frame(value, frame, source)
+        out[f"{key_in_frame(key, frame, source)}@{where}"] = quantity(key).in_frame(value, frame, source)
     return out
 
 
@@ -120,7 +122,7 @@ def comparison(figure: Figure, frame: str) -> tuple[KeyedTable, dict[tuple[str, 
     frames = {t.run: t.frame for t in figure.tables}
     values = {run: _summary_in_frame(figure.kind, figure.summaries.get(run, {}), frame, frames[run])
               for run in runs}
-    rows = comparison_rows(figure.kind)
+    rows = comparison_rows(figure.kind, [k.rpartition("@")[0] for run in runs for k in values[run]])
     present = [r for r in rows if any(values[run].get(r[0]) not in (None, "") for run in runs)
                or r[3] in MISSING]
     columns = [(run, _header(entries.get(run), run)) for run in runs]

@@ -23,11 +23,13 @@ from dataclasses import dataclass, field
 
 import engine
 
+from addin.sheets.steps import CHANGES, at_rack, map_steps, rack_of, roll_steps, steering_steps
+
 FRAMES = ("cevt", "iso")
 FRAME_NAMES = {"cevt": "CEVT design axes: X rearward, Y right, Z up",
                "iso": "ISO 8855: X forward, Y left, Z up"}
 #: Number format of a quantity by its unit (Excel number format codes).
-UNIT_FORMATS = {"deg": "0.00", "mm": "0.0", "-": "0.000", "%": "0.0", "s": "0.0"}
+UNIT_FORMATS = {"deg": "0.00", "mm": "0.0", "-": "0.000", "%": "0.0", "s": "0.0", "1/m": "0.000"}
 RESIDUAL_FORMAT = "0.0E+00"
 
 
@@ -73,17 +75,22 @@ class Quantity:
 
 
 def _q(key: str, plus="", short="", axis=None, label=None, unit=None, fmt=None) -> Quantity:
-    c = engine.CHARACTERISTICS.get(key) or engine.STEERING_SUMMARY.get(key)
+    c = engine.CHARACTERISTICS.get(key) or engine.STEERING_SUMMARY.get(key) or engine.ROLL_GAINS.get(key)
     return Quantity(key, label or c.label, unit or c.unit, plus, short, axis, fmt)
 
 
 _PER_FRAME_X = {"iso": "forward (+X, ISO)", "cevt": "rearward (+X, CEVT)"}
+_PER_FRAME_X_SHORT = {"iso": "forward", "cevt": "rearward"}
+_PER_FRAME_Y = {"iso": "to +Y (vehicle left)", "cevt": "to +Y (vehicle right)"}
+_PER_FRAME_Y_SHORT = {"iso": "to +Y, left", "cevt": "to +Y, right"}
 
 #: Every quantity a run or figure sheet shows, by key (engine keys; labels from engine).
 QUANTITIES: dict[str, Quantity] = {q.key: q for q in (
     _q("travel_mm", "bump: wheel centre up", "bump", "z", "Wheel travel", "mm", "0.0"),
     _q("rack_mm", {"iso": "rack to +Y (vehicle left)", "cevt": "rack to +Y (vehicle right)"},
-       {"iso": "to +Y, left", "cevt": "to +Y, right"}, "y", "Rack travel", "mm", "0.0"),
+       _PER_FRAME_Y_SHORT, "y", "Rack travel", "mm", "0.0"),
+    _q("roll_deg", "body's left side up (ISO 8855), in either frame", "left side up",
+       label="Roll angle", fmt="0.00"),
     _q("camber_deg", "top of the wheel outward", "top outward"),
     _q("toe_deg", "toe-in", "toe-in"),
     _q("track_mm", "wheel-centre track"),
@@ -116,7 +123,20 @@ QUANTITIES: dict[str, Quantity] = {q.key: q for q in (
     _q("kerb_diameter_mm", "outer front wheel, kerb to kerb"),
     _q("ackermann_pct", "100 = ideal Ackermann, 0 = parallel steer", label="Ackermann"),
     _q("arm_angle_deg", "track rod to steering arm"),
+    _q("turning_curvature_per_m", "turning left; 1000 / turning radius, 0 straight ahead", "turning left",
+       label="Turning curvature 1/R", unit="1/m"),
     _q("residual_mm", "largest constraint error", fmt=RESIDUAL_FORMAT),
+    # roll (both wheels of the axle; engine.roll)
+    *(_q(f"travel_{side}_mm", "bump: wheel up relative to the body", "bump") for side in ("left", "right")),
+    _q("rc_y_mm", _PER_FRAME_Y, _PER_FRAME_Y_SHORT, "y"),
+    *(q for side in ("left", "right") for q in (
+        _q(f"camber_{side}_deg", "top of the wheel outward, to the body", "top outward"),
+        _q(f"camber_ground_{side}_deg", "top of the wheel outward, to the ground line", "top outward"),
+        _q(f"toe_{side}_deg", "toe-in", "toe-in"),
+        _q(f"wc_x_{side}_mm", _PER_FRAME_X, _PER_FRAME_X_SHORT, "x"))),
+    _q("steer_mean_deg", "axle steers to the left", "to the left"),
+    _q("roll_steer_pct", "< 0: steers out of the turn (roll understeer)", fmt="0.0"),
+
     # the steering run's summary (engine.STEERING_SUMMARY): single values of the run
     _q("rack_gain_deg_per_mm", {"iso": "steers left for rack to +Y", "cevt": "steers right for rack to +Y"},
        axis="y", fmt="0.000"),
@@ -126,13 +146,19 @@ QUANTITIES: dict[str, Quantity] = {q.key: q for q in (
         ("outer_deg", "magnitude", None), ("radius_mm", "", None), ("kerb_diameter_mm", "", None))),
 )}
 
+QUANTITIES.update({key: Quantity(key, label, QUANTITIES[base].unit,
+                                  {f: f"from design height at the same rack; + {QUANTITIES[base].plus_in(f)}"
+                                   for f in FRAMES},
+                                  QUANTITIES[base].short, QUANTITIES[base].axis, QUANTITIES[base].number_format)
+                   for key, (base, label) in CHANGES.items()})
+
 #: Quantities a design-value table sums up over the whole run instead of at a step:
 #: key -> (words for the row, function of the column's values). Shown in the first
 #: value column.
 WHOLE_RUN = {"residual_mm": (", largest", max)}
 
 #: Quantities of one value per run (a run's ``result["summary"]``: the steering package).
-ONE_PER_RUN = frozenset(engine.STEERING_SUMMARY)
+ONE_PER_RUN = frozenset(engine.STEERING_SUMMARY) | {"roll_steer_pct"}
 
 #: Reasons a value may be missing, shown in its cell.
 MISSING = {"anti_dive_pct": "needs CoG, brake",
@@ -147,13 +173,17 @@ MISSING = {"anti_dive_pct": "needs CoG, brake",
 def quantity(key: str) -> Quantity:
     """The quantity of ``key``; a solved hardpoint coordinate ``hp9_x`` is one too, a key
     of the engine's with no entry here takes the engine's label and unit, and a
-    qualified key ``toe_deg@rack -41.3`` (one line of a map) is its quantity's."""
+    qualified key (``toe_deg@-41.3``: one line of a map, at rack -41.3 mm; ``hp9_x@left``:
+    a point of one wheel of a roll run) is its quantity's, the qualifier added to its
+    label ("Toe, rack -41.3 mm", "hp9 X, left")."""
     if key in QUANTITIES:
         return QUANTITIES[key]
     base, at, where = key.partition("@")
-    if at and base in QUANTITIES:
-        q = QUANTITIES[base]
-        return Quantity(key, f"{q.label} {where}", q.unit, q.plus, q.short, q.axis, q.number_format)
+    if at:
+        q = quantity(base)
+        rack = rack_of(key)
+        where = f"rack {signed(rack[1])} mm" if rack else where
+        return Quantity(key, f"{q.label}, {where}", q.unit, q.plus, q.short, q.axis, q.number_format)
     if key in engine.CHARACTERISTICS:
         c = engine.CHARACTERISTICS[key]
         return Quantity(key, c.label, c.unit)
@@ -161,6 +191,39 @@ def quantity(key: str) -> Quantity:
     if code.startswith("hp") and axis in ("x", "y", "z"):
         return Quantity(key, f"{code} {axis.upper()}", "mm", "", "", axis, "0.0")
     return Quantity(key, key, "-")
+
+
+def base_key(key: str) -> str:
+    """``toe_deg`` of ``toe_deg@-41.3``; an unqualified key is its own."""
+    return key.partition("@")[0]
+
+
+def key_in_frame(key: str, frame: str, source: str = "iso") -> str:
+    """``key`` with its rack position (:func:`at_rack`) given in ``source`` turned into
+    ``frame`` (a rack position is a Y component: its sign follows the frame)."""
+    found = rack_of(key)
+    if found is None:
+        return key
+    base, rack = found
+    return at_rack(base, QUANTITIES["rack_mm"].in_frame(rack, frame, source))
+
+
+def matching(pattern: str, keys) -> list[str]:
+    """The keys of ``keys`` a pattern stands for: itself, or every key starting with it
+    when it ends in ``*`` (``toe_deg@*``: every rack position of a map)."""
+    if pattern.endswith("*"):
+        return [k for k in keys if k.startswith(pattern[:-1])]
+    return [pattern] if pattern in keys else []
+
+
+MINUS = "\u2212"
+
+
+def signed(value: float, plus: bool = False) -> str:
+    """``value`` for a text (a header, a label): a minus sign (U+2212) instead of the
+    hyphen, at which LibreOffice and Excel would break the line ("At rack -" / "82.6 mm")."""
+    text = f"{value:+g}" if plus else f"{value:g}"
+    return text.replace("-", MINUS)
 
 
 def gain_format(value: float | None) -> str:
@@ -181,7 +244,7 @@ class Graph:
     ``legend``: legend words per key; ``dashed``: keys drawn dashed (reference curves);
     ``wheel``: the values are the design wheel's, so the title names it. A key ending in
     ``*`` draws every table column starting with it (a map: ``"toe_deg@*"`` is one line
-    per rack position, ``toe_deg@rack -41.3``, ...).
+    per rack position, ``toe_deg@-41.3``, ...).
     """
 
     title: str
@@ -216,8 +279,14 @@ class RunKind:
     """Everything the sheets need to know about one kind of run.
 
     ``x_range(settings)``: the x axis (lo, hi) from the run's settings (key -> value);
-    ``summary_keys``: rows of the design-value table, in order; ``columns``: its value
-    columns; ``chart_columns``: charts side by side on a run sheet.
+    ``summary_keys``: rows of the design-value table, in order (a key ending in ``*``
+    stands for every matching column, see :func:`matching`); ``columns``: its value
+    columns; ``chart_columns``: charts side by side on a run sheet; ``notes``: said under
+    the design-value table. ``per_step(result)``: the engine result's ``to_dict()`` as
+    one table of steps (``addin.sheets.steps``; None: it is one already). ``gain_units``:
+    unit of the gain of each (base) key that has one, per ``gain_per`` ("m" of wheel
+    travel, "deg" of roll). ``printed``: keys of the per-step table printed with the
+    design values (default: every charted key).
     """
 
     name: str
@@ -230,10 +299,22 @@ class RunKind:
     figure_sheet: str
     chart_columns: int = 3
     notes: tuple[str, ...] = field(default_factory=tuple)
+    per_step: Callable[[dict], dict] | None = None
+    gain_units: Mapping[str, str] = field(default_factory=dict)
+    gain_per: str = "m"
+    printed: tuple[str, ...] = ()
 
     @property
     def title(self) -> str:
         return self.name.capitalize()
+
+    def steps(self, result: dict) -> dict:
+        """The run's result as one table of steps (see ``per_step``)."""
+        return self.per_step(result) if self.per_step else result
+
+    def gain_unit(self, key: str) -> str | None:
+        """Unit of the gain of ``key`` (a qualified key: of its base), None without one."""
+        return self.gain_units.get(base_key(key))
 
     def graph_keys(self, available: list[str]) -> list[str]:
         """The keys of ``available`` the graphs draw (x keys of graphs included, a key
@@ -241,9 +322,16 @@ class RunKind:
         keys = []
         for graph in self.graphs:
             for wanted in ((graph.x,) if graph.x else ()) + graph.keys:
-                found = ([k for k in available if k.startswith(wanted[:-1])] if wanted.endswith("*")
-                         else [wanted] if wanted in available else [])
-                keys += [k for k in found if k not in keys]
+                keys += [k for k in matching(wanted, available) if k not in keys]
+        return keys
+
+    def printed_keys(self, available: list[str]) -> list[str]:
+        """The keys of ``available`` printed with the design values, in order."""
+        if not self.printed:
+            return self.graph_keys(available)
+        keys = []
+        for wanted in self.printed:
+            keys += [k for k in matching(wanted, available) if k not in keys]
         return keys
 
 
@@ -277,6 +365,7 @@ VERTICAL = RunKind(
     columns=(SummaryColumn("design", "design", _design, "at design"),
              SummaryColumn("gain", "gain", _gain, "gain")),
     figure_sheet="Vertical figure",
+    gain_units={k: u for k, u in engine.GAIN_UNITS.items() if u.endswith("/m")},
 )
 
 STEERING = RunKind(
@@ -291,6 +380,7 @@ STEERING = RunKind(
               dashed=("steer_outer_ideal_deg",)),
         Graph("Ackermann", ("ackermann_pct",)),
         Graph("Ackermann error", ("ackermann_error_deg",)),
+        Graph("Turning curvature 1/R (R: turning-circle radius)", ("turning_curvature_per_m",)),
         Graph("Track rod to steering arm angle", ("arm_angle_deg",), wheel=True),
         Graph("Camber angle", ("camber_deg",), wheel=True),
         Graph("Wheel centre X displacement", ("wc_x_mm",), wheel=True),
@@ -305,15 +395,70 @@ STEERING = RunKind(
                   "arm_angle_deg", "camber_deg", "toe_deg", "wc_x_mm", "kpi_deg", "caster_deg",
                   "track_mm", "residual_mm"),
     columns=(SummaryColumn("design", "design", _design, "at design"),
-             SummaryColumn("min", "min", lambda lo, hi: f"At rack {lo:g} mm", "at rack -T"),
-             SummaryColumn("max", "max", lambda lo, hi: f"At rack {hi:+g} mm", "at rack +T")),
+             SummaryColumn("min", "min", lambda lo, hi: f"At rack {signed(lo)} mm", "at rack -T"),
+             SummaryColumn("max", "max", lambda lo, hi: f"At rack {signed(hi, True)} mm", "at rack +T")),
     figure_sheet="Steering figure",
-    notes=("Camber, toe, wheel-centre X, KPI, caster and the arm angle are the design "
-           "wheel's (the side of the hardpoints on Input).",),
+    notes=("Camber, toe, wheel-centre X, KPI, caster, arm angle: the design wheel's (side on Input).",
+           "Turning curvature 1/R is charted, as R is infinite straight ahead; R: per-step table."),
+    per_step=steering_steps,
+)
+
+_SIDES = ("left wheel", "right wheel")
+ROLL = RunKind(
+    name="roll", letter="r", x_key="roll_deg",
+    x_range=lambda s: (-float(s["roll_deg"]), float(s["roll_deg"])),
+    graphs=(
+        Graph("Camber to ground", ("camber_ground_left_deg", "camber_ground_right_deg"),
+              axis="Camber to ground", legend=_SIDES),
+        Graph("Toe (roll steer per wheel)", ("toe_left_deg", "toe_right_deg"), axis="Toe", legend=_SIDES),
+        Graph("Roll centre height", ("rch_mm",)),
+        Graph("Roll centre lateral position", ("rc_y_mm",)),
+        Graph("Camber to body", ("camber_left_deg", "camber_right_deg"), axis="Camber to body",
+              legend=_SIDES),
+        Graph("Mean steer angle (roll steer)", ("steer_mean_deg",)),
+        Graph("Wheel travel relative to the body", ("travel_left_mm", "travel_right_mm"),
+              axis="Wheel travel", legend=_SIDES),
+        Graph("Track width", ("track_mm", "track_ground_mm"), axis="Track width",
+              legend=("wheel centres", "contact centres")),
+        Graph("Wheel centre X displacement", ("wc_x_left_mm", "wc_x_right_mm"),
+              axis="Wheel centre X", legend=_SIDES),
+    ),
+    summary_keys=("camber_ground_left_deg", "camber_ground_right_deg", "toe_left_deg", "toe_right_deg",
+                  "steer_mean_deg", "roll_steer_pct", "rch_mm", "rc_y_mm", "camber_left_deg",
+                  "camber_right_deg", "track_mm", "track_ground_mm", "wc_x_left_mm", "wc_x_right_mm",
+                  "residual_mm"),
+    columns=(SummaryColumn("design", "design", _design, "at design"),
+             SummaryColumn("gain", "gain", lambda lo, hi: "Gain per deg of roll", "per deg")),
+    figure_sheet="Roll figure",
+    notes=("Both wheels (the design wheel and its mirror), each solved on its own; rack at 0.",
+           "Gains: secant over -1..+1 deg of roll; roll centre height and tracks: 0..+1 deg."),
+    per_step=roll_steps,
+    gain_units={k: u for k, u in engine.ROLL_GAIN_UNITS.items() if u.endswith("/deg")},
+    gain_per="deg",
+    printed=("camber_ground_left_deg", "camber_ground_right_deg", "toe_left_deg", "toe_right_deg",
+             "rch_mm", "rc_y_mm", "steer_mean_deg"),
+)
+
+MAP = RunKind(
+    name="map", letter="m", x_key="travel_mm", x_range=VERTICAL.x_range,
+    graphs=tuple(Graph(f"{label}, per rack position" if key != "toe_change_deg" else
+                       "Bump steer: toe change, per rack position", (f"{key}@*",), axis=label)
+                 for key, (_, label) in CHANGES.items()),
+    summary_keys=tuple(f"{key}@*" for key in engine.MAP_KEYS) + ("residual_mm",),
+    columns=(SummaryColumn("design", "design", lambda lo, hi: "At design height", "at design"),
+             SummaryColumn("min", "min", lambda lo, hi: f"At rebound {signed(lo)} mm", "at rebound"),
+             SummaryColumn("max", "max", lambda lo, hi: f"At bump {signed(hi, True)} mm", "at bump"),
+             SummaryColumn("gain", "gain", _gain, "gain")),
+    figure_sheet="Map figure",
+    notes=("One line per rack position (mm, this sheet's frame): set at design height, then held.",
+           "Charts: change from design height at the same rack. Gains: secant over -10..+10 mm."),
+    per_step=map_steps,
+    gain_units={k: f"{engine.CHARACTERISTICS[k].unit}/m" for k in engine.MAP_KEYS},
+    printed=("toe_change_deg@*",),
 )
 
 #: Every run kind, by name. Add a kind here (and its engine call in ``addin.actions``).
-RUN_KINDS: dict[str, RunKind] = {k.name: k for k in (VERTICAL, STEERING)}
+RUN_KINDS: dict[str, RunKind] = {k.name: k for k in (VERTICAL, STEERING, ROLL, MAP)}
 KINDS = tuple(RUN_KINDS)
 FIGURE_SHEETS = {k.name: k.figure_sheet for k in RUN_KINDS.values()}
 X_KEYS = {k.name: k.x_key for k in RUN_KINDS.values()}

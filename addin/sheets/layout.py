@@ -17,6 +17,7 @@ from addin.sheets.spec import Block, SheetSpec, Value, cell, column_letter, pars
 
 PADDING = 2.2
 BOLD = 1.12          # bold text is this much wider
+KEY_SIZE = 8 / 11    # machine keys (style "key") are 8 pt beside the 11 pt default
 LINE_PT = 15.0       # height of one line of 11 pt text, points (Excel's default row)
 MAX_HEADER_LINES = 4
 WRAP_WIDTH = 16.0    # a wrapped text makes its column at least this wide
@@ -161,6 +162,8 @@ def fit(spec: SheetSpec, minimum: float = 4.0) -> SheetSpec:
                 headers.append((r, c, text, bold))
             elif isinstance(value, (int, float)) and not isinstance(value, bool):
                 need[c] = max(need.get(c, minimum), width_for(text, bold), number_width(text))
+            elif block.style == "key":
+                need[c] = max(need.get(c, minimum), text_width(text) * KEY_SIZE + PADDING)
             else:
                 indent = INDENT if block.style == "note" else 0.0
                 need[c] = max(need.get(c, minimum), width_for(text, bold) + indent)

@@ -29,15 +29,15 @@ table's charted characteristics and residual on a second.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from datetime import datetime
-
-import engine
 
 from addin.sheets.charts import RUN_GRID, chart_specs
 from addin.sheets.kinds import (FRAME_NAMES, MISSING, RUN_KINDS, WHOLE_RUN, RunKind, gain_format,
-                                quantity)
+                                key_in_frame, matching, quantity)
 from addin.sheets.layout import fit
 from addin.sheets.spec import Block, SheetSpec, Value, cell, column_letter
+from addin.sheets.steps import rack_of
 from addin.sheets.tables import (CHARTS_MARKER, DESIGN_MARKER, DataTable, Grid, KeyedTable,
                                  read_data_tables)
 
@@ -80,6 +80,11 @@ class Run:
     def setting(self) -> dict[str, Value]:
         return {key: value for _, value, _, key in self.settings}
 
+    @cached_property
+    def steps(self) -> dict:
+        """The result as one table of steps (``RunKind.steps``; ISO signs)."""
+        return RUN_KINDS[self.kind].steps(self.result)
+
 
 def run_sheet_name(finished: datetime, kind: str, taken) -> str:
     """"13 05 01 v", or with a number appended if ``taken`` already holds that name."""
@@ -104,20 +109,24 @@ def x_range(kind: RunKind, settings: dict[str, Value], frame: str) -> tuple[floa
 
 
 def results_table(run: Run) -> DataTable:
-    """The per-step table in the run's frame: x, the charted characteristics, residual
-    (the part that is printed), the other characteristics, every solved point; rows in
-    increasing x."""
-    res, kind = run.result, RUN_KINDS[run.kind]
-    chars = res["characteristics"]
-    charted = kind.graph_keys(list(chars))
+    """The per-step table in the run's frame: x, the printed characteristics, residual
+    (the part that is printed), the other charted ones, the other characteristics, every
+    solved point; rows in increasing x."""
+    res, kind = run.steps, RUN_KINDS[run.kind]
+    chars = _in_rack_order({key_in_frame(k, run.frame): v for k, v in res["characteristics"].items()})
+    printed = kind.printed_keys(list(chars))
+    charted = [k for k in kind.graph_keys(list(chars)) if k not in printed]
     columns = [(kind.x_key, res[kind.x_key])]         # ISO signs: turned into the frame
-    columns += [(k, chars[k]) for k in charted]       # what the charts draw, then residual:
-    columns.append(("residual_mm", res["residual_mm"]))   # the printed part
-    columns += [(k, v) for k, v in chars.items() if k not in charted]
+    columns += [(k, chars[k]) for k in printed]       # what is printed, then residual:
+    columns.append(("residual_mm", res["residual_mm"]))
+    columns += [(k, chars[k]) for k in charted]
+    columns += [(k, v) for k, v in chars.items() if k not in printed and k not in charted]
     iso = len(columns)
     for code, xyz in res["points"].items():           # already in the input frame
+        base, at, where = code.partition("@")
         for i, axis in enumerate("xyz"):
-            columns.append((f"{code}_{axis}", [p[i] for p in xyz]))
+            key = f"{base}_{axis}" + (f"@{where}" if at else "")
+            columns.append((key_in_frame(key, run.frame), [p[i] for p in xyz]))
     keys = [k for k, _ in columns]
     labels = [quantity(k).heading for k in keys]
     n = len(res[kind.x_key])
@@ -129,15 +138,29 @@ def results_table(run: Run) -> DataTable:
                      x_range(kind, run.setting, run.frame))
 
 
+def _in_rack_order(columns: dict) -> dict:
+    """``columns`` with the rack positions of each key in increasing order (a map shown
+    in a frame whose rack axis is the engine's turned round)."""
+    bases = list(dict.fromkeys(rack_of(k)[0] if rack_of(k) else k for k in columns))
+
+    def order(key):
+        found = rack_of(key)
+        return (bases.index(found[0]), found[1]) if found else (bases.index(key), 0.0)
+    return dict(sorted(columns.items(), key=lambda item: order(item[0])))
+
+
 def design_table(run: Run, table: DataTable) -> tuple[KeyedTable, dict, dict[str, str]]:
     """The design-value table: (table, shown text of missing values, cell formats by
     (row key, column key))."""
     kind = RUN_KINDS[run.kind]
-    gains, once = run.result.get("gains", {}), run.result.get("summary", {})
+    gains = {key_in_frame(k, run.frame): v for k, v in run.steps.get("gains", {}).items()}
+    once = run.steps.get("summary", {})
     lo, hi = table.x_range or (None, None)
     rows, values, missing, formats = [], {c.key: {} for c in kind.columns}, {}, {}
     first = kind.columns[0].key
-    for key in kind.summary_keys:
+    keys = [k for pattern in kind.summary_keys
+            for k in (matching(pattern, table.keys + list(gains)) if pattern.endswith("*") else [pattern])]
+    for key in dict.fromkeys(keys):
         if key not in table.keys and key not in gains and key not in once:
             continue
         q = quantity(key)
@@ -162,7 +185,7 @@ def design_table(run: Run, table: DataTable) -> tuple[KeyedTable, dict, dict[str
                 value = table.at_x(key, 0.0) if key in table.keys else gains.get(key)
             elif column.source in ("min", "max") and key in table.keys and table.rows:
                 value = table.column(key)[0 if column.source == "min" else -1]
-            elif column.source == "gain" and engine.GAIN_UNITS.get(key, "").endswith("/m"):
+            elif column.source == "gain" and kind.gain_unit(key):
                 value = gains.get(key)
                 formats[(key, column.key)] = gain_format(value)
             else:
@@ -172,7 +195,7 @@ def design_table(run: Run, table: DataTable) -> tuple[KeyedTable, dict, dict[str
             formats.setdefault((key, column.key), q.fmt)
             if value is None and column.source == "design" and key in MISSING:
                 missing[(key, column.key)] = MISSING[key]
-    headers = [(c.key, c.header(lo, hi) + (" [unit/m]" if c.source == "gain" else ""))
+    headers = [(c.key, c.header(lo, hi) + (f" [unit/{kind.gain_per}]" if c.source == "gain" else ""))
                for c in kind.columns]
     plus = {key: quantity(key).plus_in(run.frame) for key, _ in rows}
     return (KeyedTable(DESIGN_MARKER, ("Characteristic", "Unit"), rows, headers, values, plus),
@@ -182,13 +205,17 @@ def design_table(run: Run, table: DataTable) -> tuple[KeyedTable, dict, dict[str
 def result_line(run: Run, table: DataTable) -> tuple[str, bool]:
     """(text, passed): complete or where it stopped, and the largest residual against
     the tolerance ("largest residual 1.8E-13 mm <= tolerance 1E-06 mm")."""
-    res, kind = run.result, RUN_KINDS[run.kind]
+    res, kind = run.steps, RUN_KINDS[run.kind]
     residuals = [r for r in res["residual_mm"] if r is not None]
     tol = run.setting.get("tolerance")
     worst = max(residuals) if residuals else None
     x = quantity(kind.x_key)
     lo, hi = table.x_range or (0, 0)
     steps = f"{len(table.rows)} steps over {x.label.lower()} {lo:g} .. {hi:g} {x.unit} (0 = design)"
+    if kind.x_key != "rack_mm" and res.get("rack_mm"):        # the map: one line per rack position
+        rack = quantity("rack_mm")
+        shown = ", ".join(f"{r:g}" for r in sorted(rack.in_frame(float(r), run.frame) for r in res["rack_mm"]))
+        steps += f" at {len(res['rack_mm'])} rack positions {shown} mm"
     stopped = res.get("stopped")
     head = f"STOPPED: {stopped['reason']}; {steps}" if stopped else f"Complete: {steps}"
     if stopped and run.kind == "steering":
@@ -235,7 +262,12 @@ def run_sheet_spec(run: Run) -> SheetSpec:
             fmt = cell_fmts.get((key, column_key))
             if fmt:
                 formats[cell(first + i, summary.value_col(STACK_COL, column_key))] = fmt
-    row = first + len(summary.rows) + 1
+    row = first + len(summary.rows)
+    notes = RUN_KINDS[run.kind].notes
+    if notes:
+        blocks.append(Block(cell(row, STACK_COL + 1), [[note] for note in notes], "note", fit=False))
+        row += len(notes)
+    row += 1
     blocks += [Block(cell(row, STACK_COL), [[SETTINGS_MARKER]], "heading", fit=False),
                Block(cell(row + 1, STACK_COL), [["Key", "Setting", "Value", "Unit"]], "header"),
                Block(cell(row + 2, STACK_COL), [[key] for _, _, _, key in run.settings], "key"),

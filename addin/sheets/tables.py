@@ -29,7 +29,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from addin.sheets.kinds import RUN_KINDS, quantity
+from addin.sheets.kinds import RUN_KINDS, key_in_frame, quantity
 from addin.sheets.spec import Block, Value, cell
 
 RESULTS_MARKER = "Per-step results"
@@ -96,7 +96,8 @@ class DataTable:
         return None
 
     def in_frame(self, frame: str) -> DataTable:
-        """The same table in ``frame`` (X and Y components turn sign), rows in increasing x."""
+        """The same table in ``frame`` (X and Y components turn sign, and so do the rack
+        positions of a map's keys), rows in increasing x."""
         if frame == self.frame:
             return self
         rows = [[quantity(k).in_frame(v, frame, self.frame) for k, v in zip(self.keys, row)]
@@ -106,8 +107,9 @@ class DataTable:
         if x_range is not None:
             ends = [quantity(self.keys[0]).in_frame(v, frame, self.frame) for v in x_range]
             x_range = (min(ends), max(ends))
-        return DataTable(self.run, self.kind, self.comment, self.keys, self.labels, rows, frame,
-                         self.side, x_range)
+        keys = [key_in_frame(k, frame, self.frame) for k in self.keys]   # rack positions of a map
+        labels = [quantity(k).heading if k != old else label for k, old, label in zip(keys, self.keys, self.labels)]
+        return DataTable(self.run, self.kind, self.comment, keys, labels, rows, frame, self.side, x_range)
 
     def blocks(self, row: int, col: int) -> list[Block]:
         """The table as spec blocks with its marker cell at (row, col)."""

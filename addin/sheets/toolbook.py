@@ -23,9 +23,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from engine.errors import quoted
+from engine.errors import DesignError, quoted
+from engine.settings import MAX_ROLL_DEG, TRAVEL_AT, check_racks, rack_positions
 
 from addin.errors import WorkbookError
+from addin.sheets.kinds import QUANTITIES
 from addin.sheets.layout import fit
 from addin.sheets.spec import Block, ButtonSpec, SheetSpec, Validation, Value, cell
 from addin.templateio.template import HardpointRow, HardpointTable, hardpoints_from_grid, number
@@ -51,7 +53,9 @@ class Setting:
 
     ``choices``: the words a text setting may take; ``limits``: (min, max) of a number
     (either may be None), ``whole``: a whole number; ``engine``: passed to the engine
-    (False for the steering mode, which chooses the analysis instead)."""
+    (False for the frame and the steering mode, which choose how Input is read and the
+    analysis instead); ``racks``: a list of rack positions ("-40, 0, 40"), given in the
+    frame of the hardpoints."""
 
     key: str
     label: str
@@ -63,9 +67,12 @@ class Setting:
     limits: tuple[float | None, float | None] = (None, None)
     whole: bool = False
     engine: bool = True
+    racks: bool = False
 
-    def validation(self, ref: str) -> Validation:
-        """The data validation of this setting's value cell ``ref``."""
+    def validation(self, ref: str) -> Validation | None:
+        """The data validation of this setting's value cell ``ref`` (None for a list)."""
+        if self.racks:
+            return None
         if self.choices:
             return Validation(ref, "list", self.choices, title=self.label,
                               prompt=f"One of: {', '.join(self.choices)}",
@@ -131,11 +138,44 @@ SETTINGS = (
             "Constraint of the steering run: ground = the tyre contact centre stays at ground "
             "height (default); thesis = the ball joint keeps its height, as the thesis did.",
             choices=STEER_MODES, engine=False),
+    # where travel is measured; the roll run, the bump-steer map and the steering package
+    Setting("travel_at", "Travel measured at", "-", "wheel_centre",
+            "Where wheel travel is measured, in the vertical run, the roll run and the map "
+            "(bump + = up): wheel_centre = the wheel centre's height (as the thesis); "
+            "contact_patch = the tyre contact centre's height (as Lotus SHARK and ADAMS/Car).",
+            choices=TRAVEL_AT),
+    Setting("roll_deg", "Roll angle range", "deg", 3.0,
+            "Roll run: the body rolls from -this to +this angle (more than 0, at most 15 deg), "
+            "both wheels solved. + roll = the body's left side up relative to the ground "
+            "(ISO 8855, the roll of a left turn): the left wheel travels -(T/2) tan(roll) "
+            "relative to the body, the right one +(T/2) tan(roll), T = contact-centre track.",
+            limits=(0, MAX_ROLL_DEG)),
+    Setting("roll_steps", "Roll steps", "-", 20,
+            "Roll run: number of intervals from -roll to +roll; roll 0 is always a step.",
+            limits=(1, 1000), whole=True),
+    Setting("map_rack_mm", "Map rack positions", "mm", None,
+            "Optional: rack positions of the bump-steer map, mm, e.g. -82.6, -41.3, 0, 41.3, "
+            "82.6 (at most 25, each within +-rack travel), in the frame of the hardpoints "
+            "(cevt: + = rack to +Y, the vehicle's right; iso: + = to the left). Blank: -T, "
+            "-T/2, 0, T/2, T with T = rack travel.", required=False, racks=True),
+    Setting("tyre_width_mm", "Tyre width", "mm", None,
+            "Optional: tyre width, added to the kerb-to-kerb turning-circle diameter. "
+            "Blank: the diameter is that of the tyre's centre plane.", required=False,
+            limits=(1, 1000)),
+    Setting("rack_travel_per_rev_mm", "Rack travel per steering-wheel turn", "mm", None,
+            "Optional c-factor: rack travel per turn of the steering wheel, mm/rev, for the "
+            "overall steering ratio 360 / (c x rack gain). Blank: no ratio.", required=False,
+            limits=(1, 1000)),
 )
+
+#: Settings an Input sheet made by an earlier version may lack (their defaults apply).
+ADDED_LATER = ("steer_mode", "travel_at", "roll_deg", "roll_steps", "map_rack_mm", "tyre_width_mm",
+               "rack_travel_per_rev_mm")
 
 INPUT_BUTTONS = tuple(ButtonSpec(label, command, f"A{BUTTON_ROW}", i * BUTTON_GAP_PX)
                       for i, (label, command) in enumerate((
                           ("Read", "read"), ("Vertical", "vertical"), ("Steering", "steering"),
+                          ("Roll", "roll"), ("Map", "map"),
                           ("Export", "export"))))
 
 COVER_TEXT = [
@@ -144,25 +184,27 @@ COVER_TEXT = [
     "How to use it",
     "1. Input: click Read and pick the CEVT template (sheet 'HP list Front MacP Current');",
     "   its hardpoints appear in the hardpoint table. Check the settings (each has a note).",
-    "2. Click Vertical or Steering and type a comment (left empty, it lists what changed",
-    "   since the previous run). Each run lands on its own sheet, named from its finish",
-    "   time and kind ('13 05 01 v' = vertical run at 13:05:01, 's' = steering): charts,",
-    "   design values and gains, settings, hardpoints and the per-step table.",
-    "3. Vertical figure / Steering figure: type 1 in the Plot column of the runs to compare",
-    "   and click Plot; Delete removes the figures. Each figure sheet keeps its own copy of",
-    "   the plotted data.",
+    "2. Click Vertical, Steering, Roll (both wheels, opposite travel) or Map (bump steer at",
+    "   several rack positions) and type a comment (left empty, it lists what changed since",
+    "   the previous run of that kind). Each run lands on its own sheet, named from its",
+    "   finish time and kind ('13 05 01 v' = vertical run at 13:05:01; 's' steering, 'r' roll,",
+    "   'm' map): charts, design values and gains, settings, hardpoints, per-step table.",
+    "3. Vertical / Steering / Roll / Map figure: type 1 in the Plot column of the runs to",
+    "   compare and click Plot; Delete removes the figures. Each figure sheet keeps its own",
+    "   copy of the plotted data.",
     "4. Export writes the hardpoints of Input back into the template, in the next free",
     "   columns with the date and a comment; nothing in the template is overwritten.",
     "",
     "Headless (no Excel): suskin read TEMPLATE TOOL | suskin vertical TOOL --comment TEXT |",
-    "suskin steering TOOL | suskin plot TOOL | suskin export TOOL TEMPLATE |",
-    "suskin run TEMPLATE -o RESULTS.xlsx (all in one go).",
+    "suskin steering TOOL | suskin roll TOOL | suskin map TOOL | suskin plot TOOL |",
+    "suskin export TOOL TEMPLATE | suskin run TEMPLATE -o RESULTS.xlsx (all in one go).",
     "",
     "Frames and signs: every number on a run or figure sheet is in the frame of the",
     "hardpoints on Input (CEVT: X rearward, Y right, Z up; or ISO 8855), mm and deg, so",
     "wheel-centre X and rack travel agree in sign with the hardpoint columns. Each sheet",
     "states its frame; its '+ means' column and axis titles give every sign (camber +",
-    "top outward, toe + toe-in, KPI + top inward, caster + top rearward, ...).",
+    "top outward, toe + toe-in, KPI + top inward, caster + top rearward, roll + the body's",
+    "left side up, ...).",
     "The bundled example vehicle is a SYNTHETIC STAND-IN, not CEVT data.",
 ]
 
@@ -193,7 +235,7 @@ def input_spec(settings: dict[str, Value], hardpoints: list[HardpointRow],
     last_hp = HARDPOINTS_ROW + max(len(hardpoints), 1)
     last_setting = SETTINGS_ROW + len(SETTINGS)
     value_col, x_col = SETTINGS_COL + 1, HARDPOINTS_COL + 3
-    validations = [s.validation(cell(first + i, value_col)) for i, s in enumerate(SETTINGS)]
+    validations = [v for i, s in enumerate(SETTINGS) if (v := s.validation(cell(first + i, value_col)))]
     validations.append(Validation(f"{cell(HARDPOINTS_ROW + 1, BODY_COL)}:{cell(last_hp, BODY_COL)}",
                                   "list", BODIES, title="Body",
                                   prompt="Optional: " + ", ".join(BODIES),
@@ -203,7 +245,7 @@ def input_spec(settings: dict[str, Value], hardpoints: list[HardpointRow],
         blocks=[
             Block("A1", [["Input"]], "title", fit=False),
             Block("A2", [["Check the settings (each value cell has a note), then Read / Vertical / "
-                          "Steering / Export. Coloured cells are yours to edit."
+                          "Steering / Roll / Map / Export. Coloured cells are yours to edit."
                           + (f" Hardpoints read from: {source}" if source else "")]], fit=False),
             Block(cell(SETTINGS_ROW - 1, SETTINGS_COL), [["Simulation settings"]], "heading", fit=False),
             Block(cell(SETTINGS_ROW, SETTINGS_COL), [["Setting", "Value", "Unit", "Key"]], "header"),
@@ -222,7 +264,7 @@ def input_spec(settings: dict[str, Value], hardpoints: list[HardpointRow],
         ],
         number_formats={f"{cell(HARDPOINTS_ROW + 1, x_col)}:{cell(last_hp, x_col + 2)}": "0.0"},
         notes=notes,
-        column_widths={"A": 26, "B": 10, "C": 6, "D": 22, "E": 2, "F": 28, "G": 7,
+        column_widths={"A": 26, "B": 15, "C": 6, "D": 22, "E": 2, "F": 28, "G": 7,
                        "H": 14, "I": 10, "J": 10, "K": 10, "L": 10},
         buttons=list(INPUT_BUTTONS),
         print_areas=[f"A1:{cell(max(last_hp, last_setting), BODY_COL)}"],
@@ -268,11 +310,12 @@ def raw_settings(grid: Grid) -> dict[str, tuple[Value, str]]:
 def read_input(grid: Grid) -> InputData:
     """Settings and hardpoints of the Input sheet; errors name the cell and setting."""
     raw = raw_settings(grid)
-    settings: dict[str, float | int] = {}
+    settings: dict[str, float | int | str | tuple] = {}
     words: dict[str, str] = {}
+    racks: dict[str, tuple[Value, str]] = {}
     for s in SETTINGS:
         if s.key not in raw:
-            if s.key == "steer_mode":     # Input sheets made before it existed
+            if s.key in ADDED_LATER:    # an Input sheet made before it existed: the default
                 continue
             raise WorkbookError(f"{INPUT}: setting '{s.label}' ({s.key}) not found in column D")
         value, ref = raw[s.key]
@@ -283,14 +326,25 @@ def read_input(grid: Grid) -> InputData:
             if word not in s.choices:
                 raise WorkbookError(f"{where}: {quoted(value)} is not one of {', '.join(s.choices)}")
             words[s.key] = word
+            if s.engine:
+                settings[s.key] = word
             continue
         if value is None or str(value).strip() == "":
             if s.required:
                 unit = "" if s.unit == "-" else f" in {s.unit}"
                 raise WorkbookError(f"{where}: the cell is empty, a value{unit} is needed")
             continue
+        if s.racks:
+            racks[s.key] = (value, where)
+            continue
         x = number(value, where)
-        settings[s.key] = int(x) if s.key in ("steps", "max_iterations") and x == int(x) else x
+        settings[s.key] = int(x) if s.whole and x == int(x) else x
+    frame = words.get("frame", "cevt")
+    for key, (value, where) in racks.items():
+        try:
+            settings[key] = rack_positions_iso(value, frame, settings.get("rack_travel_mm"), where)
+        except DesignError as exc:
+            raise WorkbookError(str(exc)) from None
     codes = [row[HARDPOINTS_COL] for row in grid[HARDPOINTS_ROW:] if len(row) > HARDPOINTS_COL]
     if not any(isinstance(code, str) and code.strip() for code in codes):
         raise WorkbookError(f"{INPUT}: no hardpoints in the table at "
@@ -306,5 +360,14 @@ def read_input(grid: Grid) -> InputData:
                 raise WorkbookError(f"{INPUT}!{cell(row.row, BODY_COL)} ({row.code} body): "
                                     f"{quoted(value)} is not one of {', '.join(BODIES)}")
             bodies[row.code] = body
-    return InputData(words.get("frame", "cevt"), settings, table, bodies,
-                     words.get("steer_mode", "ground"))
+    return InputData(frame, settings, table, bodies, words.get("steer_mode", "ground"))
+
+
+def rack_positions_iso(value: Value, frame: str, rack_travel_mm: float | None, where: str) -> tuple[float, ...]:
+    """Rack positions typed in ``frame`` ("-40, 0, 40" or one number) as the engine takes
+    them (ISO: + to the vehicle's left); DesignError naming ``where`` when one is not a
+    number, there is none, or one is beyond the rack travel (checked as typed)."""
+    racks = rack_positions(value, where)
+    if rack_travel_mm is not None:
+        check_racks(racks, float(rack_travel_mm), where)
+    return tuple(QUANTITIES["rack_mm"].in_frame(r, "iso", frame) for r in racks)

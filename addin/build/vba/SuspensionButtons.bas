@@ -24,6 +24,18 @@ Sub SK_Steering()
     RunPython "import addin.excel.entry; addin.excel.entry.steering(" & SK_PyText(comment) & ")"
 End Sub
 
+Sub SK_Roll()
+    Dim comment As String
+    If Not SK_AskComment("Roll", comment) Then Exit Sub
+    RunPython "import addin.excel.entry; addin.excel.entry.roll(" & SK_PyText(comment) & ")"
+End Sub
+
+Sub SK_Map()
+    Dim comment As String
+    If Not SK_AskComment("Map", comment) Then Exit Sub
+    RunPython "import addin.excel.entry; addin.excel.entry.map(" & SK_PyText(comment) & ")"
+End Sub
+
 Sub SK_Export()
     Dim path As String, comment As String
     If Not SK_AskWorkbook("Export hardpoints: choose the CEVT template to write into", path) Then Exit Sub

@@ -10,6 +10,8 @@ Sub SK_RibbonAction(control As Object)
         Case "read": SK_Read
         Case "vertical": SK_Vertical
         Case "steering": SK_Steering
+        Case "roll": SK_Roll
+        Case "map": SK_Map
         Case "export": SK_Export
         Case "plot": SK_Plot
         Case "delete": SK_Delete

@@ -21,12 +21,20 @@
                   onAction="SuspensionRibbon.SK_RibbonAction"
                   screentip="Steering run"
                   supertip="Solve rack travel from one end to the other; the run lands on its own sheet."/>
+          <button id="SK_RollButton" label="Roll" size="large" imageMso="MacroPlay" tag="roll"
+                  onAction="SuspensionRibbon.SK_RibbonAction"
+                  screentip="Roll run"
+                  supertip="Solve both wheels of the axle in roll (opposite wheel travel) from -roll_deg to +roll_deg: camber to ground, roll steer, roll centre height and migration; the run lands on its own sheet."/>
+          <button id="SK_MapButton" label="Map" size="large" imageMso="MacroPlay" tag="map"
+                  onAction="SuspensionRibbon.SK_RibbonAction"
+                  screentip="Bump-steer map"
+                  supertip="Solve wheel travel from rebound to bump at each rack position of map_rack_mm (toe, camber, caster, KPI, track); the run lands on its own sheet."/>
         </group>
         <group id="SK_FigureGroup" label="Figures">
           <button id="SK_PlotButton" label="Plot" size="large" imageMso="MacroPlay" tag="plot"
                   onAction="SuspensionRibbon.SK_RibbonAction"
                   screentip="Plot runs"
-                  supertip="Draw the runs flagged 1 on the active figure sheet (Vertical figure or Steering figure)."/>
+                  supertip="Draw the runs flagged 1 on the active figure sheet (Vertical, Steering, Roll or Map figure)."/>
           <button id="SK_DeleteButton" label="Delete" size="large" imageMso="Delete" tag="delete"
                   onAction="SuspensionRibbon.SK_RibbonAction"
                   screentip="Delete figures"
