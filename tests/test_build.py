@@ -251,13 +251,20 @@ def test_each_button_sits_where_its_anchor_says_and_in_view_on_a_small_screen(bu
 def test_input_cells_carry_validation_and_the_input_style(built):
     ws = openpyxl.load_workbook(built["xlsm"])["Input"]
     rules = {str(r.sqref): r for r in ws.data_validations.dataValidation}
-    by_key = {ws.cell(row=r, column=4).value: f"B{r}" for r in range(7, 7 + 16)}
+    by_key = {ws.cell(row=r, column=4).value: f"B{r}" for r in range(7, 7 + 22)}
     assert rules[by_key["frame"]].type == "list" and rules[by_key["frame"]].formula1 == '"cevt,iso"'
     assert rules[by_key["steer_mode"]].formula1 == '"ground,thesis"'
     steps = rules[by_key["steps"]]
     assert (steps.type, steps.operator, steps.formula1, steps.formula2) == ("whole", "between", "1", "1000")
     assert rules[by_key["brake_front_fraction"]].formula2 == "1" and rules[by_key["steps"]].allow_blank
     assert ws[by_key["steps"]].style == "Input" and ws["A7"].style != "Input"
+    assert rules[by_key["travel_at"]].formula1 == '"wheel_centre,contact_patch"'     # a drop-down
+    roll = rules[by_key["roll_deg"]]
+    assert (roll.type, roll.formula1, roll.formula2) == ("decimal", "0", "15")
+    assert rules[by_key["roll_steps"]].type == "whole" and rules[by_key["tyre_width_mm"]].allow_blank
+    assert by_key["map_rack_mm"] not in rules and ws[by_key["map_rack_mm"]].style == "Input"   # a list: free text
+    for key in ("travel_at", "roll_deg", "map_rack_mm", "rack_travel_per_rev_mm"):
+        assert ws[by_key[key]].comment is not None
 
 
 def test_ribbon_tab_controls_call_the_callback_with_tags_it_handles(built):

@@ -15,7 +15,7 @@ from addin import commands
 from addin.cli import main
 from addin.sheets.figures import read_figure
 from addin.templateio.template import TEMPLATE_SHEET, read_template, sheet_grid
-from addin.sheets.toolbook import INPUT, SETTINGS
+from addin.sheets.toolbook import INPUT, SETTINGS, read_input
 from test_template import TEMPLATE
 from xlsx_inspect import charts_by_sheet
 
@@ -154,7 +154,8 @@ def test_run_is_the_main_job(tmp_path, capsys):
     assert counts[v] == counts["Vertical figure"] == [1] * VERTICAL_CHARTS
     assert counts[s] == counts["Steering figure"] == STEERING_SERIES
     assert counts[r] == counts["Roll figure"] == ROLL_SERIES
-    assert counts[m] == counts["Map figure"] == MAP_SERIES
+    assert counts[m] == MAP_SERIES
+    assert counts["Map figure"] == [1] * 10       # one chart per rack position (toe, camber), a line per run
     err = capsys.readouterr().err.splitlines()
     assert err[:7] == ["[1/7] read 21 hardpoints from example_template.xlsx", "[2/7] vertical run",
                        "[3/7] steering run", "[4/7] roll run", "[5/7] map run", "[6/7] figures",
@@ -381,3 +382,58 @@ def test_headless_commands_keep_the_xlsm_buttons_and_vba(tmp_path, template):
     with zipfile.ZipFile(tool) as z, zipfile.ZipFile(BUILT_XLSM) as original:
         assert z.read("xl/vbaProject.bin") == original.read("xl/vbaProject.bin")
     assert series_counts(tool)["Vertical figure"] == [1] * VERTICAL_CHARTS
+
+
+# --- roll and the bump-steer map ---------------------------------------------------------
+
+def test_roll_and_map_commands_add_their_run_sheets_and_figures(tool, capsys):
+    assert main(["roll", str(tool), "--comment", "baseline"]) == 0
+    assert main(["map", str(tool)]) == 0
+    r, m = run_sheets(tool)
+    assert r.endswith(" r") and m.endswith(" m")
+    err = capsys.readouterr().err.splitlines()
+    assert err[0].startswith(f"roll run '{r}': 21 steps in ") and err[1].startswith(f"map run '{m}': 52 steps in ")
+    counts = series_counts(tool)
+    assert counts[r] == ROLL_SERIES and counts[m] == MAP_SERIES
+    wb = openpyxl.load_workbook(tool)
+    assert wb[m]["A2"].value.endswith("Comment: first map run")          # no comment given
+    assert [run.name for run in read_figure("roll", sheet_grid(wb["Roll figure"])).runs] == [r]
+    assert main(["plot", str(tool), "--figure", "map", "--runs", m]) == 0
+    counts = series_counts(tool)
+    assert counts["Map figure"] == [1] * 10 and counts["Roll figure"] == []   # a chart per rack: toe, camber
+
+
+@pytest.mark.parametrize("command", ["roll", "map"])
+@pytest.mark.parametrize("key, value, line", [
+    ("roll_deg", 0, "Input!B24 (roll_deg): 0 must be greater than 0 and at most 15 deg"),
+    ("roll_deg", 15.5, "Input!B24 (roll_deg): 15.5 must be greater than 0 and at most 15 deg"),
+    ("roll_steps", 0, "Input!B25 (roll_steps): 0 must be a whole number from 1 to 1000"),
+    ("map_rack_mm", ",", "Input!B26 (map_rack_mm) is empty: give at least one rack position"),
+    ("map_rack_mm", "0, -83", "Input!B26 (map_rack_mm): -83 mm is beyond the rack travel (rack_travel_mm = 82.6)"),
+    ("map_rack_mm", "0, 0", "Input!B26 (map_rack_mm): a rack position appears twice"),
+    ("travel_at", "axle", "Input!B23 (travel_at): 'axle' is not one of wheel_centre, contact_patch"),
+])
+def test_bad_roll_and_map_settings_exit_2_with_one_line_naming_the_cell(tool, capsys, command, key, value, line):
+    wb = openpyxl.load_workbook(tool)
+    row = next(r for r in range(7, 40) if wb[INPUT].cell(row=r, column=4).value == key)
+    wb[INPUT].cell(row=row, column=2).value = value
+    wb.save(tool)
+    before = digest(tool)
+    assert main([command, str(tool)]) == 2
+    assert capsys.readouterr().err.splitlines() == [f"suskin {command}: error: {line}"]
+    assert digest(tool) == before
+
+
+def test_rack_positions_are_typed_in_the_frame_of_input(tool):
+    """A CEVT Input's map_rack_mm is + to +Y (the right): the engine, in ISO, gets it turned,
+    and the run sheet keeps it as typed."""
+    wb = openpyxl.load_workbook(tool)
+    row = next(r for r in range(7, 40) if wb[INPUT].cell(row=r, column=4).value == "map_rack_mm")
+    wb[INPUT].cell(row=row, column=2).value = "-50, 10"
+    wb.save(tool)
+    assert main(["map", str(tool)]) == 0
+    [m] = run_sheets(tool)
+    grid = sheet_grid(openpyxl.load_workbook(tool)[m])
+    assert next(r[r.index("map_rack_mm") + 2] for r in grid if "map_rack_mm" in r) == "-50, 10"
+    data = read_input(sheet_grid(openpyxl.load_workbook(tool)[INPUT]))
+    assert data.settings["map_rack_mm"] == (50.0, -10.0) and data.typed["map_rack_mm"] == "-50, 10"

@@ -199,11 +199,11 @@ def test_read_adds_a_figure_sheet_that_was_deleted(tool):
     assert [s.name for s in specs] == [INPUT, "Steering figure"]
 
 
-@pytest.mark.parametrize("kind", ["vertical", "steering"])
+@pytest.mark.parametrize("kind", ["vertical", "steering", "roll", "map"])
 def test_a_run_draws_the_run_and_figure_sheets_the_headless_run_draws(tool, kind):
     outcome = actions.run_outcome(kind, "first try", cells_of(tool), CLOCK)
     headless = commands.add_run(tool, kind, "first try", clock=lambda: CLOCK)
-    assert outcome.name == headless.name == "13 05 01 " + kind[0]
+    assert outcome.name == headless.name == "13 05 01 " + kind[0]     # v, s, r, m
     drawn = grids_after(outcome.specs)
     assert drawn[outcome.name] == sheet_grid(tool[headless.name])
     assert drawn[FIGURE_SHEETS[kind]] == sheet_grid(tool[FIGURE_SHEETS[kind]])
@@ -267,6 +267,39 @@ def test_user_mistakes_are_refused_with_plain_words(tool):
     row[row.index("hp7") + 3] = "abc"
     with pytest.raises(WorkbookError, match=r"Input!J\d+ \(hp7 Y\): 'abc' is not a number"):
         actions.run_outcome("vertical", "", broken, CLOCK)
+
+
+def _with_setting(cells, key, value):
+    grid = cells.grids[INPUT]
+    row = next(r for r in grid if len(r) > 3 and r[3] == key)
+    row[1] = value
+    return cells
+
+
+@pytest.mark.parametrize("kind", ["roll", "map", "vertical"])
+@pytest.mark.parametrize("key, value, message", [
+    ("roll_deg", 20, r"Input!B24 \(roll_deg\): 20 must be greater than 0 and at most 15 deg"),
+    ("roll_deg", 0, r"Input!B24 \(roll_deg\): 0 must be greater than 0"),
+    ("map_rack_mm", " ; ", r"Input!B26 \(map_rack_mm\) is empty: give at least one rack position"),
+    ("map_rack_mm", "-40, 100", r"Input!B26 \(map_rack_mm\): 100 mm is beyond the rack travel \(rack_travel_mm = 82.6\)"),
+    ("travel_at", "hub", r"Input!B23 \(travel_at\): 'hub' is not one of wheel_centre, contact_patch"),
+])
+def test_a_bad_setting_is_refused_naming_its_cell_before_anything_is_drawn(tool, kind, key, value, message):
+    """What the Roll / Map buttons show in their message box (addin.excel.entry shows the
+    WorkbookError's text): the cell and the setting."""
+    with pytest.raises(WorkbookError, match=f"^{message}"):
+        actions.run_outcome(kind, "", _with_setting(cells_of(tool), key, value), CLOCK)
+
+
+def test_entry_points_run_their_own_kind(monkeypatch):
+    """Each button's entry point hands its own kind and the comment to the run."""
+    from addin.excel import entry
+    seen = []
+    monkeypatch.setattr(entry, "_button", lambda title, work: seen.append((title, work("book"))))
+    monkeypatch.setattr(entry, "_run", lambda book, kind, comment: f"{book}: {kind} {comment}")
+    for name in ("vertical", "steering", "roll", "map"):
+        getattr(entry, name)(f"c-{name}")
+    assert seen == [(name.capitalize(), f"book: {name} c-{name}") for name in ("vertical", "steering", "roll", "map")]
 
 
 # --- the VBA that builds RunPython's argument, run by LibreOffice Basic -----------------

@@ -15,7 +15,7 @@ across; each chart covers ``span_cols`` columns of width ``column_width`` and
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from addin.sheets.kinds import RUN_KINDS, Graph, RunKind, quantity, gain_format
 from addin.sheets.layout import Axis, exact_axis, fitted_axis, format_number, merge_axes
@@ -137,13 +137,28 @@ def _axis_spec(title: str, axis: Axis | None) -> AxisSpec:
     return AxisSpec(title, axis.lo, axis.hi, axis.major, axis.number_format)
 
 
+def split_graphs(graphs: tuple[Graph, ...], tables: list[DataTable]) -> list[Graph]:
+    """``graphs`` with every ``split`` graph made one graph per table key it matches (in
+    the order the tables give them), titled with what the key adds ("rack -41.3 mm")."""
+    out = []
+    for graph in graphs:
+        if not graph.split:
+            out.append(graph)
+            continue
+        keys = list(dict.fromkeys(k for t in tables for k, _ in graph_lines(graph, t.keys)))
+        out += [replace(graph, title=f"{graph.title}, {quantity(k).label.rpartition(', ')[2]}", keys=(k,),
+                        split=False) for k in keys]
+    return out
+
+
 def chart_specs(sheet: str, kind: str, tables: list[tuple[DataTable, int, int]],
                 heading: tuple[int, int], grid: ChartGrid = RUN_GRID,
-                gains: dict[str, object] | None = None, always_legend: bool = False) -> list[ChartSpec]:
+                gains: dict[str, object] | None = None, always_legend: bool = False,
+                graphs: tuple[Graph, ...] | None = None) -> list[ChartSpec]:
     """Charts of ``kind`` for ``tables`` (each with its marker row/col) on ``sheet``.
 
-    One chart per graph of the kind that has a line; each table adds one line per key
-    of the graph (no tables: no charts).
+    One chart per graph of the kind (or of ``graphs``: a figure sheet's) that has a
+    line; each table adds one line per key of the graph (no tables: no charts).
     ``gains`` (a run sheet's): the title's second line gives the value at design and the
     gain. ``always_legend``: show the legend even for a single line (figure sheets, so a
     single plotted run is still named); else only when a chart has several lines.
@@ -151,7 +166,8 @@ def chart_specs(sheet: str, kind: str, tables: list[tuple[DataTable, int, int]],
     run_kind = RUN_KINDS[kind]
     frame = tables[0][0].frame if tables else "iso"
     specs = []
-    for index, graph in enumerate(run_kind.graphs):
+    drawn = split_graphs(run_kind.graphs if graphs is None else graphs, [t for t, _, _ in tables])
+    for index, graph in enumerate(drawn):
         series = []
         for table, row, col in tables:
             first, last = row + 3, row + 2 + max(len(table.rows), 1)
@@ -200,8 +216,9 @@ def charts_for_grid(sheet: str, grid: Grid) -> list[ChartSpec]:
     if not headings or not tables:
         return []
     if find_marker(grid, RUNS_MARKER):
-        return chart_specs(sheet, tables[0][0].kind, tables, headings[0], FIGURE_GRID,
-                           always_legend=True)
+        kind = tables[0][0].kind
+        return chart_specs(sheet, kind, tables, headings[0], FIGURE_GRID, always_legend=True,
+                           graphs=RUN_KINDS[kind].figure)
     summary = read_keyed_table(grid, DESIGN_MARKER)
     gains = summary.values.get("gain", {}) if summary else {}
     return chart_specs(sheet, tables[0][0].kind, tables, headings[0], RUN_GRID, gains)

@@ -73,7 +73,7 @@ def comparison_rows(kind: str, available=()) -> list[tuple[str, str, str, str]]:
     run_kind = RUN_KINDS[kind]
     available = list(dict.fromkeys(available))
     rows = []
-    keys = [k for pattern in run_kind.summary_keys
+    keys = [k for pattern in run_kind.figure_summary
             for k in (matching(pattern, available) if pattern.endswith("*") else [pattern])]
     for key in dict.fromkeys(keys):
         q = quantity(key)
@@ -195,8 +195,9 @@ def figure_spec(figure: Figure) -> SheetSpec:
         for i, key in enumerate(t.keys):
             letter = column_letter(col + i)
             formats[f"{letter}{body0}:{letter}{body1}"] = quantity(key).fmt
-        col += len(t.keys) + 1
-    charts = chart_specs(name, kind, placed, CHARTS_CELL, FIGURE_GRID, always_legend=True)
+        col += t.width + 1
+    charts = chart_specs(name, kind, placed, CHARTS_CELL, FIGURE_GRID, always_legend=True,
+                         graphs=RUN_KINDS[kind].figure)
     last_row = max(CHARTS_CELL[0] + FIGURE_GRID.rows(len(charts)), RUNS_ROW + 2 + len(figure.runs),
                    COMPARISON_ROW + 3 + (len(table.rows) if tables else 0))
     widths = {**FIGURE_GRID.widths(CHARTS_CELL[1]), column_letter(PLOT_COL + 2): COMMENT_WIDTH,
@@ -246,5 +247,6 @@ def run_summary(grid: Grid) -> dict[str, Value] | None:
 
 
 def plotted_copy(table: DataTable) -> DataTable:
-    """The part of a run's per-step table a figure sheet keeps: x and charted keys."""
-    return table.subset(RUN_KINDS[table.kind].graph_keys(table.keys))
+    """The part of a run's per-step table a figure sheet keeps: x and the keys its charts draw."""
+    kind = RUN_KINDS[table.kind]
+    return table.subset(kind.graph_keys(table.keys, kind.figure))

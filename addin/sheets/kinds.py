@@ -244,7 +244,8 @@ class Graph:
     ``legend``: legend words per key; ``dashed``: keys drawn dashed (reference curves);
     ``wheel``: the values are the design wheel's, so the title names it. A key ending in
     ``*`` draws every table column starting with it (a map: ``"toe_deg@*"`` is one line
-    per rack position, ``toe_deg@-41.3``, ...).
+    per rack position, ``toe_deg@-41.3``, ...); ``split``: one chart per such column
+    instead (a figure comparing maps: one chart per rack position, a line per run).
     """
 
     title: str
@@ -254,6 +255,7 @@ class Graph:
     legend: tuple[str, ...] = ()
     dashed: tuple[str, ...] = ()
     wheel: bool = False
+    split: bool = False
 
 
 @dataclass(frozen=True)
@@ -286,7 +288,8 @@ class RunKind:
     one table of steps (``addin.sheets.steps``; None: it is one already). ``gain_units``:
     unit of the gain of each (base) key that has one, per ``gain_per`` ("m" of wheel
     travel, "deg" of roll). ``printed``: keys of the per-step table printed with the
-    design values (default: every charted key).
+    design values (default: every charted key). ``figure_graphs`` / ``figure_summary_keys``:
+    the charts and comparison rows of the figure sheet (default: those of the run sheet).
     """
 
     name: str
@@ -303,6 +306,8 @@ class RunKind:
     gain_units: Mapping[str, str] = field(default_factory=dict)
     gain_per: str = "m"
     printed: tuple[str, ...] = ()
+    figure_graphs: tuple[Graph, ...] = ()
+    figure_summary_keys: tuple[str, ...] = ()
 
     @property
     def title(self) -> str:
@@ -316,11 +321,22 @@ class RunKind:
         """Unit of the gain of ``key`` (a qualified key: of its base), None without one."""
         return self.gain_units.get(base_key(key))
 
-    def graph_keys(self, available: list[str]) -> list[str]:
-        """The keys of ``available`` the graphs draw (x keys of graphs included, a key
-        ending in ``*`` standing for every key it starts), in graph order."""
+    @property
+    def figure(self) -> tuple[Graph, ...]:
+        """The graphs of the kind's figure sheet."""
+        return self.figure_graphs or self.graphs
+
+    @property
+    def figure_summary(self) -> tuple[str, ...]:
+        """The rows of the figure sheet's comparison table."""
+        return self.figure_summary_keys or self.summary_keys
+
+    def graph_keys(self, available: list[str], graphs: tuple[Graph, ...] | None = None) -> list[str]:
+        """The keys of ``available`` the graphs (default: the run sheet's) draw (x keys of
+        graphs included, a key ending in ``*`` standing for every key it starts), in
+        graph order."""
         keys = []
-        for graph in self.graphs:
+        for graph in self.graphs if graphs is None else graphs:
             for wanted in ((graph.x,) if graph.x else ()) + graph.keys:
                 keys += [k for k in matching(wanted, available) if k not in keys]
         return keys
@@ -455,6 +471,9 @@ MAP = RunKind(
     per_step=map_steps,
     gain_units={k: f"{engine.CHARACTERISTICS[k].unit}/m" for k in engine.MAP_KEYS},
     printed=("toe_change_deg@*",),
+    figure_graphs=(Graph("Bump steer: toe change", ("toe_change_deg@*",), axis="Toe change", split=True),
+                   Graph("Camber change", ("camber_change_deg@*",), axis="Camber change", split=True)),
+    figure_summary_keys=("toe_deg@*", "camber_deg@*", "residual_mm"),
 )
 
 #: Every run kind, by name. Add a kind here (and its engine call in ``addin.actions``).

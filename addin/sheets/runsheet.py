@@ -286,7 +286,7 @@ def run_sheet_spec(run: Run) -> SheetSpec:
         letter = column_letter(step_col + i)
         formats[f"{letter}{body0}:{letter}{body1}"] = quantity(key).fmt
     last_char = step_col + table.keys.index("residual_mm")
-    hp_col = step_col + len(table.keys) + 1
+    hp_col = step_col + table.width + 1
     blocks += [Block(cell(TABLE_ROW + 1, hp_col), [[HARDPOINTS_MARKER + f" [mm], {run.frame}"]],
                      "heading", fit=False),
                Block(cell(TABLE_ROW + 2, hp_col), [["Code", "Name", "X", "Y", "Z"]], "header"),

@@ -70,6 +70,11 @@ class DataTable:
     def label_of(self) -> dict[str, str]:
         return dict(zip(self.keys, self.labels))
 
+    @property
+    def width(self) -> int:
+        """Columns the table's blocks take: its keys, or its metadata row when wider."""
+        return max(len(self.keys), META_OFFSET + 7)
+
     def column_offset(self, key: str) -> int:
         """0-based column of ``key`` counted from the marker column."""
         return self.keys.index(key)

@@ -21,7 +21,7 @@ The sheet prints on one landscape page.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from engine.errors import DesignError, quoted
 from engine.settings import MAX_ROLL_DEG, TRAVEL_AT, check_racks, rack_positions
@@ -277,14 +277,16 @@ def input_spec(settings: dict[str, Value], hardpoints: list[HardpointRow],
 @dataclass(frozen=True)
 class InputData:
     """What Input holds: the engine's settings (key -> value, blanks of optional ones
-    left out), the frame, the hardpoint table, the bodies of extra points and the
-    steering mode."""
+    left out), the frame, the hardpoint table, the bodies of extra points, the steering
+    mode, and the rack positions as typed (in Input's frame; ``settings`` holds them in
+    the engine's)."""
 
     frame: str
-    settings: dict[str, float | int]
+    settings: dict[str, float | int | str | tuple]
     table: HardpointTable
     bodies: dict[str, str]
     steer_mode: str = "ground"
+    typed: dict[str, Value] = field(default_factory=dict)
 
     def design_dict(self) -> dict:
         """The design in the engine's dict form (design JSON)."""
@@ -360,7 +362,8 @@ def read_input(grid: Grid) -> InputData:
                 raise WorkbookError(f"{INPUT}!{cell(row.row, BODY_COL)} ({row.code} body): "
                                     f"{quoted(value)} is not one of {', '.join(BODIES)}")
             bodies[row.code] = body
-    return InputData(frame, settings, table, bodies, words.get("steer_mode", "ground"))
+    return InputData(frame, settings, table, bodies, words.get("steer_mode", "ground"),
+                     {key: value for key, (value, _) in racks.items()})
 
 
 def rack_positions_iso(value: Value, frame: str, rack_travel_mm: float | None, where: str) -> tuple[float, ...]:
