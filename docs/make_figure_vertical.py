@@ -1,13 +1,15 @@
 """Make the PNGs in docs/: every sheet kind as LibreOffice prints it.
 
 The scenario, on the bundled example template (a SYNTHETIC stand-in vehicle, not CEVT
-data): read it, a vertical run of the design as read, a second vertical run with the
-tie rod outer point (hp12) 10 mm higher and 0.1 deg static toe (its comment is left
-empty, so it lists those changes), a steering run, and both figures plotted.
+data): read it, a vertical, a steering, a roll and a map run of the design as read, then
+a second vertical, roll and map run with the tie rod outer point (hp12) 10 mm higher and
+0.1 deg static toe (their comments are left empty, so they list those changes), and
+every figure plotted.
 
 * docs/figure_vertical.png - the Vertical figure comparing the two vertical runs (README);
 * docs/sheets/cover.png, input.png, run_vertical-1.png / -2.png (the two printed pages of a run
-  sheet), run_steering-1.png / -2.png, figure_vertical.png, figure_steering.png.
+  sheet), run_steering-1.png / -2.png, run_roll-1.png / -2.png, run_map-1.png / -2.png,
+  figure_vertical.png, figure_steering.png, figure_roll.png, figure_map.png.
 
 Needs LibreOffice (soffice) and poppler-utils (pdftoppm, pdfinfo).
 
@@ -20,8 +22,8 @@ from pathlib import Path
 
 import openpyxl
 
-from addin.commands import (EXAMPLE_TEMPLATE, plot_command, read_command, steering_command,
-                            vertical_command)
+from addin.commands import (EXAMPLE_TEMPLATE, map_command, plot_command, read_command, roll_command,
+                            steering_command, vertical_command)
 from addin.sheets.libreoffice import render_sheet_png, render_sheet_pngs
 
 DOCS = Path(__file__).resolve().parent
@@ -29,11 +31,15 @@ OUT = DOCS / "figure_vertical.png"
 SHEETS = DOCS / "sheets"
 
 
-def example_tool(folder: Path) -> tuple[Path, list[str]]:
-    """The scenario's tool workbook and its run sheet names (vertical, vertical, steering)."""
+def example_tool(folder: Path) -> tuple[Path, dict[str, str]]:
+    """The scenario's tool workbook and its run sheet names by role (v1, v2, s1, r1, r2,
+    m1, m2: kind and first or second design)."""
     tool = folder / "tool.xlsx"
     read_command(EXAMPLE_TEMPLATE, tool)
     first = vertical_command(tool, "as designed")
+    steer = steering_command(tool, "as designed")
+    roll = roll_command(tool, "as designed")
+    bump_steer = map_command(tool, "as designed")
     wb = openpyxl.load_workbook(tool)
     ws = wb["Input"]
     row = next(r for r in range(7, ws.max_row + 1) if ws.cell(row=r, column=7).value == "hp12")
@@ -42,19 +48,21 @@ def example_tool(folder: Path) -> tuple[Path, list[str]]:
     ws.cell(row=toe, column=2).value = 0.1
     wb.save(tool)
     second = vertical_command(tool)                    # comment: what changed
-    steer = steering_command(tool, "as designed")
-    plot_command(tool, [first.name, second.name, steer.name])
-    return tool, [first.name, second.name, steer.name]
+    roll2, bump_steer2 = roll_command(tool), map_command(tool)
+    runs = {"v1": first, "v2": second, "s1": steer, "r1": roll, "r2": roll2, "m1": bump_steer, "m2": bump_steer2}
+    plot_command(tool, [run.name for run in runs.values()])
+    return tool, {role: run.name for role, run in runs.items()}
 
 
 def main() -> list[Path]:
     SHEETS.mkdir(exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:
-        tool, (v1, v2, s1) = example_tool(Path(tmp))
+        tool, runs = example_tool(Path(tmp))
         made = [render_sheet_png(tool, "Vertical figure", OUT)]
-        for sheet, stem in (("Cover", "cover"), ("Input", "input"), (v2, "run_vertical"), (s1, "run_steering"),
-                            ("Vertical figure", "figure_vertical"),
-                            ("Steering figure", "figure_steering")):
+        for sheet, stem in (("Cover", "cover"), ("Input", "input"), (runs["v2"], "run_vertical"),
+                            (runs["s1"], "run_steering"), (runs["r1"], "run_roll"), (runs["m1"], "run_map"),
+                            ("Vertical figure", "figure_vertical"), ("Steering figure", "figure_steering"),
+                            ("Roll figure", "figure_roll"), ("Map figure", "figure_map")):
             pages = render_sheet_pngs(tool, sheet, SHEETS / stem)
             if len(pages) == 1:
                 shutil.move(str(pages[0]), SHEETS / f"{stem}.png")

@@ -205,9 +205,10 @@ def test_roll_figure_overlays_runs_and_compares_gains(tool):
     assert [(r.name, r.plot) for r in figure.runs] == [("09 00 00 r", True), ("09 01 00 r", True)]
     charts = charts_for_grid(FIGURE_SHEETS["roll"], grid)
     assert len(charts) == len(RUN_KINDS["roll"].graphs)
-    assert [s.name for s in charts[0].series] == ["09 00 00 r baseline left wheel", "09 00 00 r baseline right wheel",
-                                                  "09 01 00 r hp12 z +10.0 mm left wheel",
-                                                  "09 01 00 r hp12 z +10.0 mm right wheel"]
+    # several lines per run: the run by name (its comment is in the run list), then the wheel
+    assert [s.name for s in charts[0].series] == ["09 00 00 r left wheel", "09 00 00 r right wheel",
+                                                  "09 01 00 r left wheel", "09 01 00 r right wheel"]
+    assert [s.name for s in charts[2].series] == ["09 00 00 r baseline", "09 01 00 r hp12 z +10.0 mm"]
     assert all((c.x.lo, c.x.hi) == (-3.0, 3.0) for c in charts)
     table = read_keyed_table(grid, COMPARISON_MARKER)
     a, b, d = (table.values[k] for k in ("09 00 00 r", "09 01 00 r", "diff:09 01 00 r"))

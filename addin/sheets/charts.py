@@ -179,10 +179,10 @@ def chart_specs(sheet: str, kind: str, tables: list[tuple[DataTable, int, int]],
             for key, word in lines:
                 if len(lines) == 1 and len(graph.keys) == 1 and not graph.keys[0].endswith("*"):
                     name = _run_legend(table)
-                else:
+                else:       # several lines per run: the run by name (the run list gives its comment)
                     name = word
                     if len(tables) > 1 or always_legend:
-                        name = f"{_run_legend(table)} {name}"
+                        name = f"{table.run} {name}"
                 y_ref = column_range(col + table.column_offset(key), first, last)
                 series.append(SeriesSpec(name, sheet, x_ref, y_ref, graph_key(graph, key) in graph.dashed))
         if not series:

@@ -1,4 +1,6 @@
-"""Figure sheets ("Vertical figure", "Steering figure"): compare runs on overlaid charts.
+"""Figure sheets ("Vertical figure", "Steering figure", "Roll figure", "Map figure"):
+compare runs on overlaid charts (the Map figure: one chart per rack position, a line
+per run; ``RunKind.figure_graphs``).
 
 Layout (thesis section 3.3.6; rows 1-6 stay in view)::
 

@@ -1,7 +1,8 @@
 """Run sheets: one sheet per finished run, complete on its own (data and charts).
 
-Name: finish time and kind, ``"13 05 01 v"`` (vertical) / ``"13 05 01 s"`` (steering),
-``"13 05 01 v2"``, ``"... v3"`` when that name is taken (two runs in the same second).
+Name: finish time and kind, ``"13 05 01 v"`` (vertical) / ``"13 05 01 s"`` (steering) /
+``"13 05 01 r"`` (roll) / ``"13 05 01 m"`` (bump-steer map), ``"13 05 01 v2"``, ``"... v3"``
+when that name is taken (two runs in the same second).
 
 Layout (rows 1-6 stay in view; the markers of ``addin.sheets.tables`` find it again)::
 

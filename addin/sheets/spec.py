@@ -1,6 +1,6 @@
 """Renderer-neutral sheet layouts: the one description of every sheet and chart.
 
-Every sheet the tool writes (Cover, Input, run sheets, the two figure sheets) is first
+Every sheet the tool writes (Cover, Input, run sheets, the figure sheets) is first
 built as a :class:`SheetSpec` by a pure function (``addin.sheets.toolbook``, ``addin.sheets.runsheet``,
 ``addin.sheets.figures``), then drawn by a renderer:
 

@@ -2,8 +2,8 @@
 
 Input holds, as in the thesis:
 
-* the buttons Read, Vertical, Steering and Export in row 3 (left, in view on a small
-  screen);
+* the buttons Read, Vertical, Steering, Roll, Map and Export in row 3 (left, in view
+  on a small screen);
 * the settings table at A6 (header row 6, one setting per row from row 7): A setting,
   B value, C unit, D key (the engine's setting name; read back by key, so rows may be
   moved). Every value cell carries a note explaining the setting, its unit and sign,
