@@ -42,7 +42,8 @@ def test_charts_and_all_their_series_survive_libreoffice(results, tmp_path):
     converted = convert(results, "xlsx:Calc MS Excel 2007 XML", back)
     ours, theirs = charts_by_sheet(results), charts_by_sheet(converted)
     assert set(theirs) == set(ours)
-    assert sum(len(c) for c in ours.values()) == 2 * (10 + 10 + 9 + 6)   # vertical, steering, roll, map
+    # run sheets and figures: vertical, steering, roll, map (the Map figure: toe and camber per rack position)
+    assert sum(len(c) for c in ours.values()) == (10 + 10 + 9 + 6) + (10 + 10 + 9 + 2 * 5)
     for sheet, charts in ours.items():
         assert [c.series for c in theirs[sheet]] == [c.series for c in charts], sheet
         assert [c.title for c in theirs[sheet]] == [c.title for c in charts], sheet

@@ -129,11 +129,11 @@ def results_table(run: Run) -> DataTable:
             key = f"{base}_{axis}" + (f"@{where}" if at else "")
             columns.append((key_in_frame(key, run.frame), [p[i] for p in xyz]))
     keys = [k for k, _ in columns]
-    labels = [quantity(k).heading for k in keys]
+    quantities = [quantity(k) for k in keys]
+    labels = [q.heading for q in quantities]
     n = len(res[kind.x_key])
-    rows = [[quantity(k).in_frame(_float(col[i]) if i < len(col) else None,
-                                  run.frame if j < iso else "iso")
-             for j, (k, col) in enumerate(columns)] for i in range(n)]
+    rows = [[q.in_frame(_float(col[i]) if i < len(col) else None, run.frame if j < iso else "iso")
+             for j, (q, (_, col)) in enumerate(zip(quantities, columns))] for i in range(n)]
     rows.sort(key=lambda r: r[0])
     return DataTable(run.name, run.kind, run.comment, keys, labels, rows, run.frame, run.side,
                      x_range(kind, run.setting, run.frame))

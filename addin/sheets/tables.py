@@ -105,8 +105,8 @@ class DataTable:
         positions of a map's keys), rows in increasing x."""
         if frame == self.frame:
             return self
-        rows = [[quantity(k).in_frame(v, frame, self.frame) for k, v in zip(self.keys, row)]
-                for row in self.rows]
+        quantities = [quantity(k) for k in self.keys]
+        rows = [[q.in_frame(v, frame, self.frame) for q, v in zip(quantities, row)] for row in self.rows]
         rows.sort(key=lambda r: (r[0] is None, r[0] if isinstance(r[0], (int, float)) else 0))
         x_range = self.x_range
         if x_range is not None:
