@@ -136,7 +136,6 @@ QUANTITIES: dict[str, Quantity] = {q.key: q for q in (
         _q(f"wc_x_{side}_mm", _PER_FRAME_X, _PER_FRAME_X_SHORT, "x"))),
     _q("steer_mean_deg", "axle steers to the left", "to the left"),
     _q("roll_steer_pct", "< 0: steers out of the turn (roll understeer)", fmt="0.0"),
-
     # the steering run's summary (engine.STEERING_SUMMARY): single values of the run
     _q("rack_gain_deg_per_mm", {"iso": "steers left for rack to +Y", "cevt": "steers right for rack to +Y"},
        axis="y", fmt="0.000"),
@@ -146,6 +145,8 @@ QUANTITIES: dict[str, Quantity] = {q.key: q for q in (
         ("outer_deg", "magnitude", None), ("radius_mm", "", None), ("kerb_diameter_mm", "", None))),
 )}
 
+# the bump-steer map's charted changes from design height (addin.sheets.steps.CHANGES):
+# the unit, sign and axis of the characteristic they are the change of
 QUANTITIES.update({key: Quantity(key, label, QUANTITIES[base].unit,
                                   {f: f"from design height at the same rack; + {QUANTITIES[base].plus_in(f)}"
                                    for f in FRAMES},
