@@ -188,8 +188,8 @@ def run_outcome(kind: str, comment: str, cells: Cells, finished: datetime,
     result = res.to_dict()
     names = {row.code: row.name for row in data.table.rows}
     words = {"frame": data.frame, "steer_mode": mode}
-    settings = [(s.label, words.get(s.key, data.typed.get(s.key, data.settings.get(s.key))), s.unit, s.key)
-                for s in SETTINGS]
+    settings = [(s.label, words.get(s.key, data.typed.get(s.key, data.settings.get(
+        s.key, getattr(design.settings, s.key, None)))), s.unit, s.key) for s in SETTINGS]   # defaults too
     previous, changes = _changes(kind, cells, figure, data.frame,
                                  {key: value for _, value, _, key in settings}, data.table.points())
     if not comment.strip():

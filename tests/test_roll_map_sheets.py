@@ -10,11 +10,16 @@ from datetime import datetime
 import numpy as np
 import pytest
 
+import openpyxl
+
 import engine
+from addin import actions
 from addin.commands import add_run, apply_template, new_tool_workbook, plot_runs, save_workbook
 from addin.sheets.charts import charts_for_grid
 from addin.sheets.figures import FIGURE_SHEETS, read_figure
 from addin.sheets.kinds import MINUS, RUN_KINDS
+from addin.sheets.render_openpyxl import render_sheet
+from addin.sheets.runsheet import read_run_inputs
 from addin.sheets.tables import COMPARISON_MARKER, DESIGN_MARKER, read_data_tables, read_keyed_table
 from addin.templateio.template import read_template, sheet_grid
 from test_runsheets import set_input, snapshot_design
@@ -252,6 +257,13 @@ def test_an_input_sheet_made_before_the_new_settings_still_runs_with_their_defau
     design = engine.load_design(data.design_dict())
     assert (design.settings.roll_deg, design.settings.travel_at, design.settings.map_racks) == \
         (3.0, "wheel_centre", (-82.6, -41.3, 0.0, 41.3, 82.6))
+    cells = actions.Cells({**{ws.title: sheet_grid(ws) for ws in wb.worksheets}, "Input": grid})
+    outcome = actions.run_outcome("roll", "", cells, datetime(2026, 12, 14, 9, 0, 0))
+    assert outcome.steps == 21 and outcome.specs[0].charts[0].x.lo == -3.0    # the default range
+    book = openpyxl.Workbook()
+    render_sheet(book, outcome.specs[0])
+    settings, _ = read_run_inputs(sheet_grid(book[outcome.name]))
+    assert (settings["roll_deg"], settings["roll_steps"], settings["travel_at"]) == (3.0, 20, "wheel_centre")
 
 
 def test_input_notes_explain_each_new_setting_with_unit_and_sign():
