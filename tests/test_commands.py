@@ -24,7 +24,8 @@ VERTICAL_CHARTS, STEERING_CHARTS = 10, 10
 STEERING_SERIES = [2, 2] + [1] * (STEERING_CHARTS - 2)   # inner/outer; inner/ideal
 ROLL_SERIES = [2, 2, 1, 1, 2, 1, 2, 2, 2]                # left and right wheel (the tracks: two)
 MAP_SERIES = [5] * 6                                     # one line per rack position
-FIXED_SHEETS = ["Cover", "Input", "Vertical figure", "Steering figure", "Roll figure", "Map figure"]
+FIXED_SHEETS = ["Cover", "Input", "Vertical figure", "Steering figure", "Roll figure", "Map figure", "Sensitivity",
+                "Targets"]
 
 
 def digest(path: Path) -> str:

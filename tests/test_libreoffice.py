@@ -68,16 +68,18 @@ def pages(results, tmp_path_factory):
 
 def test_results_print_on_few_pages(results, pages):
     """suskin run -o results.xlsx: Cover and Input one page each, a figure sheet one,
-    a run sheet two (charts; design values and the per-step table), for every run kind
-    (vertical, steering, roll, map). It was 97."""
+    Sensitivity (not computed yet) and Targets one each, a run sheet two (charts; design
+    values and the per-step table), for every run kind (vertical, steering, roll, map).
+    It was 97."""
     names = openpyxl.load_workbook(results, read_only=True).sheetnames
     runs = [n for n in names if re.fullmatch(r"\d\d \d\d \d\d [vsrm]", n)]
     heads = [next((line.strip() for line in text.splitlines() if line.strip()), "") for text in pages]
-    expected = ["Suspension kinematics", "Input", "Vertical figure", "Steering figure", "Roll figure", "Map figure"]
+    expected = ["Suspension kinematics", "Input", "Vertical figure", "Steering figure", "Roll figure", "Map figure",
+                "Sensitivity:", "Targets:"]
     kinds = {"v": "Vertical", "s": "Steering", "r": "Roll", "m": "Map"}
     for run in runs:
         expected += [f"{kinds[run[-1]]} run {run}", f"{run}: design values and per-step results"]
-    assert len(runs) == 4 and len(pages) == len(expected) == 14
+    assert len(runs) == 4 and len(pages) == len(expected) == 16
     for head, start in zip(heads, expected):
         assert head.startswith(start), (head, start)
 

@@ -1,4 +1,4 @@
-"""Worksheet functions SK_CHAR, SK_GAIN and SK_SWEEP (xlwings UDFs) over the engine.
+"""Worksheet functions SK_CHAR, SK_GAIN, SK_SWEEP and SK_SENS (xlwings UDFs) over the engine.
 
 Excel passes ranges as 2-D lists with blanks as None; the functions read them as the
 Input sheet lays them out:
@@ -26,10 +26,10 @@ has the sign of that frame's axis (``addin.sheets.kinds``).
 
 Bad input gives an Excel-style error text naming the problem, e.g.
 ``"#VALUE! hp7: y is not a number"``; a value the engine leaves undefined or a travel
-outside the solved range gives ``"#N/A ..."``. Solved runs are cached by their inputs
-(the raw cell values), so recalculating a sheet of these functions solves each distinct
-design once; a repeated call only looks the result up; a point between a run's steps is
-solved exactly, once.
+outside the solved range gives ``"#N/A ..."``. Solved runs (and sensitivity tables) are
+cached by their inputs (the raw cell values), so recalculating a sheet of these
+functions solves each distinct design once; a repeated call only looks the result up; a
+point between a run's steps is solved exactly, once.
 """
 
 from __future__ import annotations
@@ -167,7 +167,7 @@ class Solved:
     ``travel``: the x values (wheel travel, rack travel or roll angle); ``characteristics``:
     key -> values per x (the map: [rack][travel], at ``racks``); ``gains``: the run's
     single values (the vertical gains, the roll coefficients, the steering package);
-    ``source``: the design as a dict and the steering mode, to solve points between steps.
+    ``mode``: the steering mode (steering points between steps are solved in it).
     """
 
     analysis: str
@@ -178,7 +178,7 @@ class Solved:
     stopped: dict | None
     between: dict[float, engine.SweepResult] = field(default_factory=dict)
     racks: np.ndarray | None = None
-    source: tuple[dict, str] | None = None
+    mode: str = "ground"
 
     def at(self, travel: float) -> engine.SweepResult:
         """The vertical solution at a wheel travel between the sweep's steps (solved once)."""
@@ -206,9 +206,9 @@ def _solve_at(sweep: Solved, x: float, rack: float | None) -> dict[str, float]:
         res = engine.roll(sweep.design, roll_deg=abs(x), steps=1)
         xs = np.asarray(res.roll_deg)
     else:   # steering: the same design with the rack travel |x|, one step each way
-        design, mode = sweep.source
+        design = sweep.design.to_dict()
         narrow = {**design, "settings": {**design["settings"], "rack_travel_mm": abs(x), "steps": 1}}
-        res = engine.steering(engine.load_design(narrow), mode=mode)
+        res = engine.steering(engine.load_design(narrow), mode=sweep.mode)
         xs = np.asarray(res.travel)
     row = np.flatnonzero(np.isclose(xs, x, rtol=0, atol=1e-9))
     chars = _characteristics(sweep.analysis, res)
@@ -224,31 +224,41 @@ def _characteristics(analysis: str, res) -> dict[str, np.ndarray]:
     return chars
 
 
-def _solve(analysis: str, design: engine.Design, source: tuple[dict, str]) -> Solved:
+def _solve(analysis: str, design: engine.Design, mode: str) -> Solved:
     """Solve ``analysis`` of ``design`` and keep what the functions read."""
-    mode = source[1]
     if analysis == "vertical":
         res = engine.vertical(design)
         return Solved(analysis, design, np.asarray(res.travel, dtype=float), _characteristics(analysis, res),
-                      dict(res.gains), res.stopped, source=source)
+                      dict(res.gains), res.stopped, mode=mode)
     if analysis == "steering":
         res = engine.steering(design, mode=mode)
         return Solved(analysis, design, np.asarray(res.travel, dtype=float), _characteristics(analysis, res),
-                      dict(res.summary), res.stopped, source=source)
+                      dict(res.summary), res.stopped, mode=mode)
     if analysis == "roll":
         res = engine.roll(design)
         return Solved(analysis, design, np.asarray(res.roll_deg, dtype=float), _characteristics(analysis, res),
-                      dict(res.gains), res.stopped, source=source)
+                      dict(res.gains), res.stopped, mode=mode)
     res = engine.bump_steer_map(design)
     return Solved(analysis, design, np.asarray(res.travel_mm, dtype=float), _characteristics(analysis, res),
-                  {}, res.stopped, racks=np.asarray(res.rack_mm, dtype=float), source=source)
+                  {}, res.stopped, racks=np.asarray(res.rack_mm, dtype=float), mode=mode)
 
 
 _cache: OrderedDict[tuple, Solved] = OrderedDict()
+_sensitivity_cache: OrderedDict[tuple, engine.SensitivityResult] = OrderedDict()
 
 
 def _frozen(values) -> tuple:
     return tuple(tuple(row) for row in _rows(values))
+
+
+def design_of(hardpoints, settings) -> tuple[engine.Design, str]:
+    """(the engine's design, the steering mode) of a hardpoint range and a settings range."""
+    points, bodies = parse_hardpoints(hardpoints)
+    frame, values, mode = parse_settings(settings)
+    design = {"frame": frame, "hardpoints": points, "settings": values}
+    if bodies:
+        design["bodies"] = bodies
+    return engine.load_design(design), mode
 
 
 def analysis_of(analysis) -> str:
@@ -267,21 +277,32 @@ def solved(hardpoints, settings, analysis: str = "vertical") -> Solved:
     if hit is not None:
         _cache.move_to_end(key)
         return hit
-    points, bodies = parse_hardpoints(hardpoints)
-    frame, values, mode = parse_settings(settings)
-    design = {"frame": frame, "hardpoints": points, "settings": values}
-    if bodies:
-        design["bodies"] = bodies
-    entry = _solve(analysis, engine.load_design(design), (design, mode))
+    entry = _solve(analysis, *design_of(hardpoints, settings))
     _cache[key] = entry
     if len(_cache) > CACHE_SIZE:
         _cache.popitem(last=False)
     return entry
 
 
+def sensitivity_of(hardpoints, settings) -> engine.SensitivityResult:
+    """The sensitivity table of these ranges' design, computed once and then served from
+    the cache."""
+    key = (_frozen(hardpoints), _frozen(settings))
+    hit = _sensitivity_cache.get(key)
+    if hit is not None:
+        _sensitivity_cache.move_to_end(key)
+        return hit
+    design, mode = design_of(hardpoints, settings)
+    result = _sensitivity_cache[key] = engine.sensitivity(design, mode)
+    if len(_sensitivity_cache) > CACHE_SIZE:
+        _sensitivity_cache.popitem(last=False)
+    return result
+
+
 def clear_cache() -> None:
-    """Forget every solved sweep."""
+    """Forget every solved run and sensitivity table."""
     _cache.clear()
+    _sensitivity_cache.clear()
 
 
 # --- the values -------------------------------------------------------------------------
@@ -378,6 +399,25 @@ def sweep_table(sweep: Solved, keys) -> list[list]:
     return [[k for k, _ in columns], *body.tolist()]
 
 
+SENSITIVITY_TABLES = {"design": "design", "gain": "gains", "gains": "gains", "roll": "roll", "steering": "steering"}
+
+
+def sensitivity_entry(res: engine.SensitivityResult, key, coordinate, of="design") -> float:
+    """d(key)/d(coordinate) as the Sensitivity sheet shows it: per mm of the coordinate in
+    the design's frame (per deg for static_camber_deg / static_toe_deg), a value along X
+    or Y in that frame's sign. ``of``: design (value at design), gain, roll or steering."""
+    table = SENSITIVITY_TABLES.get(str(of or "design").strip().lower())
+    if table is None:
+        raise UdfInputError(f"of {quoted(of)} is not one of design, gain, roll, steering")
+    if not res.tables[table] and not res.success:
+        raise NotAvailable(f"no {table} table: {res.message}")
+    key, coordinate = str(key or "").strip(), str(coordinate or "").strip()
+    value = res.derivative(key, coordinate, table)
+    if not np.isfinite(value):
+        raise NotAvailable(f"d {key} / d {coordinate} is not defined for this design")
+    return 0.0 + quantity(key).in_frame(1.0, res.frame) * value
+
+
 def _excel(compute):
     """Run ``compute`` and turn a user's mistake into an Excel-style error text."""
     try:
@@ -417,3 +457,11 @@ def SK_GAIN(hardpoints, settings, key, analysis=None):
 def SK_SWEEP(hardpoints, settings, keys=None, analysis="vertical"):
     """The per-step table (spills): travel (rack, roll angle) and the characteristics named in keys (all if blank)."""
     return _excel(lambda: sweep_table(solved(hardpoints, settings, analysis), keys))
+
+
+@xw.func
+@xw.arg("hardpoints", ndim=2)
+@xw.arg("settings", ndim=2)
+def SK_SENS(hardpoints, settings, key, coordinate, of="design"):
+    """d(key)/d(coordinate), e.g. ("toe_deg", "hp14.z", "gain"): per mm of the coordinate in the hardpoints' frame."""
+    return _excel(lambda: sensitivity_entry(sensitivity_of(hardpoints, settings), key, coordinate, of))

@@ -126,7 +126,8 @@ QUANTITIES: dict[str, Quantity] = {q.key: q for q in (
     _q("turning_curvature_per_m", "turning left; 1000 / turning radius, 0 straight ahead", "turning left",
        label="Turning curvature 1/R", unit="1/m"),
     _q("residual_mm", "largest constraint error", fmt=RESIDUAL_FORMAT),
-    # roll (both wheels of the axle; engine.roll)
+    # roll (both wheels of the axle; engine.roll): the run sheets, and the sensitivity and
+    # targets sheets' roll coefficients; rc_y and wc_x follow the sheet's frame
     *(_q(f"travel_{side}_mm", "bump: wheel up relative to the body", "bump") for side in ("left", "right")),
     _q("rc_y_mm", _PER_FRAME_Y, _PER_FRAME_Y_SHORT, "y"),
     *(q for side in ("left", "right") for q in (
@@ -137,8 +138,10 @@ QUANTITIES: dict[str, Quantity] = {q.key: q for q in (
     _q("steer_mean_deg", "axle steers to the left", "to the left"),
     _q("roll_steer_pct", "< 0: steers out of the turn (roll understeer)", fmt="0.0"),
     # the steering run's summary (engine.STEERING_SUMMARY): single values of the run
-    _q("rack_gain_deg_per_mm", {"iso": "steers left for rack to +Y", "cevt": "steers right for rack to +Y"},
-       axis="y", fmt="0.000"),
+    # + = rack to +Y steers left in both frames: the value turns sign with the rack axis
+    _q("rack_gain_deg_per_mm", {"iso": "steers left for rack to +Y (vehicle left)",
+                                "cevt": "steers left for rack to +Y (vehicle right)"},
+       "steers left for rack to +Y", axis="y", fmt="0.000"),
     _q("steering_ratio", "wheel turn / mean steer; needs rack_travel_per_rev_mm", fmt="0.0"),
     *(_q(f"{turn}_lock_{key}", plus, axis=axis) for turn in ("left", "right") for key, plus, axis in (
         ("rack_mm", "rack position at that lock", "y"), ("inner_deg", "magnitude", None),
