@@ -451,12 +451,13 @@ def test_read_adds_the_design_sheets_to_an_older_tool_workbook(tmp_path):
 
 
 def test_only_solve_targets_imports_scipy_optimize(tmp_path):
-    """read, vertical, steering, plot, export and sensitivity in one Python: no
+    """read, vertical, steering, roll, map, plot, export and sensitivity in one Python: no
     scipy.optimize; then targets: it is there (the check can fail)."""
     template, path = tmp_path / "template.xlsx", tmp_path / "tool.xlsx"
     template.write_bytes(TEMPLATE.read_bytes())
     code = ("import sys; from addin.cli import main; t, x = sys.argv[1:3]\n"
-            "for argv in (['read', x, t], ['vertical', t], ['steering', t], ['plot', t], ['export', t, x],\n"
+            "for argv in (['read', x, t], ['vertical', t], ['steering', t], ['roll', t], ['map', t], ['plot', t],\n"
+            "             ['export', t, x],\n"
             "             ['sensitivity', t]):\n"
             "    assert main(argv) == 0, argv\n"
             "print('scipy.optimize' in sys.modules)\n"

@@ -29,7 +29,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from addin.sheets.kinds import RUN_KINDS, quantity
+from addin.sheets.kinds import RUN_KINDS, key_in_frame, quantity
 from addin.sheets.spec import Block, Value, cell, column_letter
 
 RESULTS_MARKER = "Per-step results"
@@ -70,6 +70,11 @@ class DataTable:
     def label_of(self) -> dict[str, str]:
         return dict(zip(self.keys, self.labels))
 
+    @property
+    def width(self) -> int:
+        """Columns the table's blocks take: its keys, or its metadata row when wider."""
+        return max(len(self.keys), META_OFFSET + 7)
+
     def column_offset(self, key: str) -> int:
         """0-based column of ``key`` counted from the marker column."""
         return self.keys.index(key)
@@ -96,18 +101,20 @@ class DataTable:
         return None
 
     def in_frame(self, frame: str) -> DataTable:
-        """The same table in ``frame`` (X and Y components turn sign), rows in increasing x."""
+        """The same table in ``frame`` (X and Y components turn sign, and so do the rack
+        positions of a map's keys), rows in increasing x."""
         if frame == self.frame:
             return self
-        rows = [[quantity(k).in_frame(v, frame, self.frame) for k, v in zip(self.keys, row)]
-                for row in self.rows]
+        quantities = [quantity(k) for k in self.keys]
+        rows = [[q.in_frame(v, frame, self.frame) for q, v in zip(quantities, row)] for row in self.rows]
         rows.sort(key=lambda r: (r[0] is None, r[0] if isinstance(r[0], (int, float)) else 0))
         x_range = self.x_range
         if x_range is not None:
             ends = [quantity(self.keys[0]).in_frame(v, frame, self.frame) for v in x_range]
             x_range = (min(ends), max(ends))
-        return DataTable(self.run, self.kind, self.comment, self.keys, self.labels, rows, frame,
-                         self.side, x_range)
+        keys = [key_in_frame(k, frame, self.frame) for k in self.keys]   # rack positions of a map
+        labels = [quantity(k).heading if k != old else label for k, old, label in zip(keys, self.keys, self.labels)]
+        return DataTable(self.run, self.kind, self.comment, keys, labels, rows, frame, self.side, x_range)
 
     def blocks(self, row: int, col: int) -> list[Block]:
         """The table as spec blocks with its marker cell at (row, col)."""
@@ -136,7 +143,7 @@ def side_by_side(tables: list[DataTable], row: int, col: int
         for i, key in enumerate(table.keys):
             letter = column_letter(col + i)
             formats[f"{letter}{body0}:{letter}{body1}"] = quantity(key).fmt
-        col += len(table.keys) + 1
+        col += table.width + 1
     return blocks, placed, formats
 
 
