@@ -306,41 +306,52 @@ def test_an_input_sheet_made_before_the_type_settings_reads_as_a_macpherson():
 
 # --- suskin run on both templates -------------------------------------------------------------
 
-def test_run_on_the_front_template_makes_vertical_and_steering(results):
+def test_run_on_the_front_template_makes_every_run(results):
     path, err = results["front"]
-    assert err[0] == (f"[1/5] read 13 hardpoints from {FRONT.name}, sheet '{SHEETS['front']}' "
-                      "(double wishbone, front axle)")
+    assert err[:7] == [f"[1/7] read 13 hardpoints from {FRONT.name}, sheet '{SHEETS['front']}' "
+                       "(double wishbone, front axle)", "[2/7] vertical run", "[3/7] steering run",
+                       "[4/7] roll run", "[5/7] map run", "[6/7] figures", f"[7/7] saving {path.name}"]
     wb = openpyxl.load_workbook(path)
-    runs = [n for n in wb.sheetnames if re.fullmatch(r"\d\d \d\d \d\d [vs]\d*", n)]
-    assert [n[-1] for n in runs] == ["v", "s"]
+    runs = [n for n in wb.sheetnames if re.fullmatch(r"\d\d \d\d \d\d [vsrm]\d*", n)]
+    assert [n[-1] for n in runs] == ["v", "s", "r", "m"]
     for name in runs:
         assert wb[name]["A1"].value.endswith(" - double wishbone, front axle")
         assert "Double wishbone, front axle (tie rod on the rack); damper and spring lower ends on the lower " \
                "wishbone; left wheel." in wb[name]["A2"].value
-    for figure in ("Vertical figure", "Steering figure"):
-        assert wb[figure]["A4"].value.endswith("Suspension: double wishbone, front axle.")
+    for figure in ("Vertical figure", "Steering figure", "Roll figure", "Map figure"):
+        assert wb[figure]["A4"].value.endswith("Suspension: double wishbone, front axle."), figure
     assert wb["Cover"]["A2"].value == "Design on Input: double wishbone, front axle"
 
 
 def test_run_on_the_rear_template_leaves_the_steering_run_out_with_a_note(results):
     path, err = results["rear"]
-    assert err == [f"[1/4] read 13 hardpoints from {REAR.name}, sheet '{SHEETS['rear']}' (double wishbone, "
+    assert err == [f"[1/6] read 13 hardpoints from {REAR.name}, sheet '{SHEETS['rear']}' (double wishbone, "
                    "rear axle)",
                    "  no steering run: the design is not steered (steered = no: a toe link)",
-                   "[2/4] vertical run", "[3/4] figures", f"[4/4] saving {path.name}"]
+                   "[2/6] vertical run", "[3/6] roll run", "[4/6] map run", "[5/6] figures",
+                   f"[6/6] saving {path.name}"]
     wb = openpyxl.load_workbook(path)
-    runs = [n for n in wb.sheetnames if re.fullmatch(r"\d\d \d\d \d\d [vs]\d*", n)]
-    assert len(runs) == 1 and runs[0].endswith(" v")
-    assert wb[runs[0]]["A1"].value.endswith(" - double wishbone, rear axle")
-    assert "(toe link fixed to the body); damper lower end on the knuckle, spring lower end on the lower " \
-           "wishbone" in wb[runs[0]]["A2"].value
+    runs = [n for n in wb.sheetnames if re.fullmatch(r"\d\d \d\d \d\d [vsrm]\d*", n)]
+    assert [n[-1] for n in runs] == ["v", "r", "m"]
+    for name in runs:
+        assert wb[name]["A1"].value.endswith(" - double wishbone, rear axle")
+        assert "(toe link fixed to the body); damper lower end on the knuckle, spring lower end on the lower " \
+               "wishbone" in wb[name]["A2"].value
     assert read_figure("steering", sheet_grid(wb["Steering figure"])).runs == []
-    assert wb["Vertical figure"]["A4"].value.endswith("Suspension: double wishbone, rear axle.")
+    for figure in ("Vertical figure", "Roll figure", "Map figure"):
+        assert wb[figure]["A4"].value.endswith("Suspension: double wishbone, rear axle."), figure
+    # the rear axle's map: the one rack position 0 (a toe link has no rack), so its toe
+    # curve is the vertical run's
+    [(table, _, _)] = read_data_tables(sheet_grid(wb[runs[2]]))
+    [(vertical, _, _)] = read_data_tables(sheet_grid(wb[runs[0]]))
+    toe = [k for k in table.keys if k.startswith("toe_deg@")]
+    assert len(toe) == 1
+    np.testing.assert_allclose(table.column(toe[0]), vertical.column("toe_deg"), atol=1e-9)
 
 
-def test_run_prints_one_run_and_exits_0_on_the_rear_template(tmp_path, capsys):
+def test_run_prints_three_runs_and_exits_0_on_the_rear_template(tmp_path, capsys):
     assert main(["run", str(REAR), "-o", str(tmp_path / "r.xlsx")]) == 0
-    assert capsys.readouterr().err.splitlines()[-1].startswith("done: 1 run, figures plotted")
+    assert capsys.readouterr().err.splitlines()[-1].startswith("done: 3 runs, figures plotted")
 
 
 @pytest.mark.parametrize("axle", ["front", "rear"])
@@ -510,7 +521,7 @@ def test_worksheet_functions_read_the_type_and_options_from_the_settings_range(d
     short = [row for row in settings if row[3] not in ("suspension", "axle", "steered", "damper_on", "spring_on")]
     assert udf.SK_CHAR(hardpoints, short, "camber_deg", 0.0) == (
         "#VALUE! the hardpoints are a double_wishbone's but the settings give suspension macpherson: include "
-        "Input's suspension rows in the settings range (Input!A6:D28)")
+        "Input's suspension rows in the settings range (Input!A6:D34)")
     lower = [[r[0], "lower" if r[3] == "damper_on" else r[1], r[2], r[3]] for r in settings]
     raw = example("rear")
     want = engine.vertical(engine.load_design({**raw, "damper_on": "lower"})).gains["ir"]
@@ -521,7 +532,7 @@ def test_worksheet_functions_read_the_type_and_options_from_the_settings_range(d
     # two-column key, value rows work the same
     pairs = [[r[3], r[1]] for r in settings[1:]]
     assert udf.SK_GAIN(hardpoints, pairs, "ir") == udf.SK_GAIN(hardpoints, settings, "ir")
-    assert settings[-1][3] == "template_sheet" and len(settings) == 23         # Input!A6:D28
+    assert settings[-1][3] == "template_sheet" and len(settings) == 29         # Input!A6:D34
 
 
 # --- the figure sheets and the tables' type tag -----------------------------------------------------

@@ -15,7 +15,7 @@ across; each chart covers ``span_cols`` columns of width ``column_width`` and
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from addin.sheets.kinds import RUN_KINDS, Graph, RunKind, quantity, gain_format
 from addin.sheets.layout import Axis, exact_axis, fitted_axis, format_number, merge_axes
@@ -63,13 +63,14 @@ def graph_lines(graph: Graph, keys: list[str]) -> list[tuple[str, str]]:
     """(table key, legend word) of every line ``graph`` draws from a table with ``keys``.
 
     A graph key ending in ``*`` stands for every table key starting with it (a map: one
-    line per rack position, ``toe_deg@rack -41.3``), its legend word the rest of the key.
+    line per rack position, ``toe_deg@-41.3``), its legend word what the key's label adds
+    to its quantity's ("rack -41.3 mm").
     """
     out = []
     for i, wanted in enumerate(graph.keys):
         word = graph.legend[i] if i < len(graph.legend) else wanted
         if wanted.endswith("*"):
-            out += [(k, k[len(wanted) - 1:].strip()) for k in keys if k.startswith(wanted[:-1])]
+            out += [(k, quantity(k).label.rpartition(", ")[2]) for k in keys if k.startswith(wanted[:-1])]
         elif wanted in keys:
             out.append((wanted, word))
     return out
@@ -98,8 +99,9 @@ def graph_title(graph: Graph, table: DataTable | None) -> str:
     return graph.title
 
 
-def design_line(graph: Graph, table: DataTable, gains: dict[str, object] | None) -> str:
-    """Second title line of a run sheet's chart: the value at design and the gain."""
+def design_line(graph: Graph, table: DataTable, gains: dict[str, object] | None, per: str = "m") -> str:
+    """Second title line of a run sheet's chart: the value at design and the gain (per m
+    of travel, or ``per`` the kind's x unit)."""
     if len(graph.keys) != 1 or graph.x or graph.keys[0] not in table.keys:
         return ""
     key = graph.keys[0]
@@ -111,7 +113,7 @@ def design_line(graph: Graph, table: DataTable, gains: dict[str, object] | None)
     text = f"{format_number(value, q.fmt)}{unit} at design"
     gain = (gains or {}).get(key)
     if isinstance(gain, (int, float)):
-        text += f", gain {format_number(gain, gain_format(gain))}{unit}/m"
+        text += f", gain {format_number(gain, gain_format(gain))}{unit}/{per}"
     return text
 
 
@@ -135,14 +137,29 @@ def _axis_spec(title: str, axis: Axis | None) -> AxisSpec:
     return AxisSpec(title, axis.lo, axis.hi, axis.major, axis.number_format)
 
 
+def split_graphs(graphs: tuple[Graph, ...], tables: list[DataTable]) -> list[Graph]:
+    """``graphs`` with every ``split`` graph made one graph per table key it matches (in
+    the order the tables give them), titled with what the key adds ("rack -41.3 mm")."""
+    out = []
+    for graph in graphs:
+        if not graph.split:
+            out.append(graph)
+            continue
+        keys = list(dict.fromkeys(k for t in tables for k, _ in graph_lines(graph, t.keys)))
+        out += [replace(graph, title=f"{graph.title}, {quantity(k).label.rpartition(', ')[2]}", keys=(k,),
+                        split=False) for k in keys]
+    return out
+
+
 def chart_specs(sheet: str, kind: str, tables: list[tuple[DataTable, int, int]],
                 heading: tuple[int, int], grid: ChartGrid = RUN_GRID,
-                gains: dict[str, object] | None = None, always_legend: bool = False) -> list[ChartSpec]:
+                gains: dict[str, object] | None = None, always_legend: bool = False,
+                graphs: tuple[Graph, ...] | None = None) -> list[ChartSpec]:
     """Charts of ``kind`` for ``tables`` (each with its marker row/col) on ``sheet``.
 
-    One chart per graph of the kind that has a line, placed in the grid one after the
-    other (a graph none of the tables has leaves no gap); each table adds one line per
-    key of the graph (no tables: no charts).
+    One chart per graph of the kind (or of ``graphs``: a figure sheet's) that has a
+    line, placed in the grid one after the other (a graph none of the tables has leaves
+    no gap); each table adds one line per key of the graph (no tables: no charts).
     ``gains`` (a run sheet's): the title's second line gives the value at design and the
     gain. ``always_legend``: show the legend even for a single line (figure sheets, so a
     single plotted run is still named); else only when a chart has several lines.
@@ -150,7 +167,8 @@ def chart_specs(sheet: str, kind: str, tables: list[tuple[DataTable, int, int]],
     run_kind = RUN_KINDS[kind]
     frame = tables[0][0].frame if tables else "iso"
     specs = []
-    for graph in run_kind.graphs:
+    drawn = split_graphs(run_kind.graphs if graphs is None else graphs, [t for t, _, _ in tables])
+    for graph in drawn:
         series = []
         for table, row, col in tables:
             first, last = row + 3, row + 2 + max(len(table.rows), 1)
@@ -162,10 +180,10 @@ def chart_specs(sheet: str, kind: str, tables: list[tuple[DataTable, int, int]],
             for key, word in lines:
                 if len(lines) == 1 and len(graph.keys) == 1 and not graph.keys[0].endswith("*"):
                     name = _run_legend(table)
-                else:
+                else:       # several lines per run: the run by name (the run list gives its comment)
                     name = word
                     if len(tables) > 1 or always_legend:
-                        name = f"{_run_legend(table)} {name}"
+                        name = f"{table.run} {name}"
                 y_ref = column_range(col + table.column_offset(key), first, last)
                 series.append(SeriesSpec(name, sheet, x_ref, y_ref, graph_key(graph, key) in graph.dashed))
         if not series:
@@ -177,7 +195,7 @@ def chart_specs(sheet: str, kind: str, tables: list[tuple[DataTable, int, int]],
                             fitted_axis(y_values))
         title = graph_title(graph, data[0])
         if gains is not None and len(data) == 1:
-            line = design_line(graph, data[0], gains)
+            line = design_line(graph, data[0], gains, run_kind.gain_per)
             title = f"{title}\n{line}" if line else title
         anchor, end = grid.anchor(*heading, len(specs))
         specs.append(ChartSpec(title, x_axis, y_axis, anchor, end, series,
@@ -199,8 +217,9 @@ def charts_for_grid(sheet: str, grid: Grid) -> list[ChartSpec]:
     if not headings or not tables:
         return []
     if find_marker(grid, RUNS_MARKER):
-        return chart_specs(sheet, tables[0][0].kind, tables, headings[0], FIGURE_GRID,
-                           always_legend=True)
+        kind = tables[0][0].kind
+        return chart_specs(sheet, kind, tables, headings[0], FIGURE_GRID, always_legend=True,
+                           graphs=RUN_KINDS[kind].figure)
     summary = read_keyed_table(grid, DESIGN_MARKER)
     gains = summary.values.get("gain", {}) if summary else {}
     return chart_specs(sheet, tables[0][0].kind, tables, headings[0], RUN_GRID, gains)
