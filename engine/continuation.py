@@ -1,31 +1,49 @@
-"""Predictor-corrector continuation of the mechanism along its sweep parameter s.
+"""Solving the mechanism along its sweep parameter s: direct Newton, else continuation.
 
 Every lane (one design, one direction) starts from a solved pose - normally the design
-position, s = 0 - and walks outward through its targets (values of s, monotone away
-from the start). Two stages, both vectorised over all lanes of all designs:
+position, s = 0 - and has targets (values of s, monotone away from the start). Only
+``mech.n``, ``mech.evaluate`` and ``mech.residual_mm`` of the mechanism are used, so any
+suspension type is solved the same way, vectorised over all lanes of all designs.
 
-1. Walk: continuation through every tenth target (the nodes). Each step has a
-   second-order predictor from the exact tangent ds -> (dw, dt) (J tau = -dF/ds at the
-   last solved pose, plus its change over the previous step), then Newton with the
-   analytic Jacobian. A step that does not converge within the iteration limit,
-   diverges or jumps branch (corrector much larger than predictor) is retried in
-   halves; below a minimum step the lane stops, keeps what converged and says why
-   (toggle/lock-up when the tangent has blown up, otherwise out of reach).
-2. Fill: every target between solved nodes gets a cubic Hermite predictor from the
-   bracketing nodes' poses and tangents, then the same Newton corrector; a target that
-   fails there is walked to from its node instead.
+1. Direct: every target of every lane gets the first-order predictor from the start's
+   exact tangent (J tau = -dF/ds) and Newton with the analytic Jacobian, all targets in
+   one vectorised pass of a few iterations. A lane is accepted only if every target
+   converged (to TANGENT_RESIDUAL_MM, or the tolerance if smaller) within
+   DIRECT_ITERATIONS (and max_iterations), its corrector stayed small
+   against the predicted motion (branch guard), its tangent did not grow beyond
+   DIRECT_GROWTH times the start's (no toggle near), and each solved pose follows from its
+   inner neighbour by the trapezoid rule on their tangents (continuity: a pose on another
+   assembly branch fails it). Otherwise the whole lane is solved by stage 2.
+2. Continuation (lanes the direct stage did not accept):
+   a. Walk: continuation through every tenth target (the nodes). Each step has a
+      second-order predictor from the exact tangent ds -> (dw, dt) at the last solved
+      pose, plus its change over the previous step, then Newton. A step that does not
+      converge within the iteration limit, diverges or jumps branch (corrector much
+      larger than predictor) is retried in halves; below a minimum step the lane stops,
+      keeps what converged and says why (toggle/lock-up when the tangent has blown up,
+      otherwise out of reach).
+   b. Fill: every target between solved nodes gets a cubic Hermite predictor from the
+      bracketing nodes' poses and tangents, then the same Newton corrector; a target that
+      fails there is walked to from its node instead.
 A target counts as solved when its largest residual is <= the lane's tolerance; the
 Newton step computed at that point is applied as well (a free polish to round-off).
+Every solved pose's exact residual (mech.residual_mm) is checked against the tolerance
+last; a lane keeps its solved prefix. Each solved target carries its tangent.
 """
 import time
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
-from .rotation import expmap, log_left_jacobian_inv
+from .rotation import expmap, log_left_jacobian_inv, logmap
 
 NODE_EVERY = 10             # targets per walked node
+DIRECT_ITERATIONS = 8       # Newton iterations the direct stage allows a target
+DIRECT_BRANCH = 1.0         # direct stage: corrector at most this times the predicted motion
+DIRECT_GROWTH = 4.0         # direct stage: tangent at most this many times the start's
+DIRECT_CONTINUITY = 0.25    # direct stage: trapezoid-rule error / predicted motion
+CURVATURE_DS = 1.0          # central-difference step (mm of s) for the start's curvature
+TANGENT_RESIDUAL_MM = 1e-8  # direct stage: residual at acceptance (its tangent is then exact)
 _ROT_SCALE_MM = 1000.0      # mm per rad when comparing rotation and translation sizes
 _MIN_STEP_FRACTION = 2.0 ** -14
 _TOGGLE_GROWTH = 25.0       # tangent this many times its design size: treated as a toggle
@@ -41,7 +59,9 @@ class LaneLimits:
 
 @dataclass
 class LanePath:
-    """What one lane solved, in target order: s (k,), R (k,3,3), t (k,3); stopped or None.
+    """What one lane solved, in target order: s (k,), R (k,3,3), t (k,3); stopped or None;
+    tau (k, 6) the tangents d(w, t)/ds there; residual (k,) mech.residual_mm, mm;
+    start_tau (6,), start_residual: the same at the lane's start pose.
 
     stopped = {"reason": str, "s": last solved value of s}.
     """
@@ -49,10 +69,18 @@ class LanePath:
     R: np.ndarray
     t: np.ndarray
     stopped: dict | None
+    tau: np.ndarray | None = None
+    residual: np.ndarray | None = None
+    start_tau: np.ndarray | None = None
+    start_residual: float | None = None
+
+
+_NORM6_WEIGHTS = np.array([_ROT_SCALE_MM ** 2] * 3 + [1.0] * 3)
 
 
 def _norm6(x):
-    return np.sqrt(((x[:, :3] * _ROT_SCALE_MM) ** 2).sum(1) + (x[:, 3:] ** 2).sum(1))
+    """Size of (dw, dt) rows (m, 6) in mm, rotations at _ROT_SCALE_MM mm per rad."""
+    return np.sqrt((x * x) @ _NORM6_WEIGHTS)
 
 
 def tangent(mech, R, t, s, lanes=slice(None)):
@@ -66,38 +94,53 @@ def correct(mech, R, t, s, lanes, tol, max_it, with_tangent=True):
 
     with_tangent=False skips the tangent (returned as zeros) for a cheaper solve.
     A lane fails when its step is not finite, its residual grows 1000-fold, or its
-    iterations run out.
+    iterations run out. The tangent is the one at the accepting iteration's pose.
     """
+    return _newton(mech, R, t, s, lanes, tol, max_it, with_tangent)[:3]
+
+
+def _newton(mech, R, t, s, lanes, tol, max_it, with_tangent=True):
+    """correct(), also returning the residual (Newton form, mm) at the accepting pose."""
     m = R.shape[0]
     ok = np.zeros(m, bool)
     tau = np.zeros((m, 6))
     corr = np.zeros(m)
+    accepted = np.full(m, np.inf)
     first = None
-    live = np.arange(m)
+    live = None          # rows still iterating; None = all of them (no gathers)
     for it in range(int(max_it.max(initial=0))):
-        F, J, dFds = mech.evaluate(R[live], t[live], s[live], lanes[live])
+        if live is None:
+            F, J, dFds = mech.evaluate(R, t, s, lanes)
+        else:
+            F, J, dFds = mech.evaluate(R[live], t[live], s[live], lanes[live])
         res = np.abs(F).max(1)
         if first is None:
-            first = np.maximum(res, 1.0)
-        rhs = np.concatenate([-F[..., None], -dFds[..., None]], axis=2) if with_tangent else -F[..., None]
+            first = 1e3 * np.maximum(res, 1.0)
+        rhs = np.stack((F, dFds), axis=2) if with_tangent else F[..., None]
         try:
-            sol = np.linalg.solve(J, rhs)
+            sol = np.linalg.solve(J, rhs)           # minus the Newton step and the tangent
         except np.linalg.LinAlgError:
             sol = np.full_like(rhs, np.nan)
         step = sol[..., 0]
-        good = np.isfinite(step).all(1) & np.isfinite(res) & (res <= 1e3 * first[live])
-        done = good & (res <= tol[live])
-        u = live[good]
-        R[u] = expmap(step[good, :3]) @ R[u]
-        t[u] += step[good, 3:]
-        corr[u] += _norm6(step[good])
-        ok[live[done]] = True
+        rows = np.arange(m) if live is None else live
+        good = np.isfinite(step).all(1) & (res <= first[rows])
+        done = good & (res <= tol[rows])
+        if good.all():
+            u, step_u = rows, step
+        else:
+            u, step_u = rows[good], step[good]
+        R[u] = expmap(-step_u[:, :3]) @ R[u]
+        t[u] -= step_u[:, 3:]
+        corr[u] += _norm6(step_u)
+        finished = rows[done]
+        ok[finished] = True
+        accepted[finished] = res[done]
         if with_tangent:
-            tau[live[done]] = sol[done, :, 1]
-        live = live[good & ~done & (it + 1 < max_it[live])]
+            tau[finished] = -sol[done, :, 1]
+        live = rows[good & ~done & (it + 1 < max_it[rows])]
         if live.size == 0:
             break
-    return ok, tau, corr
+    return ok, tau, corr, accepted
 
 
 def _walk(mech, lanes, targets, tol, max_it, deadline, R, t, s, tau):
@@ -177,16 +220,18 @@ def _hermite(sa, Ra, ta, wa, sb, Rb, tb, wb, s):
     u = (s - sa)[:, None] / h
     h00, h10 = 2 * u**3 - 3 * u**2 + 1, u**3 - 2 * u**2 + u
     h01, h11 = -2 * u**3 + 3 * u**2, u**3 - u**2
-    phi_b = Rotation.from_matrix(Rb @ Ra.transpose(0, 2, 1)).as_rotvec()
+    phi_b = logmap(Rb @ Ra.transpose(0, 2, 1))
     dphi_b = np.einsum("nij,nj->ni", log_left_jacobian_inv(phi_b), wb[:, :3])
     phi = h10 * h * wa[:, :3] + h01 * phi_b + h11 * h * dphi_b
     t = h00 * ta + h10 * h * wa[:, 3:] + h01 * tb + h11 * h * wb[:, 3:]
     return expmap(phi) @ Ra, t
 
 
-def _rewalk(mech, rows, lane_of, a, s, NR, NT, NS, NW, tol, max_it, deadline, R, t, ok):
+def _rewalk(mech, mech_lanes, rows, lane_of, a, s, NR, NT, NS, NW, tol, max_it, deadline, R, t, ok):
     """Walk to the given fill rows from their node a (one walk per lane and node, all at
-    once); writes the solved poses into R, t and sets ok where a target was reached."""
+    once); writes the solved poses into R, t and sets ok where a target was reached.
+    lane_of and the per-lane arrays index the continued lanes; mech_lanes maps them to
+    the mechanism's lanes."""
     groups = {}
     for q in rows:
         groups.setdefault((lane_of[q], a[q]), []).append(q)
@@ -196,37 +241,85 @@ def _rewalk(mech, rows, lane_of, a, s, NR, NT, NS, NW, tol, max_it, deadline, R,
     order = [sorted(groups[key], key=lambda q: abs(s[q] - NS[key[0], key[1]])) for key in keys]
     lanes = np.array([key[0] for key in keys])
     nodes = np.array([key[1] for key in keys])
-    got, _ = _walk(mech, lanes, [s[qs] for qs in order], tol[lanes], max_it[lanes], deadline[lanes],
-                   NR[lanes, nodes].copy(), NT[lanes, nodes].copy(), NS[lanes, nodes].copy(),
-                   NW[lanes, nodes].copy())
+    got, _ = _walk(mech, mech_lanes[lanes], [s[qs] for qs in order], tol[lanes], max_it[lanes],
+                   deadline[lanes], NR[lanes, nodes].copy(), NT[lanes, nodes].copy(),
+                   NS[lanes, nodes].copy(), NW[lanes, nodes].copy())
     for qs, reached in zip(order, got):
         for q, node in zip(qs, reached[1:]):
             if node[0] == s[q]:
                 R[q], t[q], ok[q] = node[1], node[2], True
 
 
-def solve_targets(mech, targets, limits, start=None):
-    """Solve every lane at every target; returns one LanePath per lane.
+def _stack(targets):
+    """Targets of several lanes as one column: (lane index per row, s per row)."""
+    count = np.array([len(x) for x in targets], int)
+    s = np.concatenate(targets) if targets else np.zeros(0)
+    return np.repeat(np.arange(len(targets)), count), s
 
-    targets: list (one per lane) of 1-D sequences of s, monotone away from the start.
-    limits: list of LaneLimits. start: optional (R0, t0, s0) solved start poses.
+
+def _start_curvature(mech, R0, t0, s0, tau0, J0):
+    """d2(w, t)/ds2 (n, 6) at the start poses, for the predictor xi = ds tau + ds^2 kappa / 2.
+
+    Along the first-order curve c(s) = (exp(ds w') R0, t0 + ds t'), F(c(s), s) is zero to
+    first order; its second derivative g, by a central difference over +-CURVATURE_DS
+    (one evaluation of 2n rows), gives J kappa = -g with J at the start.
     """
-    n = mech.n
-    lanes = np.arange(n)
-    if start is None:
-        R0, t0, s0 = np.repeat(np.eye(3)[None], n, 0), np.zeros((n, 3)), np.zeros(n)
-    else:
-        R0, t0, s0 = (np.array(x, float) for x in start)
-    targets = [np.asarray(x, float) for x in targets]
-    tol = np.array([lim.tolerance for lim in limits])
-    max_it = np.array([lim.max_iterations for lim in limits])
-    deadline = time.perf_counter() + np.array([lim.max_time_s for lim in limits])
-    tau0 = tangent(mech, R0, t0, s0)
+    n = len(s0)
+    ds = np.r_[np.full(n, CURVATURE_DS), np.full(n, -CURVATURE_DS)]
+    xi = ds[:, None] * np.concatenate([tau0, tau0])
+    lanes = np.r_[np.arange(n), np.arange(n)]
+    F, _, _ = mech.evaluate(expmap(xi[:, :3]) @ np.concatenate([R0, R0]), np.concatenate([t0, t0]) + xi[:, 3:],
+                            np.r_[s0, s0] + ds, lanes)
+    g = (F[:n] + F[n:]) / CURVATURE_DS ** 2
+    return np.linalg.solve(J0, -g[..., None])[..., 0]
+
+
+def _direct(mech, targets, tol, max_it, R0, t0, s0, tau0, J0, exact_tangents=True):
+    """Stage 1 (module doc): every target from the start's tangent in one Newton pass.
+
+    Returns (accepted lanes (n,) bool, lane per row, s, R, t, tau per row); the rows of
+    a lane that is not accepted are to be solved again by continuation.
+    """
+    n = len(targets)
+    lane_of, s = _stack(targets)
+    ds = s - s0[lane_of]
+    kappa = _start_curvature(mech, R0, t0, s0, tau0, J0)
+    xi = ds[:, None] * tau0[lane_of] + (0.5 * ds * ds)[:, None] * kappa[lane_of]
+    R = expmap(xi[:, :3]) @ R0[lane_of]
+    t = t0[lane_of] + xi[:, 3:]
+    # accepted at round-off level, so the tangent of the accepting pass is exact
+    accept = np.minimum(tol, TANGENT_RESIDUAL_MM) if exact_tangents else tol
+    ok, tau, corr, _ = _newton(mech, R, t, s, lane_of, accept[lane_of],
+                               np.minimum(max_it[lane_of], DIRECT_ITERATIONS))
+    ok &= corr <= DIRECT_BRANCH * _norm6(xi) + 0.01                        # branch guard
+    ok &= _norm6(tau) <= DIRECT_GROWTH * _norm6(tau0)[lane_of]            # no toggle near
+    # continuity: each pose from its inner neighbour (the start for a lane's first target)
+    first = np.r_[True, lane_of[1:] != lane_of[:-1]] if s.size else np.zeros(0, bool)
+    prev = np.arange(s.size) - 1
+    Rp = np.where(first[:, None, None], R0[lane_of], R[prev])
+    tp = np.where(first[:, None], t0[lane_of], t[prev])
+    taup = np.where(first[:, None], tau0[lane_of], tau[prev])
+    h = ds - np.where(first, 0.0, ds[prev])
+    moved = np.concatenate([logmap(R @ Rp.transpose(0, 2, 1)), t - tp], axis=1)
+    predicted = 0.5 * (tau + taup) * h[:, None]
+    ok &= _norm6(moved - predicted) <= DIRECT_CONTINUITY * _norm6(predicted) + 1e-9
+    accepted = np.ones(n, bool)
+    accepted[lane_of[~ok]] = False
+    return accepted, lane_of, s, R, t, tau
+
+
+def _continue(mech, lanes, targets, tol, max_it, deadline, R0, t0, s0, tau0):
+    """Stage 2 (module doc) for the given mechanism lanes; per-lane arrays index them.
+
+    Returns one (s, R, t, stopped) per lane: the solved prefix of its targets.
+    """
+    n = len(lanes)
+    local = np.arange(n)
     node_targets = [np.unique(np.r_[x[NODE_EVERY - 1::NODE_EVERY], x[-1:]]) if x.size else x
                     for x in targets]
     node_targets = [x[np.argsort(np.abs(x - s0[i]))] for i, x in enumerate(node_targets)]
     nodes, stopped = _walk(mech, lanes, node_targets, tol, max_it, deadline,
-                           R0.copy(), t0.copy(), s0.copy(), tau0)
+                           R0.copy(), t0.copy(), s0.copy(), tau0.copy())
     # fill: Hermite predictor between the bracketing nodes, then Newton
     width = max(max((len(x) for x in targets), default=0), 1)
     T = np.full((n, width), np.nan)
@@ -244,7 +337,7 @@ def solve_targets(mech, targets, limits, start=None):
         NW[i, :len(nd)] = [x[3] for x in nd]
     count = np.array([len(nd) for nd in nodes])
     node_dist = np.abs(NS - s0[:, None])
-    reach = node_dist[lanes, count - 1]
+    reach = node_dist[local, count - 1]
     dist = np.abs(T - s0[:, None])
     lane_of, col = np.nonzero(dist <= reach[:, None] + 1e-12)  # NaN padding drops out
     s = T[lane_of, col]
@@ -255,18 +348,19 @@ def solve_targets(mech, targets, limits, start=None):
     wa = NW[lane_of, a]
     # a bracket that ends at a stop node (lock-up, toggle) is walked, never interpolated:
     # the tangent there has blown up and a Hermite predictor would be wild
-    at_stop = np.array([stopped[i] is not None for i in range(n)])[lane_of] & (b == count[lane_of] - 1) \
-        & (b != a)
+    at_stop = np.array([stopped[i] is not None for i in range(n)], bool)[lane_of] \
+        & (b == count[lane_of] - 1) & (b != a)
     interp = (sb != sa) & (s != sa) & ~at_stop
     if interp.any():
         R[interp], t[interp] = _hermite(sa[interp], R[interp], t[interp], wa[interp], sb[interp],
                                         NR[lane_of, b][interp], NT[lane_of, b][interp],
                                         NW[lane_of, b][interp], s[interp])
-    ok, _, corr = correct(mech, R, t, s, lane_of, tol[lane_of], max_it[lane_of], with_tangent=False)
+    ok, _, corr = correct(mech, R, t, s, lanes[lane_of], tol[lane_of], max_it[lane_of], with_tangent=False)
     # branch guard: the corrector must stay small against the first-order motion from node a
     ok &= ~at_stop & (corr <= 0.5 * _norm6((s - sa)[:, None] * wa) + 0.01)
-    _rewalk(mech, np.flatnonzero(~ok), lane_of, a, s, NR, NT, NS, NW, tol, max_it, deadline, R, t, ok)
-    paths = []
+    _rewalk(mech, lanes, np.flatnonzero(~ok), lane_of, a, s, NR, NT, NS, NW, tol, max_it, deadline,
+            R, t, ok)
+    out = []
     bounds = np.searchsorted(lane_of, np.arange(n + 1))
     for i in range(n):
         rows = np.arange(bounds[i], bounds[i + 1])
@@ -276,5 +370,72 @@ def solve_targets(mech, targets, limits, start=None):
             rows = rows[:np.searchsorted(rows, first_bad)]
             last = s[rows[-1]] if rows.size else s0[i]
             stop = stop or {"reason": "no convergence at the next step", "s": float(last)}
-        paths.append(LanePath(s[rows], R[rows], t[rows], stop))
+        out.append((s[rows], R[rows], t[rows], stop))
+    return out
+
+
+def solve_targets(mech, targets, limits, start=None, exact_tangents=True):
+    """Solve every lane at every target; returns one LanePath per lane (module doc).
+
+    targets: list (one per lane) of 1-D sequences of finite s, monotone away from the
+    start. limits: list of LaneLimits. start: optional (R0, t0, s0) solved start poses.
+    exact_tangents=False: the caller needs the tangents for nothing but their size (the
+    direct stage then accepts a target at the tolerance, not at TANGENT_RESIDUAL_MM).
+    """
+    n = mech.n
+    if start is None:
+        R0, t0, s0 = np.repeat(np.eye(3)[None], n, 0), np.zeros((n, 3)), np.zeros(n)
+    else:
+        R0, t0, s0 = (np.array(x, float) for x in start)
+    targets = [np.asarray(x, float) for x in targets]
+    tol = np.array([lim.tolerance for lim in limits])
+    max_it = np.array([lim.max_iterations for lim in limits])
+    deadline = time.perf_counter() + np.array([lim.max_time_s for lim in limits])
+    _, J0, dF0 = mech.evaluate(R0, t0, s0)
+    tau0 = np.linalg.solve(J0, -dF0[..., None])[..., 0]
+    accepted, lane_of, s, R, t, tau = _direct(mech, targets, tol, max_it, R0, t0, s0, tau0, J0,
+                                              exact_tangents)
+    accepted &= time.perf_counter() <= deadline   # past max_time_s: the walk stops it, as it says
+    stops = [None] * n
+    again = np.flatnonzero(~accepted)
+    if again.size:   # those lanes' rows are replaced by what continuation solves
+        walked = _continue(mech, again, [targets[i] for i in again], tol[again], max_it[again],
+                           deadline[again], R0[again], t0[again], s0[again], tau0[again])
+        keep = accepted[lane_of]
+        parts = [(lane_of[keep], s[keep], R[keep], t[keep], tau[keep])]
+        for i, (si, Ri, ti, stop) in zip(again, walked):
+            parts.append((np.full(len(si), i), si, Ri, ti, np.full((len(si), 6), np.nan)))
+            stops[i] = stop
+        lane_of, s, R, t, tau = (np.concatenate(x) for x in zip(*parts))
+        order = np.argsort(lane_of, kind="stable")
+        lane_of, s, R, t, tau = lane_of[order], s[order], R[order], t[order], tau[order]
+        need = ~accepted[lane_of]
+        if need.any():
+            tau[need] = tangent(mech, R[need], t[need], s[need], lane_of[need])
+    return _checked(mech, lane_of, s, R, t, tau, stops, tol, (R0, t0, s0, tau0))
+
+
+def _checked(mech, lane, s, R, t, tau, stops, tol, start):
+    """LanePaths from the solved rows (sorted by lane, in target order), with their exact
+    residuals, each cut before its first pose whose residual is above the lane's
+    tolerance (round-off leaves one there only when the tolerance is near what double
+    precision resolves)."""
+    R0, t0, s0, tau0 = start
+    n = len(s0)
+    # one residual pass: every solved pose, then the start poses
+    residual = mech.residual_mm(np.concatenate([R, R0]), np.concatenate([t, t0]),
+                                np.r_[s, s0], np.r_[lane, np.arange(n)])
+    residual, start_residual = residual[:lane.size], residual[lane.size:]
+    above = residual > tol[lane]
+    bounds = np.searchsorted(lane, np.arange(n + 1))
+    paths = []
+    for i, (a, b) in enumerate(zip(bounds[:-1], bounds[1:])):
+        stop, k = stops[i], b
+        if above.any() and above[a:b].any():
+            k = a + np.flatnonzero(above[a:b])[0]
+            last = s[k - 1] if k > a else s0[i]
+            stop = {"reason": f"residual {residual[k]:.2g} mm above the tolerance {tol[i]:g} mm",
+                    "s": float(last)}
+        paths.append(LanePath(s[a:k], R[a:k], t[a:k], stop, tau[a:k], residual[a:k],
+                              tau0[i], float(start_residual[i])))
     return paths

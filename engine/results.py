@@ -1,4 +1,5 @@
 """Result of a sweep and its JSON form (the object `suskin solve --json` prints)."""
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -46,14 +47,31 @@ GAIN_TRAVEL_MM = 10.0
 
 
 def _json(x):
-    """Floats for JSON: NaN/inf become None."""
-    if isinstance(x, np.ndarray):
-        return [_json(v) for v in x.tolist()]
-    if isinstance(x, list):
-        return [_json(v) for v in x]
-    if isinstance(x, float) and not np.isfinite(x):
+    """An array (any shape) as JSON values: nested lists of floats, NaN/inf as None.
+    Whole arrays at once (tolist), not value by value."""
+    a = np.asarray(x, dtype=float)
+    finite = np.isfinite(a)
+    if finite.all():
+        return a.tolist()
+    out = a.astype(object)
+    out[~finite] = None
+    return out.tolist()
+
+
+def _json_all(arrays):
+    """_json of each array, with one finiteness check for all of them in the common case."""
+    arrays = [np.asarray(a, dtype=float) for a in arrays]
+    if arrays and np.isfinite(np.concatenate([a.ravel() for a in arrays])).all():
+        return [a.tolist() for a in arrays]
+    return [_json(a) for a in arrays]
+
+
+def _number(v):
+    """A gain for JSON: float, or None when undefined or not finite."""
+    if v is None:
         return None
-    return x
+    v = float(v)
+    return v if math.isfinite(v) else None
 
 
 @dataclass
@@ -65,6 +83,8 @@ class SweepResult:
     gains: vertical value table (GAIN_UNITS), {} for steering. points: code -> (n, 3)
     in the design's input frame. residual_mm: (n,). stopped: None or {"reason", "travel_mm"
     (or "rack_mm")}. mode: steering mode ("ground" | "thesis") or None.
+    success / message (as SciPy's results): True when every step was solved; the stop
+    reason or "all N steps solved".
     """
     analysis: str
     travel: np.ndarray
@@ -77,6 +97,18 @@ class SweepResult:
     mode: str | None = None
 
     @property
+    def success(self):
+        """True when the sweep solved every step it was asked for (it did not stop)."""
+        return self.stopped is None
+
+    @property
+    def message(self):
+        """How the sweep ended, in words: "all N steps solved" or why it stopped."""
+        if self.stopped is None:
+            return f"all {len(self.travel)} steps solved"
+        return self.stopped["reason"]
+
+    @property
     def travel_key(self):
         return "travel_mm" if self.analysis == "vertical" else "rack_mm"
 
@@ -85,10 +117,15 @@ class SweepResult:
         out = {"analysis": self.analysis, "frame": self.frame}
         if self.mode:
             out["steer_mode"] = self.mode
-        out[self.travel_key] = _json(self.travel)
-        out["characteristics"] = {k: _json(v) for k, v in self.characteristics.items()}
-        out["gains"] = {k: _json(float(v)) if v is not None else None for k, v in self.gains.items()}
-        out["points"] = {k: _json(v) for k, v in self.points.items()}
-        out["residual_mm"] = _json(self.residual_mm)
+        chars, points = list(self.characteristics), list(self.points)
+        values = _json_all([self.travel, self.residual_mm, *self.characteristics.values(),
+                            *self.points.values()])
+        out[self.travel_key] = values[0]
+        out["characteristics"] = dict(zip(chars, values[2:2 + len(chars)]))
+        out["gains"] = {k: _number(v) for k, v in self.gains.items()}
+        out["points"] = dict(zip(points, values[2 + len(chars):]))
+        out["residual_mm"] = values[1]
         out["stopped"] = self.stopped
+        out["success"] = self.success
+        out["message"] = self.message
         return out

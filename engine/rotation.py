@@ -6,7 +6,6 @@ vector v into v + w x v to first order.
 import numpy as np
 
 
-
 # (a (x) b).ravel() @ _LEVI_CIVITA = a x b
 _LEVI_CIVITA = np.zeros((9, 3))
 for _i, _j, _k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
@@ -52,3 +51,45 @@ def log_left_jacobian_inv(phi):
                  (1.0 - th * np.sin(th) / (2.0 * (1.0 - np.cos(th)))) / (th * th))
     hat = (phi @ _HAT).reshape(phi.shape[:-1] + (3, 3))
     return _EYE - 0.5 * hat + c * (hat @ hat)
+
+
+def logmap(R):
+    """Rotation vectors w (..., 3), rad, |w| <= pi, with exp([w]x) = R for rotation
+    matrices R (..., 3, 3): the inverse of expmap.
+
+    From the antisymmetric part (R - R^T)/2 = sin|w| [u]x and the trace 1 + 2 cos|w|;
+    rotations within 0.1 rad of pi (where the antisymmetric part vanishes) go through
+    the unit quaternion from R's largest diagonal pivot (Shepperd's method).
+    """
+    R = np.asarray(R, float)
+    v = np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0],
+                  R[..., 1, 0] - R[..., 0, 1]], axis=-1)          # 2 sin|w| u
+    cos = 0.5 * (R[..., 0, 0] + R[..., 1, 1] + R[..., 2, 2] - 1.0)
+    sin2 = np.sqrt((v * v).sum(-1))                                 # 2 sin|w|
+    angle = np.arctan2(0.5 * sin2, cos)
+    small = sin2 < 1e-8
+    w = v * np.where(small, 0.5 + angle * angle / 12.0, angle / np.where(small, 1.0, sin2))[..., None]
+    near_pi = cos < np.cos(np.pi - 0.1)
+    if near_pi.any():
+        w[near_pi] = _logmap_quaternion(R[near_pi])
+    return w
+
+
+def _logmap_quaternion(R):
+    """logmap for rotation matrices (k, 3, 3) by way of their unit quaternions."""
+    d0, d1, d2 = R[:, 0, 0], R[:, 1, 1], R[:, 2, 2]
+    tr = d0 + d1 + d2
+    r = lambda i, j: R[:, i, j]  # noqa: E731
+    # row k: 4 q_k * (q0, q1, q2, q3); the row of the largest |q_k| is used
+    q = np.stack([
+        np.stack([1 + tr, r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1)], -1),
+        np.stack([r(2, 1) - r(1, 2), 1 + d0 - d1 - d2, r(0, 1) + r(1, 0), r(0, 2) + r(2, 0)], -1),
+        np.stack([r(0, 2) - r(2, 0), r(0, 1) + r(1, 0), 1 - d0 + d1 - d2, r(1, 2) + r(2, 1)], -1),
+        np.stack([r(1, 0) - r(0, 1), r(0, 2) + r(2, 0), r(1, 2) + r(2, 1), 1 - d0 - d1 + d2], -1),
+    ], axis=1)
+    k = np.stack([1 + tr, 1 + d0 - d1 - d2, 1 - d0 + d1 - d2, 1 - d0 - d1 + d2], -1).argmax(-1)
+    q = q[np.arange(len(R)), k]
+    q = q * np.where(q[:, :1] < 0, -1.0, 1.0)      # q0 >= 0: the angle within [0, pi]
+    sin_half = np.sqrt((q[:, 1:] ** 2).sum(-1))    # both scaled by the same 4 q_k
+    angle = 2.0 * np.arctan2(sin_half, q[:, 0])
+    return q[:, 1:] * (angle / sin_half)[:, None]

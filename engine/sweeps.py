@@ -9,7 +9,7 @@ thesis did). Each sweep is solved outward from the design position in both direc
 import numpy as np
 
 from . import characteristics as ch
-from .continuation import LaneLimits, solve_targets, tangent
+from .continuation import LaneLimits, solve_targets
 from .errors import DesignError
 from .results import GAIN_KEYS, GAIN_TRAVEL_MM, SweepResult
 
@@ -21,69 +21,115 @@ def _limits(design):
     return LaneLimits(s.tolerance, s.max_iterations, s.max_time_s)
 
 
+class _Lanes:
+    """How one design's values of the swept parameter map onto its two lanes.
+
+    up / down: the lanes' targets (unique, outward from 0); side (k,): 0 up, 1 down,
+    -1 at the start (value 0); index (k,): the value's position in its lane.
+    """
+
+    def __init__(self, v):
+        self.up = np.unique(v[v > 0])
+        below = np.unique(v[v < 0])
+        self.down = below[::-1]
+        self.side = np.where(v > 0, 0, np.where(v < 0, 1, -1))
+        self.index = np.where(v > 0, np.searchsorted(self.up, v),
+                              np.where(v < 0, len(below) - 1 - np.searchsorted(below, v), 0))
+
+
+def _plan(values):
+    """_Lanes per design; designs with the same values share one (a batch's common grid)."""
+    seen = {}
+    return [seen.setdefault(v.tobytes(), _Lanes(v)) if v.size < 100000 else _Lanes(v) for v in values]
+
+
 class Solved:
     """Poses of designs at their values of the swept parameter, stacked design after design.
 
     R (m, 3, 3), t (m, 3), s (m,), ok (m,) solved mask, lane (m,) mechanism lane,
+    tau (m, 6) tangents d(w, t)/ds, residual (m,) mm (NaN where not solved),
     counts (per design), stops: per design (upper lane stop, lower lane stop).
     """
 
-    def __init__(self, mech, values, paths, starts):
+    def __init__(self, mech, values, paths, starts, plan=None):
         self.mech = mech
+        plan = plan or _plan(values)
+        n = len(values)
         self.counts = [len(v) for v in values]
+        self.offsets = np.r_[0, np.cumsum(self.counts)]
         self.s = np.concatenate(values)
-        m = len(self.s)
-        self.R = np.full((m, 3, 3), np.nan)
-        self.t = np.full((m, 3), np.nan)
-        self.lane = np.repeat(2 * np.arange(len(values)), self.counts)
-        offset = 0
-        for i, v in enumerate(values):
-            rows = slice(offset, offset + len(v))
-            R, t = self.R[rows], self.t[rows]
-            at_start = v == 0
-            R[at_start] = np.eye(3) if starts is None else starts[i][0]
-            t[at_start] = 0.0 if starts is None else starts[i][1]
-            for path in paths[2 * i:2 * i + 2]:
-                if len(path.s):
-                    order = np.argsort(path.s)
-                    k = np.clip(np.searchsorted(path.s, v, sorter=order), 0, len(path.s) - 1)
-                    hit = path.s[order[k]] == v
-                    R[hit], t[hit] = path.R[order[k[hit]]], path.t[order[k[hit]]]
-            offset += len(v)
-        self.ok = np.isfinite(self.t[:, 0])
-        self.stops = [(paths[2 * i].stopped, paths[2 * i + 1].stopped) for i in range(len(values))]
+        design = np.repeat(np.arange(n), self.counts)
+        side = np.concatenate([p.side for p in plan])
+        index = np.concatenate([p.index for p in plan])
+        solved = np.array([len(p.s) for p in paths])
+        lane_start = np.r_[0, np.cumsum(solved)]
+        lane = 2 * design + np.maximum(side, 0)
+        at_start = side < 0
+        # rows of the solved paths, then one start row per design
+        row = np.where(at_start, lane_start[-1] + design, lane_start[lane] + index)
+        self.ok = at_start | (index < solved[lane])
+        R0 = np.repeat(np.eye(3)[None], n, 0) if starts is None else np.array([st[0] for st in starts])
+        t0 = np.zeros((n, 3)) if starts is None else np.array([st[1] for st in starts])
+        self._start_tau = np.array([p.start_tau for p in paths[::2]])
+        parts = (([p.R for p in paths], R0), ([p.t for p in paths], t0), ([p.tau for p in paths], self._start_tau),
+                 ([p.residual for p in paths], np.array([p.start_residual for p in paths[::2]])))
+        R, t, tau, residual = (np.concatenate(rows + [first]) for rows, first in parts)
+        take = np.where(self.ok, row, 0)
+        unsolved = ~self.ok
+        self.R, self.t, self.tau, self.residual = R[take], t[take], tau[take], residual[take]
+        if unsolved.any():
+            for x in (self.R, self.t, self.tau, self.residual):
+                x[unsolved] = np.nan
+        self.lane = 2 * design
+        self._design = design
+        self.stops = [(paths[2 * i].stopped, paths[2 * i + 1].stopped) for i in range(n)]
 
     def filled(self):
         """(R, t) with unsolved rows replaced by the design pose (for vectorised maths)."""
+        if self.ok.all():
+            return self.R, self.t
         return (np.where(self.ok[:, None, None], self.R, np.eye(3)),
                 np.where(self.ok[:, None], self.t, 0.0))
 
+    def filled_tau(self):
+        """tau with unsolved rows replaced by their design's start tangent."""
+        if self.ok.all():
+            return self.tau
+        return np.where(self.ok[:, None], self.tau, self._start_tau[self._design])
+
+    def rows(self, i):
+        """The stacked rows of design i (a slice)."""
+        return slice(self.offsets[i], self.offsets[i + 1])
+
     def split(self, x):
         """Per-design pieces of a stacked array."""
-        ends = np.cumsum(self.counts)
-        return [x[e - c:e] for c, e in zip(self.counts, ends)]
+        return [x[self.offsets[i]:self.offsets[i + 1]] for i in range(len(self.counts))]
 
 
-def _solve(designs, hold, swept, values, fixed=None, starts=None):
+def _solve(designs, hold, swept, values, fixed=None, starts=None, exact_tangents=True):
     """Solve each design at each of its values of the swept parameter (outward from 0).
 
     values: list of 1-D arrays (per design). fixed: per design (hold_mm, rack_mm).
     starts: per design (R0, t0), the solved pose at s = 0 (default: design position).
+    exact_tangents: False when the results need no tangents beyond a branch check.
     """
     n = len(designs)
     fixed = fixed or [(0.0, 0.0)] * n
+    plan = _plan(values)
     lanes, targets = [], []
-    for d, v in zip(designs, values):
+    for d, p in zip(designs, plan):
         lanes += [d, d]
-        targets += [np.unique(v[v > 0]), np.unique(v[v < 0])[::-1]]
+        targets += [p.up, p.down]
     mech = mechanism_type(designs).Mechanism(lanes, hold, swept, np.repeat([f[0] for f in fixed], 2),
                                              np.repeat([f[1] for f in fixed], 2))
     start = None
     if starts is not None:
         start = (np.repeat(np.array([s[0] for s in starts]), 2, axis=0),
                  np.repeat(np.array([s[1] for s in starts]), 2, axis=0), np.zeros(2 * n))
-    paths = solve_targets(mech, targets, [_limits(d) for d in lanes], start)
-    return Solved(mech, values, paths, starts)
+    limits = [_limits(d) for d in designs]
+    paths = solve_targets(mech, targets, [lim for lim in limits for _ in (0, 1)], start,
+                          exact_tangents=exact_tangents)
+    return Solved(mech, values, paths, starts, plan)
 
 
 def mechanism_type(designs):
@@ -104,19 +150,28 @@ def mechanism_points(designs, counts, R, t, rack):
 
     Knuckle points move with the knuckle, the rack point with the rack in y, chassis
     points stay; hp21 is the tyre contact centre: the lowest point of the wheel disc.
+    Returns (code -> points, outboard spin axes (m, 3), characteristics.Wheels).
     """
+    codes, block, axis, wheels = _mechanism_block(designs, counts, R, t, rack)
+    return {c: block[:, j] for j, c in enumerate(codes)}, axis, wheels
+
+
+def _mechanism_block(designs, counts, R, t, rack):
+    """mechanism_points as one array: (codes, points (m, len(codes), 3), axis, wheels)."""
     mech = mechanism_type(designs)
-    rows = lambda c: np.repeat(np.array([d.points_iso[c] for d in designs]), counts, 0)  # noqa: E731
-    out = {}
-    for code in mech.KNUCKLE_CODES:
-        out[code] = np.einsum("nij,nj->ni", R, rows(code)) + t
-    for code in mech.CHASSIS_CODES:
-        out[code] = rows(code)
-    out[mech.RACK_CODE] = rows(mech.RACK_CODE) + np.outer(rack, [0.0, 1.0, 0.0])
+    fixed = (*mech.CHASSIS_CODES, mech.RACK_CODE)
+    codes = (*mech.KNUCKLE_CODES, *fixed)
+    design = np.array([[d.points_iso[c] for c in codes] for d in designs])  # (designs, k, 3)
+    rows = design if len(designs) == 1 else np.repeat(design, counts, axis=0)
+    m, nk = len(t), len(mech.KNUCKLE_CODES)
+    block = np.empty((m, len(codes) + 1, 3))
+    block[:, :nk] = rows[:, :nk] @ R.transpose(0, 2, 1) + t[:, None, :]
+    block[:, nk:-1] = rows[:, nk:]
+    block[:, -2, 1] += rack
     wheels = ch.Wheels.of(designs, counts)
     axis = np.einsum("nij,nj->ni", R, wheels.spin0)
-    out["hp21"] = ch.contact_point(wheels.radius, out["hp9"], axis)
-    return out, axis, wheels
+    block[:, -1] = ch.contact_point(wheels.radius, block[:, codes.index("hp9")], axis)
+    return (*codes, "hp21"), block, axis, wheels
 
 
 def other_points(design, R, t, rack):
@@ -142,10 +197,15 @@ def other_points(design, R, t, rack):
     return out
 
 
-def _points_in_input_frame(design, core, R, t, rack, keep):
-    pts = dict(core)
-    pts.update(other_points(design, R, t, rack))
-    return {c: design.to_input_frame(p[keep]) for c, p in pts.items()}
+def _points_in_input_frame(design, codes, block, R, t, rack, keep):
+    """code -> (k, 3) points in the design's input frame at the kept rows: the mechanism's
+    (block, as _mechanism_block gives it) and the design's other points."""
+    kept = design.to_input_frame(block[keep])
+    pts = {c: kept[:, j] for j, c in enumerate(codes)}
+    if len(design.points_iso) > len(codes):
+        extra = other_points(design, R[keep], t[keep], rack[keep])
+        pts.update({c: design.to_input_frame(p) for c, p in extra.items()})
+    return pts
 
 
 def _stop_info(key, upper, lower):
@@ -183,40 +243,40 @@ def batch_vertical(designs, rack_mm=0.0, travel_mm=None):
         if not first.ok.all():
             raise DesignError(f"the rack cannot reach {rack_mm:g} mm at design height")
         starts = list(zip(first.R, first.t))
-    grids = [_grid(d.settings.rebound_mm, d.settings.bump_mm, d.settings.steps) if travel_mm is None
-             else np.atleast_1d(np.asarray(travel_mm, float)) for d in designs]
+    if travel_mm is None:
+        grids = [_grid(d.settings.rebound_mm, d.settings.bump_mm, d.settings.steps) for d in designs]
+    else:
+        grids = [np.atleast_1d(np.asarray(travel_mm, float))] * len(designs)
     extra = np.array([-GAIN_TRAVEL_MM, 0.0, GAIN_TRAVEL_MM])
     values = [np.r_[g, extra] for g in grids]
     sol = _solve(designs, "wheel_centre", "travel", values, fixed=[(0.0, rack_mm)] * len(designs),
                  starts=starts)
     # every step of every design in one vectorised pass
     R, t = sol.filled()
-    tau = tangent(sol.mech, R, t, sol.s, sol.lane)
-    residual = sol.mech.residual_mm(R, t, sol.s, sol.lane)
     rack = np.full(len(sol.s), float(rack_mm))
-    core, axis, wheels = mechanism_points(designs, sol.counts, R, t, rack)
-    chars = ch.vertical_characteristics(wheels, core, axis, t, tau)
-    parts = {"R": sol.split(R), "t": sol.split(t), "res": sol.split(residual), "ok": sol.split(sol.ok),
-             "rack": sol.split(rack)}
-    core_parts = {c: sol.split(p) for c, p in core.items()}
-    char_parts = {k: sol.split(v) for k, v in chars.items()}
+    codes, block, axis, wheels = _mechanism_block(designs, sol.counts, R, t, rack)
+    core = {c: block[:, j] for j, c in enumerate(codes)}
+    chars = ch.vertical_characteristics(wheels, core, axis, t, sol.filled_tau())
+    names = list(chars)
+    table = np.stack([chars[k] for k in names])          # (keys, m)
     results = []
     for i, (d, g) in enumerate(zip(designs, grids)):
+        rows = sol.rows(i)
         m = len(g)
-        ok = parts["ok"][i]
-        keep = np.flatnonzero(ok[:m])
-        c = {k: v[i] for k, v in char_parts.items()}
+        ok = sol.ok[rows]
+        c = table[:, rows]
+        keep = np.flatnonzero(ok[:m]) if not ok.all() else np.arange(m)
         lo, mid, hi = m, m + 1, m + 2
-        gains = {k: (c[k][hi] - c[k][lo]) / (2 * GAIN_TRAVEL_MM) * 1000.0 if ok[lo] and ok[hi] else None
-                 for k in GAIN_KEYS}
-        gains["anti_dive_tan"] = float(c["anti_dive_tan"][mid])
-        gains["anti_lift_tan"] = float(c["anti_lift_tan"][mid])
+        secant = (c[:, hi] - c[:, lo]) * (1000.0 / (2 * GAIN_TRAVEL_MM))
+        gains = {k: float(secant[names.index(k)]) if ok[lo] and ok[hi] else None for k in GAIN_KEYS}
+        gains["anti_dive_tan"] = float(c[names.index("anti_dive_tan"), mid])
+        gains["anti_lift_tan"] = float(c[names.index("anti_lift_tan"), mid])
         gains["anti_dive_pct"] = _anti_pct(gains["anti_dive_tan"], d.settings.brake_front_fraction, d.settings)
         gains["anti_lift_pct"] = _anti_pct(gains["anti_lift_tan"], d.settings.drive_front_fraction, d.settings)
-        points = _points_in_input_frame(d, {k: v[i] for k, v in core_parts.items()}, parts["R"][i],
-                                        parts["t"][i], parts["rack"][i], keep)
-        results.append(SweepResult("vertical", g[keep], {k: v[keep] for k, v in c.items()}, gains, points,
-                                   parts["res"][i][keep], _stop_info("travel_mm", *sol.stops[i]), d.frame))
+        kept = c[:, keep]
+        points = _points_in_input_frame(d, codes, block[rows], R[rows], t[rows], rack[rows], keep)
+        results.append(SweepResult("vertical", g[keep], dict(zip(names, kept)), gains, points,
+                                   sol.residual[rows][keep], _stop_info("travel_mm", *sol.stops[i]), d.frame))
     return results
 
 
@@ -236,17 +296,15 @@ def steering(design, mode="ground"):
         raise DesignError(f"steering mode {mode!r} is not one of {', '.join(STEER_MODES)}")
     s = design.settings
     rack = _grid(-s.rack_travel_mm, s.rack_travel_mm, s.steps)
-    sol = _solve([design], STEER_MODES[mode], "rack", [rack])
+    sol = _solve([design], STEER_MODES[mode], "rack", [rack], exact_tangents=False)
     ok = sol.ok
     # unsolved rows stay NaN so the mirrored wheel's missing steps show as NaN too
-    core, axis, wheels = mechanism_points([design], [len(rack)], sol.R, sol.t, rack)
-    chars = ch.steering_characteristics(wheels, core, axis)
-    R, t = sol.filled()
-    residual = sol.mech.residual_mm(R, t, rack, sol.lane)
+    codes, block, axis, wheels = _mechanism_block([design], [len(rack)], sol.R, sol.t, rack)
+    chars = ch.steering_characteristics(wheels, {c: block[:, j] for j, c in enumerate(codes)}, axis)
     keep = np.flatnonzero(ok)
     return SweepResult("steering", rack[keep], {k: v[keep] for k, v in chars.items()}, {},
-                       _points_in_input_frame(design, core, sol.R, sol.t, rack, keep), residual[keep],
-                       _stop_info("rack_mm", *sol.stops[0]), design.frame, mode)
+                       _points_in_input_frame(design, codes, block, sol.R, sol.t, rack, keep),
+                       sol.residual[keep], _stop_info("rack_mm", *sol.stops[0]), design.frame, mode)
 
 
 def sweep(design, travel_mm=0.0, rack_mm=0.0, hold="wheel_centre"):
@@ -274,11 +332,10 @@ def sweep(design, travel_mm=0.0, rack_mm=0.0, hold="wheel_centre"):
         raise DesignError(f"sweep: cannot reach the start (travel {travel[0]:g} mm, rack {rack[0]:g} mm)")
     sol = _solve([design], hold, swept, [values], fixed=[fixed], starts=[(first.R[0], first.t[0])])
     R, t = sol.filled()
-    core, axis, wheels = mechanism_points([design], [len(values)], R, t, racks)
-    chars = ch.pose_characteristics(wheels, core, axis)
-    residual = sol.mech.residual_mm(R, t, values, sol.lane)
+    codes, block, axis, wheels = _mechanism_block([design], [len(values)], R, t, racks)
+    chars = ch.pose_characteristics(wheels, {c: block[:, j] for j, c in enumerate(codes)}, axis)
     keep = np.flatnonzero(sol.ok)
     return SweepResult("steering" if swept_rack else "vertical", values[keep],
                        {k: v[keep] for k, v in chars.items()}, {},
-                       _points_in_input_frame(design, core, R, t, racks, keep), residual[keep],
+                       _points_in_input_frame(design, codes, block, R, t, racks, keep), sol.residual[keep],
                        _stop_info(key, *sol.stops[0]), design.frame)

@@ -74,7 +74,10 @@ class RigidKnuckle:
         Row 5 is z(held) - (reference + offset); for the "ground" hold the contact centre
         (lowest point of the wheel disc) is held instead of the wheel centre.
         """
-        J[:, 5, :3] = np.cross(held - t, EZ)
+        lever = held - t                  # (lever x ez) = (y, -x, 0)
+        J[:, 5, 0] = lever[:, 1]
+        J[:, 5, 1] = -lever[:, 0]
+        J[:, 5, 2] = 0.0
         J[:, 5, 3:] = EZ
         F[:, 5] = held[:, 2] - (self.hold_ref[lanes] + hold_off)
         if self.hold == "ground":

@@ -99,9 +99,14 @@ def move_body_point(design, body, p, R, t):
     return p0["hp7"] + ((p - p0["hp7"]) @ u0) * (R @ u0)
 
 
-# knuckle body points carried in the formulation, in this order
-BODY_CODES = ("hp6", "hp44", "hp12", "hp9")
-_HP6, _HP44, _HP12, _HP9 = range(4)
+# knuckle body points carried in the formulation, in this order: the three distance
+# constraints' moving points (hp6 twice: to hp3 and to hp4; hp12 to hp14), then hp44, hp9
+BODY_CODES = ("hp6", "hp6", "hp12", "hp44", "hp9")
+_HP6, _HP12, _HP44, _HP9 = 0, 2, 3, 4
+# per-lane constants, one row per lane: body points (5 x 3), anchors hp3, hp4, hp14
+# (3 x 3), link lengths (3), knuckle-fixed strut normals (2 x 3), hp7 (3)
+_BODY, _ANCHOR, _LENGTH, _NORMALS, _TOP = (slice(0, 15), slice(15, 24), slice(24, 27),
+                                           slice(27, 33), slice(33, 36))
 
 
 def _perpendiculars(u):
@@ -118,24 +123,33 @@ class Mechanism(RigidKnuckle):
     ball_joint = "hp6"
 
     def _setup(self, g):
-        self.body = np.stack([g(c) for c in BODY_CODES], axis=1)  # (n, 4, 3)
-        self.hp7 = g("hp7")
-        # the three distance constraints: hp6-hp3, hp6-hp4, hp12-hp14 (hp14 before rack)
-        self.anchor = np.stack([g("hp3"), g("hp4"), g("hp14")], axis=1)  # (n, 3, 3)
-        self.length = np.linalg.norm(self.body[:, [_HP6, _HP6, _HP12]] - self.anchor, axis=2)
-        strut = self.hp7 - self.body[:, _HP44]
+        body = np.stack([g(c) for c in BODY_CODES], axis=1)  # (n, 5, 3)
+        anchor = np.stack([g("hp3"), g("hp4"), g("hp14")], axis=1)  # (n, 3, 3), hp14 before rack
+        length = np.linalg.norm(body[:, :3] - anchor, axis=2)
+        hp7 = g("hp7")
+        strut = hp7 - body[:, _HP44]
         self.strut_dir = strut / np.linalg.norm(strut, axis=1, keepdims=True)
-        self.strut_normals = _perpendiculars(self.strut_dir)  # (n, 2, 3), knuckle-fixed
+        normals = _perpendiculars(self.strut_dir)  # (n, 2, 3), knuckle-fixed
+        self.const = np.concatenate([body.reshape(-1, 15), anchor.reshape(-1, 9), length,
+                                     normals.reshape(-1, 6), hp7], axis=1)
         self._held = _HP6 if self.hold == "ball_joint" else _HP9
 
-    def world(self, R, t, lanes=slice(None)):
-        """World coordinates (m, 4, 3) of the body points hp6, hp44, hp12, hp9."""
-        return self.body[lanes] @ R.transpose(0, 2, 1) + t[:, None, :]
+    def _lane_constants(self, lanes, rack):
+        """Views of the lanes' constants: body (m, 5, 3), anchors with the rack moved
+        (m, 3, 3), lengths (m, 3), strut normals (m, 2, 3), hp7 (m, 3)."""
+        c = self.const[lanes]
+        if c.base is self.const:  # a view (all lanes): copy before moving the rack
+            c = c.copy()
+        m = c.shape[0]
+        anchor = c[:, _ANCHOR].reshape(m, 3, 3)
+        anchor[:, 2, 1] += rack
+        return (c[:, _BODY].reshape(m, 5, 3), anchor, c[:, _LENGTH],
+                c[:, _NORMALS].reshape(m, 2, 3), c[:, _TOP])
 
-    def _anchors(self, rack, lanes):
-        Q = self.anchor[lanes].copy()
-        Q[:, 2, 1] += rack
-        return Q
+    def world(self, R, t, lanes=slice(None)):
+        """World coordinates (m, 5, 3) of the body points hp6, hp6, hp12, hp44, hp9."""
+        m = R.shape[0]
+        return self.const[lanes, _BODY].reshape(m, 5, 3) @ R.transpose(0, 2, 1) + t[:, None, :]
 
     def evaluate(self, R, t, s, lanes=slice(None)):
         """Residuals F (m, 6), Jacobian J (m, 6, 6) wrt (dw, dt), and dF/ds (m, 6).
@@ -146,22 +160,27 @@ class Mechanism(RigidKnuckle):
         """
         m = R.shape[0]
         hold_off, rack = self.drivers(s, lanes)
-        P = self.world(R, t, lanes)
-        L = self.length[lanes]
-        D = P[:, [_HP6, _HP6, _HP12]] - self._anchors(rack, lanes)
+        body, anchor, L, normals, hp7 = self._lane_constants(lanes, rack)
+        Rt = R.transpose(0, 2, 1)
+        arms = body @ Rt                       # lever arms from t of the body points
+        P = arms + t[:, None, :]
+        D = P[:, :3] - anchor
         grad = D / L[:, :, None]
-        E = self.strut_normals[lanes] @ R.transpose(0, 2, 1)  # (m, 2, 3)
-        gap = self.hp7[lanes] - P[:, _HP44]
+        E = normals @ Rt                       # (m, 2, 3)
         F = np.empty((m, 6))
-        F[:, [0, 1, 4]] = 0.5 * ((D * grad).sum(2) - L)
-        F[:, 2:4] = (E * gap[:, None, :]).sum(2)
-        arms = np.concatenate([P[:, [_HP6, _HP6, _HP12]], self.hp7[lanes, None]], 1)
-        arms -= t[:, None, :]
-        A = arms[:, [0, 1, 3, 3, 2]]
-        B = np.empty((m, 5, 3))
-        B[:, [0, 1, 4]] = grad
-        B[:, 2:4] = -E
+        dist = 0.5 * ((D * grad).sum(2) - L)
+        F[:, :2] = dist[:, :2]
+        F[:, 4] = dist[:, 2]
+        F[:, 2:4] = (E * (hp7 - P[:, _HP44])[:, None, :]).sum(2)
         J = np.empty((m, 6, 6))
+        A = np.empty((m, 5, 3))
+        A[:, :2] = arms[:, :2]
+        A[:, 4] = arms[:, _HP12]
+        A[:, 2:4] = (hp7 - t)[:, None, :]
+        B = np.empty((m, 5, 3))
+        B[:, :2] = grad[:, :2]
+        B[:, 4] = grad[:, 2]
+        np.negative(E, out=B[:, 2:4])
         J[:, :5, :3] = cross(A, B)
         J[:, :5, 3:] = B
         self.drive(R, t, P[:, self._held], hold_off, lanes, F, J)
@@ -175,10 +194,10 @@ class Mechanism(RigidKnuckle):
     def residual_mm(self, R, t, s, lanes=slice(None)):
         """Largest constraint error per lane, mm, from exact distances (not the Newton form)."""
         _, rack = self.drivers(s, lanes)
-        P = self.world(R, t, lanes)
-        D = P[:, [_HP6, _HP6, _HP12]] - self._anchors(rack, lanes)
-        errs = np.linalg.norm(D, axis=2) - self.length[lanes]
+        body, anchor, L, _, hp7 = self._lane_constants(lanes, rack)
+        P = body @ R.transpose(0, 2, 1) + t[:, None, :]
+        errs = np.linalg.norm(P[:, :3] - anchor, axis=2) - L
         u = np.einsum("nij,nj->ni", R, self.strut_dir[lanes])
-        off_strut = np.linalg.norm(cross(u, self.hp7[lanes] - P[:, _HP44]), axis=1)
+        off_strut = np.linalg.norm(cross(u, hp7 - P[:, _HP44]), axis=1)
         held = self.driver_error(R, t, s, lanes)
         return np.max(np.abs(np.column_stack([errs, off_strut, held])), axis=1)
