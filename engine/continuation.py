@@ -46,6 +46,7 @@ CURVATURE_DS = 1.0          # central-difference step (mm of s) for the start's 
 TANGENT_RESIDUAL_MM = 1e-8  # direct stage: residual at acceptance (its tangent is then exact)
 _ROT_SCALE_MM = 1000.0      # mm per rad when comparing rotation and translation sizes
 _MIN_STEP_FRACTION = 2.0 ** -14
+WALK_ATTEMPTS, WALK_ATTEMPTS_PER_TARGET = 200, 40   # a walk's step budget (then it stops)
 _TOGGLE_GROWTH = 25.0       # tangent this many times its design size: treated as a toggle
 
 
@@ -73,6 +74,14 @@ class LanePath:
     residual: np.ndarray | None = None
     start_tau: np.ndarray | None = None
     start_residual: float | None = None
+
+
+def distinct(x):
+    """The distinct values of x, ascending (np.unique without its import of numpy.ma)."""
+    x = np.sort(x)
+    keep = np.ones(x.size, bool)
+    keep[1:] = x[1:] != x[:-1]
+    return x[keep]
 
 
 _NORM6_WEIGHTS = np.array([_ROT_SCALE_MM ** 2] * 3 + [1.0] * 3)
@@ -106,39 +115,40 @@ def _newton(mech, R, t, s, lanes, tol, max_it, with_tangent=True):
     tau = np.zeros((m, 6))
     corr = np.zeros(m)
     accepted = np.full(m, np.inf)
-    first = None
-    live = None          # rows still iterating; None = all of them (no gathers)
+    limit = None
+    rows = slice(None)   # rows still iterating: all of them (no gathers), then an index
     for it in range(int(max_it.max(initial=0))):
-        if live is None:
+        if isinstance(rows, slice):
             F, J, dFds = mech.evaluate(R, t, s, lanes)
         else:
-            F, J, dFds = mech.evaluate(R[live], t[live], s[live], lanes[live])
+            F, J, dFds = mech.evaluate(R[rows], t[rows], s[rows], lanes[rows])
         res = np.abs(F).max(1)
-        if first is None:
-            first = 1e3 * np.maximum(res, 1.0)
-        rhs = np.stack((F, dFds), axis=2) if with_tangent else F[..., None]
+        if limit is None:
+            limit = 1e3 * np.maximum(res, 1.0)   # diverged: residual grown 1000-fold
+        rhs = np.empty(F.shape + (2 if with_tangent else 1,))
+        rhs[..., 0] = F
+        if with_tangent:
+            rhs[..., 1] = dFds
         try:
             sol = np.linalg.solve(J, rhs)           # minus the Newton step and the tangent
         except np.linalg.LinAlgError:
             sol = np.full_like(rhs, np.nan)
         step = sol[..., 0]
-        rows = np.arange(m) if live is None else live
-        good = np.isfinite(step).all(1) & (res <= first[rows])
+        good = np.isfinite(step).all(1) & (res <= limit[rows])
         done = good & (res <= tol[rows])
-        if good.all():
-            u, step_u = rows, step
-        else:
-            u, step_u = rows[good], step[good]
+        index = np.arange(m)[rows]
+        u, step_u = (index, step) if good.all() else (index[good], step[good])
         R[u] = expmap(-step_u[:, :3]) @ R[u]
         t[u] -= step_u[:, 3:]
         corr[u] += _norm6(step_u)
-        finished = rows[done]
-        ok[finished] = True
-        accepted[finished] = res[done]
-        if with_tangent:
-            tau[finished] = -sol[done, :, 1]
-        live = rows[good & ~done & (it + 1 < max_it[rows])]
-        if live.size == 0:
+        if done.any():
+            finished = index[done]
+            ok[finished] = True
+            accepted[finished] = res[done]
+            if with_tangent:
+                tau[finished] = -sol[done, :, 1]
+        rows = index[good & ~done & (it + 1 < max_it[rows])]
+        if rows.size == 0:
             break
     return ok, tau, corr, accepted
 
@@ -166,6 +176,8 @@ def _walk(mech, lanes, targets, tol, max_it, deadline, R, t, s, tau):
     nodes = [[(s[i], R[i].copy(), t[i].copy(), tau[i].copy())] for i in range(n)]
     stopped = [None] * n
     active = k < count
+    attempts = np.zeros(n, int)
+    budget = WALK_ATTEMPTS_PER_TARGET * count + WALK_ATTEMPTS
 
     def stop(i, reason):
         stopped[i] = {"reason": reason, "s": float(s[i])}
@@ -176,7 +188,11 @@ def _walk(mech, lanes, targets, tol, max_it, deadline, R, t, s, tau):
     while active.any():
         for i in np.flatnonzero(active & (time.perf_counter() > deadline)):
             stop(i, "max time reached (setting max_time_s)")
+        for i in np.flatnonzero(active & (attempts > budget)):
+            stop(i, f"{attempts[i]} step attempts without reaching the next target "
+                    "(setting max_iterations too low for these steps?)")
         idx = np.flatnonzero(active)
+        attempts[idx] += 1
         if idx.size == 0:
             break
         goal = T[idx, k[idx]]
@@ -265,11 +281,11 @@ def _start_curvature(mech, R0, t0, s0, tau0, J0):
     (one evaluation of 2n rows), gives J kappa = -g with J at the start.
     """
     n = len(s0)
-    ds = np.r_[np.full(n, CURVATURE_DS), np.full(n, -CURVATURE_DS)]
-    xi = ds[:, None] * np.concatenate([tau0, tau0])
-    lanes = np.r_[np.arange(n), np.arange(n)]
-    F, _, _ = mech.evaluate(expmap(xi[:, :3]) @ np.concatenate([R0, R0]), np.concatenate([t0, t0]) + xi[:, 3:],
-                            np.r_[s0, s0] + ds, lanes)
+    ds = np.repeat([CURVATURE_DS, -CURVATURE_DS], n)
+    xi = ds[:, None] * np.concatenate((tau0, tau0))
+    lanes = np.tile(np.arange(n), 2)
+    F, _, _ = mech.evaluate(expmap(xi[:, :3]) @ np.concatenate((R0, R0)), np.concatenate((t0, t0)) + xi[:, 3:],
+                            np.concatenate((s0, s0)) + ds, lanes)
     g = (F[:n] + F[n:]) / CURVATURE_DS ** 2
     return np.linalg.solve(J0, -g[..., None])[..., 0]
 
@@ -294,14 +310,12 @@ def _direct(mech, targets, tol, max_it, R0, t0, s0, tau0, J0, exact_tangents=Tru
     ok &= corr <= DIRECT_BRANCH * _norm6(xi) + 0.01                        # branch guard
     ok &= _norm6(tau) <= DIRECT_GROWTH * _norm6(tau0)[lane_of]            # no toggle near
     # continuity: each pose from its inner neighbour (the start for a lane's first target)
-    first = np.r_[True, lane_of[1:] != lane_of[:-1]] if s.size else np.zeros(0, bool)
-    prev = np.arange(s.size) - 1
-    Rp = np.where(first[:, None, None], R0[lane_of], R[prev])
-    tp = np.where(first[:, None], t0[lane_of], t[prev])
-    taup = np.where(first[:, None], tau0[lane_of], tau[prev])
-    h = ds - np.where(first, 0.0, ds[prev])
-    moved = np.concatenate([logmap(R @ Rp.transpose(0, 2, 1)), t - tp], axis=1)
-    predicted = 0.5 * (tau + taup) * h[:, None]
+    first = np.ones(s.size, bool)
+    first[1:] = lane_of[1:] != lane_of[:-1]
+    prev = np.where(first, s.size + lane_of, np.arange(-1, s.size - 1))   # rows of (targets, starts)
+    Rp, tp, taup, sp = (np.concatenate((x, x0))[prev] for x, x0 in ((R, R0), (t, t0), (tau, tau0), (s, s0)))
+    moved = np.concatenate((logmap(R @ Rp.transpose(0, 2, 1)), t - tp), axis=1)
+    predicted = 0.5 * (tau + taup) * (s - sp)[:, None]
     ok &= _norm6(moved - predicted) <= DIRECT_CONTINUITY * _norm6(predicted) + 1e-9
     accepted = np.ones(n, bool)
     accepted[lane_of[~ok]] = False
@@ -315,7 +329,7 @@ def _continue(mech, lanes, targets, tol, max_it, deadline, R0, t0, s0, tau0):
     """
     n = len(lanes)
     local = np.arange(n)
-    node_targets = [np.unique(np.r_[x[NODE_EVERY - 1::NODE_EVERY], x[-1:]]) if x.size else x
+    node_targets = [distinct(np.concatenate((x[NODE_EVERY - 1::NODE_EVERY], x[-1:]))) if x.size else x
                     for x in targets]
     node_targets = [x[np.argsort(np.abs(x - s0[i]))] for i, x in enumerate(node_targets)]
     nodes, stopped = _walk(mech, lanes, node_targets, tol, max_it, deadline,
@@ -423,8 +437,8 @@ def _checked(mech, lane, s, R, t, tau, stops, tol, start):
     R0, t0, s0, tau0 = start
     n = len(s0)
     # one residual pass: every solved pose, then the start poses
-    residual = mech.residual_mm(np.concatenate([R, R0]), np.concatenate([t, t0]),
-                                np.r_[s, s0], np.r_[lane, np.arange(n)])
+    residual = mech.residual_mm(np.concatenate((R, R0)), np.concatenate((t, t0)),
+                                np.concatenate((s, s0)), np.concatenate((lane, np.arange(n))))
     residual, start_residual = residual[:lane.size], residual[lane.size:]
     above = residual > tol[lane]
     bounds = np.searchsorted(lane, np.arange(n + 1))

@@ -13,7 +13,6 @@ apply. Derived points (thesis appendix C, done exactly for either side), for eve
 * hp21 tyre contact point: hp9 + loaded radius along the wheel plane's lowest direction.
 and the type's own (MacPherson: hp46, 10 % of the way from hp44 towards hp7).
 """
-import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,6 +21,7 @@ import numpy as np
 
 from .errors import DesignError, finite_number
 from .frames import FRAMES, from_iso, to_iso
+from .inputs import MAX_COORDINATE_MM, check_design, read_design_file, shown
 from .mechanisms import DEFAULT as DEFAULT_SUSPENSION
 from .mechanisms import MECHANISMS
 from .settings import Settings, settings_from_dict
@@ -86,8 +86,13 @@ def lowest_direction(axis):
 
 def _point(code, value):
     if not isinstance(value, (list, tuple)) or len(value) != 3:
-        raise DesignError(f"hardpoint {code}: expected [x, y, z], got {value!r}")
-    return np.array([finite_number(v, f"hardpoint {code}: {axis} =") for axis, v in zip("xyz", value)])
+        raise DesignError(f"hardpoint {code}: expected [x, y, z], got {shown(value)}")
+    xyz = np.array([finite_number(v, f"hardpoint {code}: {axis} =") for axis, v in zip("xyz", value)])
+    far = np.flatnonzero(np.abs(xyz) > MAX_COORDINATE_MM)
+    if far.size:
+        raise DesignError(f"hardpoint {code}: {'xyz'[far[0]]} = {xyz[far[0]]:g} is beyond "
+                          f"+-{MAX_COORDINATE_MM:g} mm (10 m from the origin)")
+    return xyz
 
 
 def _derive(p, s, side, mech):
@@ -105,29 +110,19 @@ def load_design(source):
     "bodies": {code: body} (optional, for extra points)}.
     Raises DesignError naming the hardpoint or setting at fault.
     """
-    if isinstance(source, (str, Path)):
-        path = Path(source)
-        try:
-            raw = json.loads(path.read_text(encoding="utf-8"))
-        except FileNotFoundError:
-            raise DesignError(f"design file {path} does not exist") from None
-        except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-            raise DesignError(f"design file {path} is not readable JSON: {exc}") from None
-    else:
-        raw = source
-    if not isinstance(raw, dict):
-        raise DesignError("a design must be a table with 'hardpoints' and 'settings'")
-    frame = str(raw.get("frame", "iso")).lower()
+    raw = read_design_file(source) if isinstance(source, (str, Path)) else source
+    suspension = raw.get("suspension", DEFAULT_SUSPENSION) if isinstance(raw, dict) else None
+    mech = MECHANISMS.get(suspension) if isinstance(suspension, str) else None
+    check_design(raw, mech.DERIVED_CODES if mech else ())
+    frame = raw.get("frame", "iso").lower()
     if frame not in FRAMES:
-        raise DesignError(f"frame {raw.get('frame')!r} is not one of {', '.join(FRAMES)}")
+        raise DesignError(f"frame {shown(raw.get('frame'))} is not one of {', '.join(FRAMES)}")
     hps = raw.get("hardpoints")
-    if not isinstance(hps, dict) or not hps:
+    if not hps:
         raise DesignError("the design has no 'hardpoints' table")
-    suspension = raw.get("suspension", DEFAULT_SUSPENSION)
-    if suspension not in MECHANISMS:
-        raise DesignError(f"suspension {suspension!r} is not one of {', '.join(MECHANISMS)}")
-    mech = MECHANISMS[suspension]
-    settings = settings_from_dict(raw.get("settings", {}))
+    if mech is None:
+        raise DesignError(f"suspension {shown(suspension)} is not one of {', '.join(MECHANISMS)}")
+    settings = settings_from_dict(raw.get("settings") or {})
     for code in mech.REQUIRED_CODES:
         if code not in hps or hps[code] is None:
             raise DesignError(f"hardpoint {code} ({mech.HARDPOINT_NAMES[code]}) is missing")
@@ -142,7 +137,7 @@ def load_design(source):
     bodies = dict(mech.DEFAULT_BODIES)
     for code, body in (raw.get("bodies") or {}).items():
         if body not in mech.BODIES:
-            raise DesignError(f"hardpoint {code}: body {body!r} is not one of {', '.join(mech.BODIES)}")
+            raise DesignError(f"hardpoint {code}: body {shown(body)} is not one of {', '.join(mech.BODIES)}")
         if code in mech.DEFAULT_BODIES:
             raise DesignError(f"hardpoint {code}: its body is fixed by the mechanism "
                               f"({mech.DEFAULT_BODIES[code]})")

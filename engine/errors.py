@@ -19,7 +19,7 @@ def finite_number(value, where):
         raise DesignError(f"{where} {value!r} is not a number")
     try:
         x = float(value)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise DesignError(f"{where} {value!r} is not a number") from None
     if not math.isfinite(x):
         raise DesignError(f"{where} {value!r} is not a finite number")

@@ -1,6 +1,6 @@
 """Result of a sweep and its JSON form (the object `suskin solve --json` prints)."""
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -84,7 +84,9 @@ class SweepResult:
     in the design's input frame. residual_mm: (n,). stopped: None or {"reason", "travel_mm"
     (or "rack_mm")}. mode: steering mode ("ground" | "thesis") or None.
     success / message (as SciPy's results): True when every step was solved; the stop
-    reason or "all N steps solved".
+    reason or "all N steps solved". poses: vertical sweeps' knuckle poses at the solved
+    steps, {"R": (n, 3, 3), "t": (n, 3) (ISO, world = R p + t), "rack_mm"}, for solving
+    nearby travels from them (engine.vertical_near); not part of to_dict().
     """
     analysis: str
     travel: np.ndarray
@@ -95,6 +97,7 @@ class SweepResult:
     stopped: dict | None
     frame: str
     mode: str | None = None
+    poses: dict | None = field(default=None, repr=False)
 
     @property
     def success(self):

@@ -53,6 +53,9 @@ def log_left_jacobian_inv(phi):
     return _EYE - 0.5 * hat + c * (hat @ hat)
 
 
+_VEE_I, _VEE_J = np.array([2, 0, 1]), np.array([1, 2, 0])
+
+
 def logmap(R):
     """Rotation vectors w (..., 3), rad, |w| <= pi, with exp([w]x) = R for rotation
     matrices R (..., 3, 3): the inverse of expmap.
@@ -62,8 +65,7 @@ def logmap(R):
     the unit quaternion from R's largest diagonal pivot (Shepperd's method).
     """
     R = np.asarray(R, float)
-    v = np.stack([R[..., 2, 1] - R[..., 1, 2], R[..., 0, 2] - R[..., 2, 0],
-                  R[..., 1, 0] - R[..., 0, 1]], axis=-1)          # 2 sin|w| u
+    v = R[..., _VEE_I, _VEE_J] - R[..., _VEE_J, _VEE_I]           # 2 sin|w| u
     cos = 0.5 * (R[..., 0, 0] + R[..., 1, 1] + R[..., 2, 2] - 1.0)
     sin2 = np.sqrt((v * v).sum(-1))                                 # 2 sin|w|
     angle = np.arctan2(0.5 * sin2, cos)

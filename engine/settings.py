@@ -37,6 +37,19 @@ class Settings:
     drive_front_fraction: float | None = None
 
 
+#: limits on what a design may ask for (README "Bad input"); beyond them the input is refused
+MAX_STEPS = 10_000                 # intervals of one sweep
+MAX_TARGETS = MAX_STEPS + 1        # travels of one engine.vertical(travel_mm=...) call
+MAX_TRAVEL_MM = 1000.0             # |bump_mm|, |rebound_mm|, |travel_mm| values
+MAX_RACK_TRAVEL_MM = 500.0
+MAX_TYRE_RADIUS_MM = 2000.0
+MAX_LENGTH_MM = 20_000.0           # wheelbase, CoG height
+MAX_ITERATIONS = 1000
+MAX_TIME_S = 3600.0
+#: the smallest tolerance: double precision resolves the constraints of a design within
+#: +-10 m of its origin to about 1e-11 mm, so a tighter tolerance could never be met
+MIN_TOLERANCE_MM = 1e-10
+
 REQUIRED = tuple(f.name for f in fields(Settings) if f.default is MISSING)
 _INTEGERS = ("steps", "max_iterations")
 _OPTIONAL_NONE = ("cog_height_mm", "brake_front_fraction", "drive_front_fraction")
@@ -69,27 +82,45 @@ def settings_from_dict(raw):
     return s
 
 
+def _at_most(name, value, limit, unit):
+    if value > limit:
+        raise DesignError(f"setting {name}: {value:g} is more than the limit of {limit:g}{unit}")
+
+
 def _check(s):
     if s.steps < 1:
         raise DesignError(f"setting steps: {s.steps} must be at least 1")
+    _at_most("steps", s.steps, MAX_STEPS, "")
     if s.bump_mm <= s.rebound_mm:
         raise DesignError(f"setting bump_mm ({s.bump_mm:g}) must be greater than rebound_mm ({s.rebound_mm:g})")
+    _at_most("bump_mm", abs(s.bump_mm), MAX_TRAVEL_MM, " mm (either way)")
+    _at_most("rebound_mm", abs(s.rebound_mm), MAX_TRAVEL_MM, " mm (either way)")
     if s.rack_travel_mm < 0:
         raise DesignError(f"setting rack_travel_mm: {s.rack_travel_mm:g} must not be negative")
+    _at_most("rack_travel_mm", s.rack_travel_mm, MAX_RACK_TRAVEL_MM, " mm")
     if s.tyre_loaded_radius_mm <= 0:
         raise DesignError(f"setting tyre_loaded_radius_mm: {s.tyre_loaded_radius_mm:g} must be greater than 0")
+    _at_most("tyre_loaded_radius_mm", s.tyre_loaded_radius_mm, MAX_TYRE_RADIUS_MM, " mm")
     if s.wheelbase_mm <= 0:
         raise DesignError(f"setting wheelbase_mm: {s.wheelbase_mm:g} must be greater than 0")
+    _at_most("wheelbase_mm", s.wheelbase_mm, MAX_LENGTH_MM, " mm")
     if not 0 < s.tolerance < 1:
         raise DesignError(f"setting tolerance: {s.tolerance:g} must be between 0 and 1 mm")
+    if s.tolerance < MIN_TOLERANCE_MM:
+        raise DesignError(f"setting tolerance: {s.tolerance:g} mm is below {MIN_TOLERANCE_MM:g} mm, the "
+                          "smallest residual double precision reaches reliably: no step could converge")
     if s.max_iterations < 1:
         raise DesignError(f"setting max_iterations: {s.max_iterations} must be at least 1")
+    _at_most("max_iterations", s.max_iterations, MAX_ITERATIONS, "")
     if s.max_time_s <= 0:
         raise DesignError(f"setting max_time_s: {s.max_time_s:g} must be greater than 0")
+    _at_most("max_time_s", s.max_time_s, MAX_TIME_S, " s")
     if abs(s.static_camber_deg) >= 45 or abs(s.static_toe_deg) >= 45:
         raise DesignError("settings static_camber_deg and static_toe_deg must be within +-45 deg")
     if s.cog_height_mm is not None and s.cog_height_mm <= 0:
         raise DesignError(f"setting cog_height_mm: {s.cog_height_mm:g} must be greater than 0")
+    if s.cog_height_mm is not None:
+        _at_most("cog_height_mm", s.cog_height_mm, MAX_LENGTH_MM, " mm")
     for name in ("brake_front_fraction", "drive_front_fraction"):
         v = getattr(s, name)
         if v is not None and not 0 <= v <= 1:

@@ -9,9 +9,12 @@ thesis did). Each sweep is solved outward from the design position in both direc
 import numpy as np
 
 from . import characteristics as ch
-from .continuation import LaneLimits, solve_targets
+from .continuation import LaneLimits, distinct, solve_targets
 from .errors import DesignError
 from .results import GAIN_KEYS, GAIN_TRAVEL_MM, SweepResult
+from .inputs import shown
+from .mechanisms.base import HOLDS
+from .settings import MAX_RACK_TRAVEL_MM, MAX_TARGETS, MAX_TRAVEL_MM
 
 STEER_MODES = {"ground": "ground", "thesis": "ball_joint"}
 
@@ -29,8 +32,8 @@ class _Lanes:
     """
 
     def __init__(self, v):
-        self.up = np.unique(v[v > 0])
-        below = np.unique(v[v < 0])
+        self.up = distinct(v[v > 0])
+        below = distinct(v[v < 0])
         self.down = below[::-1]
         self.side = np.where(v > 0, 0, np.where(v < 0, 1, -1))
         self.index = np.where(v > 0, np.searchsorted(self.up, v),
@@ -56,13 +59,13 @@ class Solved:
         plan = plan or _plan(values)
         n = len(values)
         self.counts = [len(v) for v in values]
-        self.offsets = np.r_[0, np.cumsum(self.counts)]
+        self.offsets = np.concatenate(([0], np.cumsum(self.counts)))
         self.s = np.concatenate(values)
         design = np.repeat(np.arange(n), self.counts)
         side = np.concatenate([p.side for p in plan])
         index = np.concatenate([p.index for p in plan])
         solved = np.array([len(p.s) for p in paths])
-        lane_start = np.r_[0, np.cumsum(solved)]
+        lane_start = np.concatenate(([0], np.cumsum(solved)))
         lane = 2 * design + np.maximum(side, 0)
         at_start = side < 0
         # rows of the solved paths, then one start row per design
@@ -221,6 +224,38 @@ def _grid(lo, hi, steps):
     return np.linspace(lo, hi, steps + 1)
 
 
+def _finite(name, value, limit):
+    """A finite number given as ``name`` (mm) within +-limit, else DesignError."""
+    if isinstance(value, (bool, str)):
+        raise DesignError(f"{name}: {shown(value)} is not a number")
+    try:
+        x = float(value)
+    except (TypeError, ValueError, OverflowError):
+        raise DesignError(f"{name}: {shown(value)} is not a number") from None
+    if not np.isfinite(x) or abs(x) > limit:
+        raise DesignError(f"{name}: {shown(value)} is not a finite number within +-{limit:g} mm")
+    return x
+
+
+def _travels(name, values):
+    """Travels given as ``name``: a non-empty 1-D list of finite numbers (mm), else DesignError."""
+    if isinstance(values, (str, bytes, dict, bool)):
+        raise DesignError(f"{name}: expected a list of numbers (mm), got {shown(values)}")
+    try:
+        x = np.atleast_1d(np.asarray(values, dtype=float))
+    except (TypeError, ValueError, OverflowError):
+        raise DesignError(f"{name}: expected a list of numbers (mm), got {shown(values)}") from None
+    if x.ndim != 1 or not x.size:
+        raise DesignError(f"{name}: expected a non-empty list of numbers (mm)")
+    if x.size > MAX_TARGETS:
+        raise DesignError(f"{name}: {x.size} values, at most {MAX_TARGETS} are solved in one call")
+    bad = np.flatnonzero(~np.isfinite(x) | (np.abs(x) > MAX_TRAVEL_MM))
+    if bad.size:
+        raise DesignError(f"{name}[{bad[0]}] = {x[bad[0]]:g} is not a finite number within "
+                          f"+-{MAX_TRAVEL_MM:g} mm")
+    return x
+
+
 def _anti_pct(tan, fraction, s):
     """% anti-dive / anti-lift = tan * front share * wheelbase / CoG height; None if not set."""
     if fraction is None or s.cog_height_mm is None:
@@ -237,6 +272,7 @@ def batch_vertical(designs, rack_mm=0.0, travel_mm=None):
     designs = list(designs)
     if not designs:
         return []
+    rack_mm = _finite("rack_mm", rack_mm, MAX_RACK_TRAVEL_MM)
     starts = None
     if rack_mm:
         first = _solve(designs, "wheel_centre", "rack", [np.array([rack_mm])] * len(designs))
@@ -246,12 +282,17 @@ def batch_vertical(designs, rack_mm=0.0, travel_mm=None):
     if travel_mm is None:
         grids = [_grid(d.settings.rebound_mm, d.settings.bump_mm, d.settings.steps) for d in designs]
     else:
-        grids = [np.atleast_1d(np.asarray(travel_mm, float))] * len(designs)
+        grids = [_travels("travel_mm", travel_mm)] * len(designs)
     extra = np.array([-GAIN_TRAVEL_MM, 0.0, GAIN_TRAVEL_MM])
-    values = [np.r_[g, extra] for g in grids]
+    values = [np.concatenate((g, extra)) for g in grids]
     sol = _solve(designs, "wheel_centre", "travel", values, fixed=[(0.0, rack_mm)] * len(designs),
                  starts=starts)
-    # every step of every design in one vectorised pass
+    return _vertical_results(designs, grids, sol, rack_mm, gains=True)
+
+
+def _vertical_results(designs, grids, sol, rack_mm, gains):
+    """SweepResults of vertical solves (sol: Solved, rows design after design; with
+    gains, each design's rows end with its solves at -10, 0 and +10 mm)."""
     R, t = sol.filled()
     rack = np.full(len(sol.s), float(rack_mm))
     codes, block, axis, wheels = _mechanism_block(designs, sol.counts, R, t, rack)
@@ -266,18 +307,25 @@ def batch_vertical(designs, rack_mm=0.0, travel_mm=None):
         ok = sol.ok[rows]
         c = table[:, rows]
         keep = np.flatnonzero(ok[:m]) if not ok.all() else np.arange(m)
-        lo, mid, hi = m, m + 1, m + 2
-        secant = (c[:, hi] - c[:, lo]) * (1000.0 / (2 * GAIN_TRAVEL_MM))
-        gains = {k: float(secant[names.index(k)]) if ok[lo] and ok[hi] else None for k in GAIN_KEYS}
-        gains["anti_dive_tan"] = float(c[names.index("anti_dive_tan"), mid])
-        gains["anti_lift_tan"] = float(c[names.index("anti_lift_tan"), mid])
-        gains["anti_dive_pct"] = _anti_pct(gains["anti_dive_tan"], d.settings.brake_front_fraction, d.settings)
-        gains["anti_lift_pct"] = _anti_pct(gains["anti_lift_tan"], d.settings.drive_front_fraction, d.settings)
-        kept = c[:, keep]
+        values = _vertical_gains(d, names, c, ok, m) if gains else {}
         points = _points_in_input_frame(d, codes, block[rows], R[rows], t[rows], rack[rows], keep)
-        results.append(SweepResult("vertical", g[keep], dict(zip(names, kept)), gains, points,
-                                   sol.residual[rows][keep], _stop_info("travel_mm", *sol.stops[i]), d.frame))
+        poses = {"R": R[rows][keep], "t": t[rows][keep], "rack_mm": float(rack_mm)}
+        results.append(SweepResult("vertical", g[keep], dict(zip(names, c[:, keep])), values, points,
+                                   sol.residual[rows][keep], _stop_info("travel_mm", *sol.stops[i]), d.frame,
+                                   poses=poses))
     return results
+
+
+def _vertical_gains(d, names, c, ok, m):
+    """The value table of one design: c (keys, rows), rows m, m+1, m+2 at -10, 0, +10 mm."""
+    lo, mid, hi = m, m + 1, m + 2
+    secant = (c[:, hi] - c[:, lo]) * (1000.0 / (2 * GAIN_TRAVEL_MM))
+    gains = {k: float(secant[names.index(k)]) if ok[lo] and ok[hi] else None for k in GAIN_KEYS}
+    gains["anti_dive_tan"] = float(c[names.index("anti_dive_tan"), mid])
+    gains["anti_lift_tan"] = float(c[names.index("anti_lift_tan"), mid])
+    gains["anti_dive_pct"] = _anti_pct(gains["anti_dive_tan"], d.settings.brake_front_fraction, d.settings)
+    gains["anti_lift_pct"] = _anti_pct(gains["anti_lift_tan"], d.settings.drive_front_fraction, d.settings)
+    return gains
 
 
 def vertical(design, rack_mm=0.0, travel_mm=None):
@@ -289,11 +337,60 @@ def vertical(design, rack_mm=0.0, travel_mm=None):
     return batch_vertical([design], rack_mm, travel_mm)[0]
 
 
+def vertical_near(design, sweep, travel_mm):
+    """The vertical solution at wheel travels travel_mm (mm, any order), each solved from
+    the nearest solved step of ``sweep`` (a vertical SweepResult of this design): a few
+    Newton iterations from a close pose instead of a whole sweep. Same numbers as
+    vertical(design, rack_mm, travel_mm); no gains. A travel that cannot be reached
+    from its nearest step is left out (stopped says so).
+    """
+    if sweep.analysis != "vertical" or sweep.poses is None:
+        raise DesignError("vertical_near needs a vertical sweep result (engine.vertical) to start from")
+    x = _travels("travel_mm", travel_mm)
+    solved = np.asarray(sweep.travel, float)
+    if not solved.size:
+        raise DesignError("the sweep solved no step to start from")
+    near = np.abs(x[:, None] - solved[None, :]).argmin(1)
+    rack = sweep.poses["rack_mm"]
+    mech = mechanism_type([design]).Mechanism([design] * len(x), "wheel_centre", "travel", 0.0, rack)
+    paths = solve_targets(mech, [x[i:i + 1] for i in range(len(x))], [_limits(design)] * len(x),
+                          (sweep.poses["R"][near], sweep.poses["t"][near], solved[near]))
+    sol = _Rows(mech, x, paths)
+    out = _vertical_results([design], [x], sol, rack, gains=False)[0]
+    stop = next((p.stopped for p in paths if p.stopped), None)
+    if stop is not None:
+        out.stopped = {"reason": f"{stop['reason']} (from the step at {stop['s']:g} mm)",
+                       "travel_mm": stop["s"]}
+    return out
+
+
+class _Rows(Solved):
+    """Solved for one design whose every lane holds one target (vertical_near)."""
+
+    def __init__(self, mech, x, paths):
+        self.mech = mech
+        self.counts = [len(x)]
+        self.offsets = np.array([0, len(x)])
+        self.s = x
+        self.ok = np.array([len(p.s) == 1 for p in paths])
+        nan = np.full((1, 6), np.nan)
+        pick = lambda attr, blank: np.concatenate([getattr(p, attr) if len(p.s) else blank  # noqa: E731
+                                                   for p in paths])
+        self.R = pick("R", np.full((1, 3, 3), np.nan))
+        self.t = pick("t", nan[:, :3])
+        self.tau = pick("tau", nan)
+        self.residual = pick("residual", nan[:, 0])
+        self.lane = np.arange(len(x))
+        self._design = np.zeros(len(x), int)
+        self._start_tau = np.array([p.start_tau for p in paths[:1]])
+        self.stops = [(None, None)]
+
+
 def steering(design, mode="ground"):
     """Steering sweep over rack travel -T..+T; mode "ground" (contact centre held at
     ground height) or "thesis" (ball-joint z held, as the thesis did)."""
-    if mode not in STEER_MODES:
-        raise DesignError(f"steering mode {mode!r} is not one of {', '.join(STEER_MODES)}")
+    if not isinstance(mode, str) or mode not in STEER_MODES:
+        raise DesignError(f"steering mode {shown(mode)} is not one of {', '.join(STEER_MODES)}")
     s = design.settings
     rack = _grid(-s.rack_travel_mm, s.rack_travel_mm, s.steps)
     sol = _solve([design], STEER_MODES[mode], "rack", [rack], exact_tangents=False)
@@ -315,8 +412,12 @@ def sweep(design, travel_mm=0.0, rack_mm=0.0, hold="wheel_centre"):
     point's height change. Returns a SweepResult with the solved points and the pose
     characteristics (camber, toe, track, wc_x, kpi, caster).
     """
-    travel = np.atleast_1d(np.asarray(travel_mm, float))
-    rack = np.atleast_1d(np.asarray(rack_mm, float))
+    if hold not in HOLDS:
+        raise DesignError(f"sweep: hold {shown(hold)} is not one of {', '.join(HOLDS)}")
+    travel = _travels("travel_mm", travel_mm)
+    rack = _travels("rack_mm", rack_mm)
+    if np.abs(rack).max() > MAX_RACK_TRAVEL_MM:
+        raise DesignError(f"rack_mm: beyond the limit of +-{MAX_RACK_TRAVEL_MM:g} mm")
     if travel.size > 1 and rack.size > 1:
         raise DesignError("sweep: give an array for only one of travel_mm and rack_mm")
     swept_rack = rack.size > 1 or (travel[0] == 0 and rack[0] != 0)

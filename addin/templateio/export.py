@@ -30,7 +30,6 @@ import zipfile
 from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
-from xml.sax.saxutils import escape
 
 from addin.errors import WorkbookError
 from addin.sheets.spec import cell, column_index, column_letter
@@ -228,7 +227,7 @@ def _cells_xml(p: str, row: int, cells: list[tuple[int, str | float]]) -> str:
         ref = cell(row, col)
         if isinstance(value, str):
             out.append(f'<{p}c r="{ref}" t="inlineStr"><{p}is><{p}t xml:space="preserve">'
-                       f"{escape(value)}</{p}t></{p}is></{p}c>")
+                       f"{_escape(value)}</{p}t></{p}is></{p}c>")
         else:
             out.append(f'<{p}c r="{ref}"><{p}v>{value!r}</{p}v></{p}c>')
     return "".join(out)
@@ -271,6 +270,12 @@ def _write_zip(path: Path, zin: zipfile.ZipFile, replaced: dict[str, bytes], she
 def _attr(tag: str, name: str) -> str:
     match = re.search(rf'\b{name}="([^"]*)"', tag)
     return match.group(1) if match else ""
+
+
+def _escape(text: str) -> str:
+    """XML text: &, < and > as entities (xml.sax.saxutils.escape, whose import pulls in
+    urllib, http and email - too slow for every click that imports this module)."""
+    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
 
 
 def _unescape(text: str) -> str:

@@ -7,8 +7,8 @@ turning in the top mount hp7 (chassis), the tie rod hp12-hp14 with hp14 on the r
 Rigid-knuckle formulation (engine.mechanisms.base): six equations per lane, all in mm so
 the residual reads as a length error:
   0, 1  lower ball joint hp6 on the lower-arm circle: |hp6-hp3| and |hp6-hp4| fixed
-  2, 3  the knuckle's strut axis passes through the top mount hp7 (two normals)
-  4     tie-rod length |hp12 - hp14| fixed, hp14 moved by the rack in y
+  2     tie-rod length |hp12 - hp14| fixed, hp14 moved by the rack in y
+  3, 4  the knuckle's strut axis passes through the top mount hp7 (two normals)
   5     the driver (base class): wheel-centre z, tyre-contact z at ground, or hp6 z
 Roles for the characteristics: kingpin axis hp6 -> hp7, damper hp44 -> hp7.
 """
@@ -103,10 +103,10 @@ def move_body_point(design, body, p, R, t):
 # constraints' moving points (hp6 twice: to hp3 and to hp4; hp12 to hp14), then hp44, hp9
 BODY_CODES = ("hp6", "hp6", "hp12", "hp44", "hp9")
 _HP6, _HP12, _HP44, _HP9 = 0, 2, 3, 4
-# per-lane constants, one row per lane: body points (5 x 3), anchors hp3, hp4, hp14
-# (3 x 3), link lengths (3), knuckle-fixed strut normals (2 x 3), hp7 (3)
-_BODY, _ANCHOR, _LENGTH, _NORMALS, _TOP = (slice(0, 15), slice(15, 24), slice(24, 27),
-                                           slice(27, 33), slice(33, 36))
+# per-lane constants, one row per lane: the knuckle-fixed vectors turned by R - body
+# points (5 x 3) and the strut normals (2 x 3) -, anchors hp3, hp4, hp14 (3 x 3), link
+# lengths (3), hp7 (3)
+_TURNED, _ANCHOR, _LENGTH, _TOP = slice(0, 21), slice(21, 30), slice(30, 33), slice(33, 36)
 
 
 def _perpendiculars(u):
@@ -130,26 +130,22 @@ class Mechanism(RigidKnuckle):
         strut = hp7 - body[:, _HP44]
         self.strut_dir = strut / np.linalg.norm(strut, axis=1, keepdims=True)
         normals = _perpendiculars(self.strut_dir)  # (n, 2, 3), knuckle-fixed
-        self.const = np.concatenate([body.reshape(-1, 15), anchor.reshape(-1, 9), length,
-                                     normals.reshape(-1, 6), hp7], axis=1)
+        self.const = np.concatenate([body.reshape(-1, 15), normals.reshape(-1, 6), anchor.reshape(-1, 9),
+                                     length, hp7], axis=1)
         self._held = _HP6 if self.hold == "ball_joint" else _HP9
 
-    def _lane_constants(self, lanes, rack):
-        """Views of the lanes' constants: body (m, 5, 3), anchors with the rack moved
-        (m, 3, 3), lengths (m, 3), strut normals (m, 2, 3), hp7 (m, 3)."""
+    def _turned(self, R, t, lanes, rack):
+        """Per lane: world body points P (m, 5, 3), their lever arms P - t, strut normals
+        (m, 2, 3), anchors with hp14 moved by the rack (m, 3, 3), lengths (m, 3), hp7."""
         c = self.const[lanes]
-        if c.base is self.const:  # a view (all lanes): copy before moving the rack
-            c = c.copy()
         m = c.shape[0]
+        turned = c[:, _TURNED].reshape(m, 7, 3) @ R.transpose(0, 2, 1)
+        arms = turned[:, :5]
         anchor = c[:, _ANCHOR].reshape(m, 3, 3)
+        if c.base is self.const:  # a view of the constants (all lanes): do not move them
+            anchor = anchor.copy()
         anchor[:, 2, 1] += rack
-        return (c[:, _BODY].reshape(m, 5, 3), anchor, c[:, _LENGTH],
-                c[:, _NORMALS].reshape(m, 2, 3), c[:, _TOP])
-
-    def world(self, R, t, lanes=slice(None)):
-        """World coordinates (m, 5, 3) of the body points hp6, hp6, hp12, hp44, hp9."""
-        m = R.shape[0]
-        return self.const[lanes, _BODY].reshape(m, 5, 3) @ R.transpose(0, 2, 1) + t[:, None, :]
+        return arms + t[:, None, :], arms, turned[:, 5:], anchor, c[:, _LENGTH], c[:, _TOP]
 
     def evaluate(self, R, t, s, lanes=slice(None)):
         """Residuals F (m, 6), Jacobian J (m, 6, 6) wrt (dw, dt), and dF/ds (m, 6).
@@ -160,33 +156,23 @@ class Mechanism(RigidKnuckle):
         """
         m = R.shape[0]
         hold_off, rack = self.drivers(s, lanes)
-        body, anchor, L, normals, hp7 = self._lane_constants(lanes, rack)
-        Rt = R.transpose(0, 2, 1)
-        arms = body @ Rt                       # lever arms from t of the body points
-        P = arms + t[:, None, :]
+        P, arms, E, anchor, L, hp7 = self._turned(R, t, lanes, rack)
         D = P[:, :3] - anchor
-        grad = D / L[:, :, None]
-        E = normals @ Rt                       # (m, 2, 3)
         F = np.empty((m, 6))
-        dist = 0.5 * ((D * grad).sum(2) - L)
-        F[:, :2] = dist[:, :2]
-        F[:, 4] = dist[:, 2]
-        F[:, 2:4] = (E * (hp7 - P[:, _HP44])[:, None, :]).sum(2)
         J = np.empty((m, 6, 6))
+        B = J[:, :5, 3:]                       # the gradients b_k, written in place
+        grad = np.divide(D, L[:, :, None], out=B[:, :3])
+        np.negative(E, out=B[:, 3:])
+        F[:, :3] = 0.5 * ((D * grad).sum(2) - L)
+        F[:, 3:5] = (E * (hp7 - P[:, _HP44])[:, None, :]).sum(2)
         A = np.empty((m, 5, 3))
-        A[:, :2] = arms[:, :2]
-        A[:, 4] = arms[:, _HP12]
-        A[:, 2:4] = (hp7 - t)[:, None, :]
-        B = np.empty((m, 5, 3))
-        B[:, :2] = grad[:, :2]
-        B[:, 4] = grad[:, 2]
-        np.negative(E, out=B[:, 2:4])
+        A[:, :3] = arms[:, :3]
+        A[:, 3:] = (hp7 - t)[:, None, :]
         J[:, :5, :3] = cross(A, B)
-        J[:, :5, 3:] = B
         self.drive(R, t, P[:, self._held], hold_off, lanes, F, J)
         dFds = np.zeros((m, 6))
         if self.swept == "rack":
-            dFds[:, 4] = -grad[:, 2, 1]
+            dFds[:, 2] = -grad[:, 2, 1]
         else:
             dFds[:, 5] = -1.0
         return F, J, dFds
@@ -194,10 +180,9 @@ class Mechanism(RigidKnuckle):
     def residual_mm(self, R, t, s, lanes=slice(None)):
         """Largest constraint error per lane, mm, from exact distances (not the Newton form)."""
         _, rack = self.drivers(s, lanes)
-        body, anchor, L, _, hp7 = self._lane_constants(lanes, rack)
-        P = body @ R.transpose(0, 2, 1) + t[:, None, :]
-        errs = np.linalg.norm(P[:, :3] - anchor, axis=2) - L
-        u = np.einsum("nij,nj->ni", R, self.strut_dir[lanes])
-        off_strut = np.linalg.norm(cross(u, hp7 - P[:, _HP44]), axis=1)
+        P, _, E, anchor, L, hp7 = self._turned(R, t, lanes, rack)
+        errs = np.sqrt(((P[:, :3] - anchor) ** 2).sum(2)) - L
+        # distance of hp7 from the strut axis: its components along the two unit normals
+        off_strut = np.sqrt(((E * (hp7 - P[:, _HP44])[:, None, :]).sum(2) ** 2).sum(1))
         held = self.driver_error(R, t, s, lanes)
-        return np.max(np.abs(np.column_stack([errs, off_strut, held])), axis=1)
+        return np.maximum(np.abs(errs).max(1), np.maximum(off_strut, np.abs(held)))

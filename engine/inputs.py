@@ -1,0 +1,161 @@
+"""One validation pass over a raw design before it is parsed (engine.load_design).
+
+Every entry point comes through ``load_design``: ``suskin solve`` (a design-JSON file),
+the workbook commands and Excel buttons (Input's cells as a dict), the worksheet
+functions (their ranges as a dict) and the Python API (dicts, batches). So the checks
+here are the structural ones every source needs before any number is used: the file
+(size, encoding, JSON without NaN/Infinity literals or duplicate keys), the shape (a
+table where a table belongs, [x, y, z] lists, strings where names belong) and the size
+of every number (no integer or float too large to be a length, no derived point given).
+Value rules (a setting's range, a coordinate's text) stay with the fields' own parsers
+(engine.settings, engine.errors.finite_number). Every refusal is a DesignError naming
+the file, key, hardpoint or setting.
+"""
+import codecs
+import json
+import math
+import reprlib
+from pathlib import Path
+
+from .errors import DesignError
+
+MAX_FILE_BYTES = 1_000_000          # a design JSON is a few kB
+MAX_HARDPOINTS = 200
+MAX_NAME_CHARS = 40                 # hardpoint codes, body and frame names
+MAX_TEXT_CHARS = 100                # a number given as text
+MAX_COORDINATE_MM = 10_000.0        # |x|, |y|, |z| in the design's frame
+_SHOWN_CHARS = 40                   # of a bad value, in a message
+
+
+_REPR = reprlib.Repr()
+_REPR.maxlevel, _REPR.maxstring, _REPR.maxother, _REPR.maxlist, _REPR.maxdict = 2, 30, 30, 4, 4
+
+
+def shown(value):
+    """A short repr of ``value`` for a message (huge integers, long texts and deep or long
+    lists cut)."""
+    if isinstance(value, int) and not isinstance(value, bool) and abs(value) > 10 ** 30:
+        return f"an integer of about {int(abs(value).bit_length() * math.log10(2)) + 1} digits"
+    if isinstance(value, (list, tuple, dict)) and any(
+            isinstance(v, int) and not isinstance(v, bool) and abs(v) > 10 ** 30
+            for v in (value.values() if isinstance(value, dict) else value)):
+        return f"a {type(value).__name__} with a huge integer"
+    text = _REPR.repr(value)
+    return text if len(text) <= _SHOWN_CHARS else text[:_SHOWN_CHARS] + "..."
+
+
+def read_design_file(path):
+    """The design JSON at ``path`` as a dict, or DesignError naming the file and the fault."""
+    path = Path(path)
+    where = f"design file {path}"
+    if not path.exists():
+        raise DesignError(f"{where} does not exist")
+    if path.is_dir():
+        raise DesignError(f"{where} is a folder, not a design JSON file")
+    try:
+        size = path.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise DesignError(f"{where} is {size / 1e6:.1f} MB: a design JSON is at most "
+                              f"{MAX_FILE_BYTES / 1e6:g} MB")
+        data = path.read_bytes()
+    except OSError as exc:
+        raise DesignError(f"{where} cannot be read ({exc.strerror or exc})") from None
+    if not data.strip():
+        raise DesignError(f"{where} is empty")
+    if data.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE)) or data[:2].count(0):
+        raise DesignError(f"{where} is UTF-16 text: save it as UTF-8")
+    if data.startswith(codecs.BOM_UTF8):
+        raise DesignError(f"{where} starts with a byte-order mark: save it as UTF-8 without BOM")
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise DesignError(f"{where} is not UTF-8 text (byte {exc.start})") from None
+    try:
+        raw = json.loads(text, object_pairs_hook=_table, parse_constant=_constant)
+    except json.JSONDecodeError as exc:
+        raise DesignError(f"{where} is not readable JSON: {exc}") from None
+    except RecursionError:
+        raise DesignError(f"{where} is nested too deeply to be a design") from None
+    except ValueError as exc:      # an integer of more digits than Python converts
+        raise DesignError(f"{where} is not readable JSON: {exc}") from None
+    except DesignError as exc:
+        raise DesignError(f"{where}: {exc}") from None
+    return raw
+
+
+def _table(pairs):
+    """A JSON object as a dict; a key given twice is refused (json would keep the last)."""
+    out = {}
+    for key, value in pairs:
+        if key in out:
+            raise DesignError(f"key {shown(key)} appears twice in one table (keep one)")
+        out[key] = value
+    return out
+
+
+def _constant(name):
+    raise DesignError(f"{name} is not a number (JSON has no NaN or Infinity)")
+
+
+def check_design(raw, derived_codes=()):
+    """Refuse a raw design dict whose structure or numbers no parser should see.
+
+    derived_codes: the codes the engine derives itself (given ones are refused).
+    """
+    if not isinstance(raw, dict):
+        raise DesignError(f"a design must be a table with 'hardpoints' and 'settings', not {_kind(raw)}")
+    for key in ("frame", "suspension"):
+        if key in raw and not _name(raw[key]):
+            raise DesignError(f"{key}: expected a name, got {shown(raw[key])}")
+    hps = raw.get("hardpoints")
+    if hps is not None and not isinstance(hps, dict):
+        raise DesignError(f"hardpoints: expected a table of code: [x, y, z], not {_kind(hps)}")
+    for key in ("settings", "bodies"):
+        if raw.get(key) is not None and not isinstance(raw[key], dict):
+            raise DesignError(f"{key}: expected a table of name: value, not {_kind(raw[key])}")
+    if hps:
+        if len(hps) > MAX_HARDPOINTS:
+            raise DesignError(f"hardpoints: {len(hps)} of them, at most {MAX_HARDPOINTS}")
+        for code, xyz in hps.items():
+            if not _name(code):
+                raise DesignError(f"hardpoints: {shown(code)} is not a hardpoint code")
+            if code in derived_codes:
+                raise DesignError(f"hardpoint {code} is derived by the engine from the other points and "
+                                  "the settings (README, Conventions): remove it from the design")
+            if xyz is None:
+                continue
+            if not isinstance(xyz, (list, tuple)) or len(xyz) != 3:
+                raise DesignError(f"hardpoint {code}: expected [x, y, z], got {shown(xyz)}")
+            for axis, v in zip("xyz", xyz):
+                _size(v, f"hardpoint {code}: {axis}", MAX_COORDINATE_MM, "mm")
+    for name, v in (raw.get("settings") or {}).items():
+        if not _name(name):
+            raise DesignError(f"settings: {shown(name)} is not a setting name")
+        _size(v, f"setting {name}", 1e15, "")
+    for code, body in (raw.get("bodies") or {}).items():
+        if not _name(code) or not _name(body):
+            raise DesignError(f"bodies: {shown(code)}: {shown(body)} is not a hardpoint code and a body name")
+
+
+def _kind(value):
+    return {list: "a list", tuple: "a list", str: "a text"}.get(type(value), shown(value))
+
+
+def _name(value):
+    return isinstance(value, str) and 0 < len(value) <= MAX_NAME_CHARS
+
+
+def _size(value, where, limit, unit):
+    """Refuse a number too large to be meant (ints before float() overflows) or a long text."""
+    if isinstance(value, bool) or value is None:
+        return                                    # the field's parser names these
+    if isinstance(value, (int, float)):
+        if isinstance(value, float) and not math.isfinite(value):
+            raise DesignError(f"{where} {shown(value)} is not a finite number")
+        if abs(value) > limit:
+            raise DesignError(f"{where} {shown(value)} is beyond +-{limit:g}{' ' + unit if unit else ''}")
+    elif isinstance(value, str):
+        if len(value) > MAX_TEXT_CHARS:
+            raise DesignError(f"{where} {shown(value)} is a text of {len(value)} characters, not a number")
+    else:
+        raise DesignError(f"{where} {shown(value)} is not a number")
