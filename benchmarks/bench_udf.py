@@ -52,6 +52,21 @@ def median_ms(call, repeat: int, before=None) -> float:
     return 1000 * statistics.median(times)
 
 
+def paired(a, b, repeat: int, before=None) -> tuple[float, float, float]:
+    """Medians (ms) of a and b called in turn (a b a b ...), and the median of a/b per pair
+    (pairing keeps the ratio meaningful while the machine's speed drifts)."""
+    ta, tb = [], []
+    for _ in range(repeat):
+        for call, out in ((a, ta), (b, tb)):
+            if before:
+                before()
+            start = time.perf_counter()
+            call()
+            out.append(time.perf_counter() - start)
+    return (1000 * statistics.median(ta), 1000 * statistics.median(tb),
+            statistics.median(x / y for x, y in zip(ta, tb)))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=200)
@@ -65,10 +80,16 @@ def main() -> None:
     print(f"median of {args.repeat} calls, ms")
     print(f"{'call':32s} {'uncached':>10s} {'cached':>10s} {'ratio':>8s}")
     for name, call in calls.items():
-        cold = median_ms(call, max(args.repeat // 10, 5), before=udf.clear_cache)
+        cold = median_ms(call, max(args.repeat // 4, 5), before=udf.clear_cache)
         call()
         warm = median_ms(call, args.repeat)
         print(f"{name:32s} {cold:10.3f} {warm:10.4f} {cold / warm:8.0f}x")
+    # the target of issue 11: SK_CHAR between steps, uncached, against one vertical sweep
+    # (SK_SWEEP uncached: the same range parsing and one engine.vertical), in one run
+    char, sweep, ratio = paired(calls["SK_CHAR camber_deg @ 25 mm"], calls["SK_SWEEP all keys"],
+                                max(args.repeat // 2, 5), before=udf.clear_cache)
+    print(f"SK_CHAR @ 25 mm (between steps) uncached {char:.3f} ms vs one vertical sweep "
+          f"(SK_SWEEP uncached) {sweep:.3f} ms: ratio {ratio:.2f} (median of pairs)")
 
 
 if __name__ == "__main__":

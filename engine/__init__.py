@@ -5,6 +5,7 @@
     res = engine.vertical(design)                   # parallel wheel travel
     res = engine.steering(design, mode="ground")    # rack travel, contact centre at ground
     res.to_dict()                                   # the JSON of `suskin solve --json`
+    engine.vertical_near(design, res, [12.5])       # more travels, solved from res's poses
 
 ISO 8855 axes inside (X forward, Y left, Z up), mm and degrees; results give points in the
 design's own frame. Where things are: design.py (hardpoints, derived hp20/hp21),
@@ -18,8 +19,8 @@ from .design import Design, load_design
 from .errors import DesignError
 from .results import CHARACTERISTICS, GAIN_UNITS, STEERING_KEYS, VERTICAL_KEYS, Characteristic, SweepResult
 from .settings import Settings
-from .sweeps import STEER_MODES, batch_vertical, steering, sweep, vertical
+from .sweeps import STEER_MODES, batch_vertical, steering, sweep, vertical, vertical_near
 
 __all__ = ["CHARACTERISTICS", "Characteristic", "Design", "DesignError", "GAIN_UNITS", "STEERING_KEYS",
            "STEER_MODES", "Settings", "SweepResult", "VERTICAL_KEYS", "batch_vertical", "load_design",
-           "steering", "sweep", "vertical"]
+           "steering", "sweep", "vertical", "vertical_near"]

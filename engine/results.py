@@ -85,7 +85,8 @@ class SweepResult:
     (or "rack_mm")}. mode: steering mode ("ground" | "thesis") or None.
     success / message (as SciPy's results): True when every step was solved; the stop
     reason or "all N steps solved". poses: vertical sweeps' knuckle poses at the solved
-    steps, {"R": (n, 3, 3), "t": (n, 3) (ISO, world = R p + t), "rack_mm"}, for solving
+    steps, {"R": (n, 3, 3), "t": (n, 3) (ISO, world = R p + t), "tau": (n, 6) d(w, t)/d
+    travel, "rack_mm"}, for solving
     nearby travels from them (engine.vertical_near); not part of to_dict().
     """
     analysis: str

@@ -309,7 +309,7 @@ def _vertical_results(designs, grids, sol, rack_mm, gains):
         keep = np.flatnonzero(ok[:m]) if not ok.all() else np.arange(m)
         values = _vertical_gains(d, names, c, ok, m) if gains else {}
         points = _points_in_input_frame(d, codes, block[rows], R[rows], t[rows], rack[rows], keep)
-        poses = {"R": R[rows][keep], "t": t[rows][keep], "rack_mm": float(rack_mm)}
+        poses = {"R": R[rows][keep], "t": t[rows][keep], "tau": sol.tau[rows][keep], "rack_mm": float(rack_mm)}
         results.append(SweepResult("vertical", g[keep], dict(zip(names, c[:, keep])), values, points,
                                    sol.residual[rows][keep], _stop_info("travel_mm", *sol.stops[i]), d.frame,
                                    poses=poses))
@@ -353,8 +353,9 @@ def vertical_near(design, sweep, travel_mm):
     near = np.abs(x[:, None] - solved[None, :]).argmin(1)
     rack = sweep.poses["rack_mm"]
     mech = mechanism_type([design]).Mechanism([design] * len(x), "wheel_centre", "travel", 0.0, rack)
+    poses = sweep.poses
     paths = solve_targets(mech, [x[i:i + 1] for i in range(len(x))], [_limits(design)] * len(x),
-                          (sweep.poses["R"][near], sweep.poses["t"][near], solved[near]))
+                          (poses["R"][near], poses["t"][near], solved[near], poses["tau"][near]))
     sol = _Rows(mech, x, paths)
     out = _vertical_results([design], [x], sol, rack, gains=False)[0]
     stop = next((p.stopped for p in paths if p.stopped), None)

@@ -144,13 +144,18 @@ def test_bad_arguments_give_error_values(ranges):
 def test_solved_sweeps_are_cached_by_their_inputs(ranges, monkeypatch):
     hardpoints, settings = ranges
     calls, between = [], []
-    real = engine.vertical
+    real, real_near = engine.vertical, engine.vertical_near
 
     def counting(design, travel_mm=None):
         (calls if travel_mm is None else between).append(travel_mm)
         return real(design, travel_mm=travel_mm)
 
+    def counting_near(design, sweep, travel_mm):   # between steps: from the cached sweep's poses
+        between.append(travel_mm)
+        return real_near(design, sweep, travel_mm)
+
     monkeypatch.setattr(engine, "vertical", counting)
+    monkeypatch.setattr(engine, "vertical_near", counting_near)
     first = udf.SK_CHAR(hardpoints, settings, "camber_deg", 10.0)
     for key in ("toe_deg", "camber_deg", "kpi_deg"):
         udf.SK_CHAR(hardpoints, settings, key, 20.0)

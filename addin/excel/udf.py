@@ -143,12 +143,14 @@ class Solved:
     characteristics: dict[str, np.ndarray]
     gains: dict[str, float | None]
     stopped: dict | None
+    sweep: engine.SweepResult | None = None
     between: dict[float, engine.SweepResult] = field(default_factory=dict)
 
     def at(self, travel: float) -> engine.SweepResult:
-        """The vertical solution at a wheel travel between the sweep's steps (solved once)."""
+        """The vertical solution at a wheel travel between the sweep's steps, solved once
+        from the nearest solved step's pose (engine.vertical_near: no second sweep)."""
         if travel not in self.between:
-            self.between[travel] = engine.vertical(self.design, travel_mm=[travel])
+            self.between[travel] = engine.vertical_near(self.design, self.sweep, [travel])
         return self.between[travel]
 
 
@@ -177,7 +179,7 @@ def solved(hardpoints, settings, analysis: str = "vertical") -> Solved:
     result = (engine.vertical if analysis == "vertical" else engine.steering)(design)
     entry = Solved(analysis, design, np.asarray(result.travel, dtype=float),
                    {k: np.asarray(v, dtype=float) for k, v in result.characteristics.items()},
-                   dict(result.gains), result.stopped)
+                   dict(result.gains), result.stopped, result)
     _cache[key] = entry
     if len(_cache) > CACHE_SIZE:
         _cache.popitem(last=False)
