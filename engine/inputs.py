@@ -24,6 +24,7 @@ MAX_HARDPOINTS = 200
 MAX_NAME_CHARS = 40                 # hardpoint codes, body and frame names
 MAX_TEXT_CHARS = 100                # a number given as text
 MAX_COORDINATE_MM = 10_000.0        # |x|, |y|, |z| in the design's frame
+MAX_LIST_SETTING = 1000             # values of a setting given as a list
 _SHOWN_CHARS = 40                   # of a bad value, in a message
 
 
@@ -131,7 +132,13 @@ def check_design(raw, derived_codes=()):
     for name, v in (raw.get("settings") or {}).items():
         if not _name(name):
             raise DesignError(f"settings: {shown(name)} is not a setting name")
-        _size(v, f"setting {name}", 1e15, "")
+        if isinstance(v, (list, tuple)):            # a list setting (map_rack_mm)
+            if len(v) > MAX_LIST_SETTING:
+                raise DesignError(f"setting {name}: {len(v)} values, at most {MAX_LIST_SETTING}")
+            for i, x in enumerate(v):
+                _size(x, f"setting {name}[{i}]", 1e15, "")
+        else:
+            _size(v, f"setting {name}", 1e15, "")
     for code, body in (raw.get("bodies") or {}).items():
         if not _name(code) or not _name(body):
             raise DesignError(f"bodies: {shown(code)}: {shown(body)} is not a hardpoint code and a body name")

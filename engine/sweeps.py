@@ -1,22 +1,43 @@
 """Sweeps: vertical (parallel wheel travel), steering (rack travel), and batches of designs.
 
-Vertical: driven by wheel-centre z from rebound to bump in `steps` intervals, rack fixed.
-Steering: rack from -T to +T in `steps` intervals, with the tyre contact centre held at
-ground height (mode "ground", default) or the ball-joint z held (mode "thesis", as the
-thesis did). Each sweep is solved outward from the design position in both directions
-(engine.continuation); the gains come from extra solves at exactly -10 and +10 mm.
+Vertical: driven by the wheel travel from rebound to bump in `steps` intervals, rack
+fixed; the travel is the wheel centre's height change or, with the setting travel_at =
+"contact_patch", the tyre contact centre's. Steering: rack from -T to +T in `steps`
+intervals, with the tyre contact centre held at ground height (mode "ground", default) or
+the ball-joint z held (mode "thesis", as the thesis did), and the steering package
+(engine.steering_package) in its characteristics and summary. Each sweep is solved
+outward from the design position in both directions (engine.continuation); the gains
+come from extra solves at exactly -10 and +10 mm. The helpers here (solve_poses,
+mechanism_points, points_in_input_frame, travel_hold, travel_grid) serve the other
+analyses too (engine.roll, engine.bump_steer).
 """
 import numpy as np
 
 from . import characteristics as ch
-from .continuation import LaneLimits, distinct, solve_targets
+from . import steering_package as sp
+from .continuation import LaneLimits, distinct, solve_targets, tangent
 from .errors import DesignError
-from .results import GAIN_KEYS, GAIN_TRAVEL_MM, SweepResult
 from .inputs import shown
 from .mechanisms.base import HOLDS
+from .results import GAIN_KEYS, GAIN_TRAVEL_MM, SweepResult
 from .settings import MAX_RACK_TRAVEL_MM, MAX_TARGETS, MAX_TRAVEL_MM
 
 STEER_MODES = {"ground": "ground", "thesis": "ball_joint"}
+#: the driver (engine.mechanisms.base.HOLDS) for each value of the setting travel_at
+TRAVEL_HOLDS = {"wheel_centre": "wheel_centre", "contact_patch": "ground"}
+
+
+def travel_hold(designs):
+    """The held point for wheel travel of ``designs`` (setting travel_at; one for all)."""
+    kinds = {d.settings.travel_at for d in designs}
+    if len(kinds) > 1:
+        raise DesignError("designs with different settings travel_at cannot be solved in one batch")
+    return TRAVEL_HOLDS[kinds.pop()]
+
+
+def travel_grid(settings):
+    """The vertical run's wheel travels: rebound..bump in `steps` intervals (mm)."""
+    return _grid(settings.rebound_mm, settings.bump_mm, settings.steps)
 
 
 def _limits(design):
@@ -50,8 +71,9 @@ class Solved:
     """Poses of designs at their values of the swept parameter, stacked design after design.
 
     R (m, 3, 3), t (m, 3), s (m,), ok (m,) solved mask, lane (m,) mechanism lane,
-    tau (m, 6) tangents d(w, t)/ds, residual (m,) mm (NaN where not solved),
-    counts (per design), stops: per design (upper lane stop, lower lane stop).
+    tau (m, 6) tangents d(w, t)/ds, residual (m,) mm (NaN where not solved), start_tau
+    (designs, 6) the tangents at the start poses, counts (per design), stops: per design
+    (upper lane stop, lower lane stop).
     """
 
     def __init__(self, mech, values, paths, starts, plan=None):
@@ -73,8 +95,8 @@ class Solved:
         self.ok = at_start | (index < solved[lane])
         R0 = np.repeat(np.eye(3)[None], n, 0) if starts is None else np.array([st[0] for st in starts])
         t0 = np.zeros((n, 3)) if starts is None else np.array([st[1] for st in starts])
-        self._start_tau = np.array([p.start_tau for p in paths[::2]])
-        parts = (([p.R for p in paths], R0), ([p.t for p in paths], t0), ([p.tau for p in paths], self._start_tau),
+        self.start_tau = np.array([p.start_tau for p in paths[::2]])
+        parts = (([p.R for p in paths], R0), ([p.t for p in paths], t0), ([p.tau for p in paths], self.start_tau),
                  ([p.residual for p in paths], np.array([p.start_residual for p in paths[::2]])))
         R, t, tau, residual = (np.concatenate(rows + [first]) for rows, first in parts)
         take = np.where(self.ok, row, 0)
@@ -98,7 +120,7 @@ class Solved:
         """tau with unsolved rows replaced by their design's start tangent."""
         if self.ok.all():
             return self.tau
-        return np.where(self.ok[:, None], self.tau, self._start_tau[self._design])
+        return np.where(self.ok[:, None], self.tau, self.start_tau[self._design])
 
     def rows(self, i):
         """The stacked rows of design i (a slice)."""
@@ -109,7 +131,7 @@ class Solved:
         return [x[self.offsets[i]:self.offsets[i + 1]] for i in range(len(self.counts))]
 
 
-def _solve(designs, hold, swept, values, fixed=None, starts=None, exact_tangents=True):
+def solve_poses(designs, hold, swept, values, fixed=None, starts=None, exact_tangents=True):
     """Solve each design at each of its values of the swept parameter (outward from 0).
 
     values: list of 1-D arrays (per design). fixed: per design (hold_mm, rack_mm).
@@ -200,9 +222,16 @@ def other_points(design, R, t, rack):
     return out
 
 
-def _points_in_input_frame(design, codes, block, R, t, rack, keep):
+def points_in_input_frame(design, core, R, t, rack, keep):
     """code -> (k, 3) points in the design's input frame at the kept rows: the mechanism's
-    (block, as _mechanism_block gives it) and the design's other points."""
+    (core: code -> (m, 3), ISO) and the design's other points."""
+    pts = dict(core)
+    pts.update(other_points(design, R, t, rack))
+    return {c: design.to_input_frame(p[keep]) for c, p in pts.items()}
+
+
+def _block_in_input_frame(design, codes, block, R, t, rack, keep):
+    """points_in_input_frame from the mechanism's points as one block (_mechanism_block)."""
     kept = design.to_input_frame(block[keep])
     pts = {c: kept[:, j] for j, c in enumerate(codes)}
     if len(design.points_iso) > len(codes):
@@ -211,7 +240,8 @@ def _points_in_input_frame(design, codes, block, R, t, rack, keep):
     return pts
 
 
-def _stop_info(key, upper, lower):
+def stop_info(key, upper, lower):
+    """{"reason", key: last solved value} from a design's two lane stops, or None."""
     names = ("bump", "rebound") if key == "travel_mm" else ("rack +", "rack -")
     reasons = [(side, st) for side, st in zip(names, (upper, lower)) if st]
     if not reasons:
@@ -273,20 +303,21 @@ def batch_vertical(designs, rack_mm=0.0, travel_mm=None):
     if not designs:
         return []
     rack_mm = _finite("rack_mm", rack_mm, MAX_RACK_TRAVEL_MM)
+    hold = travel_hold(designs)
     starts = None
     if rack_mm:
-        first = _solve(designs, "wheel_centre", "rack", [np.array([rack_mm])] * len(designs))
+        first = solve_poses(designs, hold, "rack", [np.array([rack_mm])] * len(designs))
         if not first.ok.all():
             raise DesignError(f"the rack cannot reach {rack_mm:g} mm at design height")
         starts = list(zip(first.R, first.t))
     if travel_mm is None:
-        grids = [_grid(d.settings.rebound_mm, d.settings.bump_mm, d.settings.steps) for d in designs]
+        grids = [travel_grid(d.settings) for d in designs]
     else:
         grids = [_travels("travel_mm", travel_mm)] * len(designs)
     extra = np.array([-GAIN_TRAVEL_MM, 0.0, GAIN_TRAVEL_MM])
     values = [np.concatenate((g, extra)) for g in grids]
-    sol = _solve(designs, "wheel_centre", "travel", values, fixed=[(0.0, rack_mm)] * len(designs),
-                 starts=starts)
+    sol = solve_poses(designs, hold, "travel", values, fixed=[(0.0, rack_mm)] * len(designs),
+                      starts=starts)
     return _vertical_results(designs, grids, sol, rack_mm, gains=True)
 
 
@@ -308,11 +339,11 @@ def _vertical_results(designs, grids, sol, rack_mm, gains):
         c = table[:, rows]
         keep = np.flatnonzero(ok[:m]) if not ok.all() else np.arange(m)
         values = _vertical_gains(d, names, c, ok, m) if gains else {}
-        points = _points_in_input_frame(d, codes, block[rows], R[rows], t[rows], rack[rows], keep)
+        points = _block_in_input_frame(d, codes, block[rows], R[rows], t[rows], rack[rows], keep)
         poses = {"R": R[rows][keep], "t": t[rows][keep], "tau": sol.tau[rows][keep], "rack_mm": float(rack_mm)}
         results.append(SweepResult("vertical", g[keep], dict(zip(names, c[:, keep])), values, points,
-                                   sol.residual[rows][keep], _stop_info("travel_mm", *sol.stops[i]), d.frame,
-                                   poses=poses))
+                                   sol.residual[rows][keep], stop_info("travel_mm", *sol.stops[i]), d.frame,
+                                   travel_at=d.settings.travel_at, poses=poses))
     return results
 
 
@@ -332,7 +363,8 @@ def vertical(design, rack_mm=0.0, travel_mm=None):
     """Vertical (parallel wheel travel) sweep of one design; engine.SweepResult.
 
     travel_mm: wheel travels (mm, any order) to solve instead of the settings' grid;
-    the gains are still the secants between -10 and +10 mm.
+    the gains are still the secants between -10 and +10 mm. Travel is measured where
+    the setting travel_at says (wheel centre or contact centre height).
     """
     return batch_vertical([design], rack_mm, travel_mm)[0]
 
@@ -344,20 +376,19 @@ def vertical_near(design, sweep, travel_mm):
     vertical(design, rack_mm, travel_mm); no gains. A travel that cannot be reached
     from its nearest step is left out (stopped says so).
     """
-    if sweep.analysis != "vertical" or sweep.poses is None:
+    if getattr(sweep, "analysis", None) != "vertical" or sweep.poses is None:
         raise DesignError("vertical_near needs a vertical sweep result (engine.vertical) to start from")
     x = _travels("travel_mm", travel_mm)
     solved = np.asarray(sweep.travel, float)
     if not solved.size:
         raise DesignError("the sweep solved no step to start from")
     near = np.abs(x[:, None] - solved[None, :]).argmin(1)
-    rack = sweep.poses["rack_mm"]
-    mech = mechanism_type([design]).Mechanism([design] * len(x), "wheel_centre", "travel", 0.0, rack)
     poses = sweep.poses
+    mech = mechanism_type([design]).Mechanism([design] * len(x), travel_hold([design]), "travel", 0.0,
+                                              poses["rack_mm"])
     paths = solve_targets(mech, [x[i:i + 1] for i in range(len(x))], [_limits(design)] * len(x),
                           (poses["R"][near], poses["t"][near], solved[near], poses["tau"][near]))
-    sol = _Rows(mech, x, paths)
-    out = _vertical_results([design], [x], sol, rack, gains=False)[0]
+    out = _vertical_results([design], [x], _OneTargetLanes(mech, x, paths), poses["rack_mm"], gains=False)[0]
     stop = next((p.stopped for p in paths if p.stopped), None)
     if stop is not None:
         out.stopped = {"reason": f"{stop['reason']} (from the step at {stop['s']:g} mm)",
@@ -365,7 +396,7 @@ def vertical_near(design, sweep, travel_mm):
     return out
 
 
-class _Rows(Solved):
+class _OneTargetLanes(Solved):
     """Solved for one design whose every lane holds one target (vertical_near)."""
 
     def __init__(self, mech, x, paths):
@@ -383,26 +414,45 @@ class _Rows(Solved):
         self.residual = pick("residual", nan[:, 0])
         self.lane = np.arange(len(x))
         self._design = np.zeros(len(x), int)
-        self._start_tau = np.array([p.start_tau for p in paths[:1]])
+        self.start_tau = np.array([p.start_tau for p in paths[:1]])
         self.stops = [(None, None)]
 
 
 def steering(design, mode="ground"):
     """Steering sweep over rack travel -T..+T; mode "ground" (contact centre held at
-    ground height) or "thesis" (ball-joint z held, as the thesis did)."""
+    ground height) or "thesis" (ball-joint z held, as the thesis did).
+
+    The summary holds the steering package (engine.results.STEERING_SUMMARY): the rack
+    gain at centre (exact, from the mechanism's tangent at the design position), the
+    overall steering ratio (with rack_travel_per_rev_mm) and the lock values."""
     if not isinstance(mode, str) or mode not in STEER_MODES:
         raise DesignError(f"steering mode {shown(mode)} is not one of {', '.join(STEER_MODES)}")
     s = design.settings
     rack = _grid(-s.rack_travel_mm, s.rack_travel_mm, s.steps)
-    sol = _solve([design], STEER_MODES[mode], "rack", [rack], exact_tangents=False)
+    sol = solve_poses([design], STEER_MODES[mode], "rack", [rack], exact_tangents=False)
     ok = sol.ok
     # unsolved rows stay NaN so the mirrored wheel's missing steps show as NaN too
     codes, block, axis, wheels = _mechanism_block([design], [len(rack)], sol.R, sol.t, rack)
     chars = ch.steering_characteristics(wheels, {c: block[:, j] for j, c in enumerate(codes)}, axis)
     keep = np.flatnonzero(ok)
-    return SweepResult("steering", rack[keep], {k: v[keep] for k, v in chars.items()}, {},
-                       _points_in_input_frame(design, codes, block, sol.R, sol.t, rack, keep),
-                       sol.residual[keep], _stop_info("rack_mm", *sol.stops[0]), design.frame, mode)
+    chars = {k: v[keep] for k, v in chars.items()}
+    summary = sp.summary(rack[keep], chars, s.rack_travel_mm,
+                         rack_gain_deg_per_mm(sol.mech, wheels, sol.start_tau[:1]), s.rack_travel_per_rev_mm)
+    return SweepResult("steering", rack[keep], chars, {},
+                       _block_in_input_frame(design, codes, block, sol.R, sol.t, rack, keep),
+                       sol.residual[keep], stop_info("rack_mm", *sol.stops[0]), design.frame, mode, summary)
+
+
+def rack_gain_deg_per_mm(mech, wheels, tau=None):
+    """Mean steer per mm of rack at straight ahead (deg/mm, + steers left), exact.
+
+    mech: a rack-swept mechanism whose lane 0 is the design; the right wheel at rack r is
+    the left one mirrored at -r, so both wheels' steer rates at centre equal lane 0's.
+    tau: lane 0's tangent (1, 6) at the design position, if already known.
+    """
+    if tau is None:
+        tau = tangent(mech, np.eye(3)[None], np.zeros((1, 3)), np.zeros(1), np.zeros(1, int))
+    return float(np.degrees(ch.heading_rate(wheels.spin0[:1], tau[:, :3]))[0])
 
 
 def sweep(design, travel_mm=0.0, rack_mm=0.0, hold="wheel_centre"):
@@ -423,21 +473,21 @@ def sweep(design, travel_mm=0.0, rack_mm=0.0, hold="wheel_centre"):
         raise DesignError("sweep: give an array for only one of travel_mm and rack_mm")
     swept_rack = rack.size > 1 or (travel[0] == 0 and rack[0] != 0)
     if swept_rack:
-        first = _solve([design], hold, "travel", [travel[:1]])
+        first = solve_poses([design], hold, "travel", [travel[:1]])
         values, key, racks = rack, "rack_mm", rack
         fixed, swept = (travel[0], 0.0), "rack"
     else:
-        first = _solve([design], hold, "rack", [rack[:1]])
+        first = solve_poses([design], hold, "rack", [rack[:1]])
         values, key, racks = travel, "travel_mm", np.full(travel.size, rack[0])
         fixed, swept = (0.0, rack[0]), "travel"
     if not first.ok[0]:
         raise DesignError(f"sweep: cannot reach the start (travel {travel[0]:g} mm, rack {rack[0]:g} mm)")
-    sol = _solve([design], hold, swept, [values], fixed=[fixed], starts=[(first.R[0], first.t[0])])
+    sol = solve_poses([design], hold, swept, [values], fixed=[fixed], starts=[(first.R[0], first.t[0])])
     R, t = sol.filled()
     codes, block, axis, wheels = _mechanism_block([design], [len(values)], R, t, racks)
     chars = ch.pose_characteristics(wheels, {c: block[:, j] for j, c in enumerate(codes)}, axis)
     keep = np.flatnonzero(sol.ok)
     return SweepResult("steering" if swept_rack else "vertical", values[keep],
                        {k: v[keep] for k, v in chars.items()}, {},
-                       _points_in_input_frame(design, codes, block, R, t, racks, keep), sol.residual[keep],
-                       _stop_info(key, *sol.stops[0]), design.frame)
+                       _block_in_input_frame(design, codes, block, R, t, racks, keep), sol.residual[keep],
+                       stop_info(key, *sol.stops[0]), design.frame)

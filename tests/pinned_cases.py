@@ -2,7 +2,8 @@
 
     python tests/pinned_cases.py     # writes tests/data/pinned_numbers.json
 
-The stored file was made with the engine of commit b7cd735 (before issue 11's speed work)
+The stored file was made with the engine of main at 413e246 (before issue 11's speed work
+was merged into it; an earlier pin from b7cd735 agreed with it wherever both had results)
 and is what tests/test_pinned_numbers.py compares against: a regression pin (the solver
 may be restructured, its numbers may not move by more than 1e-9), not an accuracy check -
 accuracy is checked against physics elsewhere (residuals, link lengths, the independent

@@ -24,7 +24,8 @@ import engine
 # characteristics that may be None (docs/engine_api.md, "None in results")
 MAY_BE_NONE = {"rch_mm", "anti_dive_tan", "anti_lift_tan", "ir", "scrub_mm", "trail_mm",
                "ackermann_pct", "steer_left_deg", "steer_right_deg", "steer_inner_deg",
-               "steer_outer_deg"}
+               "steer_outer_deg", "steer_outer_ideal_deg", "ackermann_error_deg", "ackermann_radius_pct",
+               "turning_radius_mm", "kerb_diameter_mm"}
 
 
 def random_value(rng, depth=0):
