@@ -6,11 +6,13 @@
     suskin steering TOOL [--comment TEXT] [--steer-mode ground|thesis]
     suskin plot TOOL [--runs NAME ...] [--delete]
     suskin export TOOL TEMPLATE [--comment TEXT]
-    suskin solve DESIGN.json --analysis vertical|steering|roll|map [--steer-mode ...] --json
+    suskin solve DESIGN.json --analysis vertical|steering|roll|map|sensitivity [--steer-mode ...] --json
+    suskin solve DESIGN.json --targets TARGETS.json --json
 
 Exit status: 0 done; 2 bad input (one line on stderr naming the file, sheet, cell or
 setting; nothing written). Progress and summaries go to stderr, ``solve --json`` prints
-its JSON on stdout.
+its JSON on stdout (targets that cannot all be met are a result, not an error: exit 0,
+"success": false and the message in the JSON).
 """
 
 from __future__ import annotations
@@ -83,20 +85,41 @@ def _cmd_export(args) -> None:
          f"of {done.path}")
 
 
+def _solve_summary(analysis, res) -> str:
+    if analysis == "targets":
+        moved = ", ".join(f"{name} {offset:+.3f}" for name, offset in res.changes.items())
+        return f"targets: {res.message}; moved {moved}"
+    if analysis == "sensitivity":
+        sizes = ", ".join(f"{len(table)} {of}" for of, table in res.tables.items())
+        return (f"sensitivity: {len(res.coordinates)} coordinates x ({sizes})"
+                f"{'' if res.success else '; ' + res.message}")
+    solved = int(np.isfinite(res.residual_mm).sum())
+    stopped = f", stopped: {res.message}" if res.stopped else ""
+    return f"{analysis}: {solved} {'grid points' if analysis == 'map' else 'steps'} solved{stopped}"
+
+
 def _cmd_solve(args) -> None:
+    if (args.analysis is None) == (args.targets is None):
+        raise WorkbookError("give exactly one of --analysis vertical|steering|roll|map|sensitivity and "
+                            "--targets TARGETS.json")
+    analysis = args.analysis or "targets"
     analyses = {"vertical": engine.vertical, "roll": engine.roll, "map": engine.bump_steer_map,
-                "steering": lambda d: engine.steering(d, mode=args.steer_mode)}
+                "steering": lambda d: engine.steering(d, mode=args.steer_mode),
+                "sensitivity": engine.sensitivity}
     try:
-        res = analyses[args.analysis](engine.load_design(args.design))
+        design = engine.load_design(args.design)
+        if analysis == "targets":
+            try:
+                res = engine.solve_targets(design, *engine.targets.read_problem(args.targets))
+            except engine.DesignError as exc:
+                raise WorkbookError(f"{args.targets}: {exc}") from None
+        else:
+            res = analyses[analysis](design)
     except engine.DesignError as exc:
         raise WorkbookError(f"{args.design}: {exc}") from None
     if args.json:
         print(json.dumps(res.to_dict()))
-    else:
-        solved = int(np.isfinite(res.residual_mm).sum())
-        stopped = f", stopped: {res.message}" if res.stopped else ""
-        _say(f"{args.analysis}: {solved} {'grid points' if args.analysis == 'map' else 'steps'} solved"
-             f"{stopped} (add --json for the results)")
+    _say(_solve_summary(analysis, res) + ("" if args.json else " (add --json for the results)"))
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -149,9 +172,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("solve", help="solve a design JSON file (no workbook)")
     p.add_argument("design", type=Path)
-    p.add_argument("--analysis", choices=("vertical", "steering", "roll", "map"), required=True,
+    p.add_argument("--analysis", choices=("vertical", "steering", "roll", "map", "sensitivity"),
                    help="vertical (wheel travel), steering (rack travel), roll (both wheels, "
-                        "opposite travel) or map (bump steer: wheel travel x rack positions)")
+                        "opposite travel), map (bump steer: wheel travel x rack positions) or "
+                        "sensitivity (d(characteristic, gain)/d(coordinate), tolerance stack)")
+    p.add_argument("--targets", type=Path, metavar="TARGETS.json",
+                   help="solve for targets: {\"targets\": [...], \"free\": {...}, \"options\": {...}}")
     steer_mode(p)
     p.add_argument("--json", action="store_true", help="print the result as JSON on stdout")
     p.set_defaults(func=_cmd_solve)

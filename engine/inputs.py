@@ -45,18 +45,19 @@ def shown(value):
     return text if len(text) <= _SHOWN_CHARS else text[:_SHOWN_CHARS] + "..."
 
 
-def read_design_file(path):
-    """The design JSON at ``path`` as a dict, or DesignError naming the file and the fault."""
+def read_json_file(path, what="design"):
+    """The JSON at ``path`` (a design, or another JSON input: ``what``), or DesignError
+    "<what> file <path> ..." naming the fault."""
     path = Path(path)
-    where = f"design file {path}"
+    where = f"{what} file {path}"
     if not path.exists():
         raise DesignError(f"{where} does not exist")
     if path.is_dir():
-        raise DesignError(f"{where} is a folder, not a design JSON file")
+        raise DesignError(f"{where} is a folder, not a {what} JSON file")
     try:
         size = path.stat().st_size
         if size > MAX_FILE_BYTES:
-            raise DesignError(f"{where} is {size / 1e6:.1f} MB: a design JSON is at most "
+            raise DesignError(f"{where} is {size / 1e6:.1f} MB: a {what} JSON is at most "
                               f"{MAX_FILE_BYTES / 1e6:g} MB")
         data = path.read_bytes()
     except OSError as exc:
@@ -76,7 +77,7 @@ def read_design_file(path):
     except json.JSONDecodeError as exc:
         raise DesignError(f"{where} is not readable JSON: {exc}") from None
     except RecursionError:
-        raise DesignError(f"{where} is nested too deeply to be a design") from None
+        raise DesignError(f"{where} is nested too deeply to be a {what}") from None
     except ValueError as exc:      # an integer of more digits than Python converts
         raise DesignError(f"{where} is not readable JSON: {exc}") from None
     except DesignError as exc:

@@ -189,7 +189,7 @@ def _mechanism_block(designs, counts, R, t, rack):
     design = np.array([[d.points_iso[c] for c in codes] for d in designs])  # (designs, k, 3)
     rows = design if len(designs) == 1 else np.repeat(design, counts, axis=0)
     m, nk = len(t), len(mech.KNUCKLE_CODES)
-    block = np.empty((m, len(codes) + 1, 3))
+    block = np.empty((m, len(codes) + 1, 3), np.result_type(rows, R, t))  # complex under a complex step
     block[:, :nk] = rows[:, :nk] @ R.transpose(0, 2, 1) + t[:, None, :]
     block[:, nk:-1] = rows[:, nk:]
     block[:, -2, 1] += rack

@@ -15,7 +15,7 @@ Roles for the characteristics: kingpin axis hp6 -> hp7, damper hp44 -> hp7.
 import numpy as np
 
 from ..errors import DesignError
-from ..rotation import cross
+from ..rotation import cross, norm
 from .base import RigidKnuckle
 
 NAME = "macpherson"
@@ -113,7 +113,7 @@ def _perpendiculars(u):
     """Two unit vectors (n, 2, 3) perpendicular to unit vectors u (n, 3) and to each other."""
     helper = np.where(np.abs(u[:, :1]) < 0.9, np.array([[1.0, 0, 0]]), np.array([[0, 1.0, 0]]))
     e1 = cross(u, helper)
-    e1 /= np.linalg.norm(e1, axis=1, keepdims=True)
+    e1 = e1 / norm(e1, keepdims=True)
     return np.stack([e1, cross(u, e1)], axis=1)
 
 
@@ -125,10 +125,10 @@ class Mechanism(RigidKnuckle):
     def _setup(self, g):
         body = np.stack([g(c) for c in BODY_CODES], axis=1)  # (n, 5, 3)
         anchor = np.stack([g("hp3"), g("hp4"), g("hp14")], axis=1)  # (n, 3, 3), hp14 before rack
-        length = np.linalg.norm(body[:, :3] - anchor, axis=2)
+        length = norm(body[:, :3] - anchor)
         hp7 = g("hp7")
         strut = hp7 - body[:, _HP44]
-        self.strut_dir = strut / np.linalg.norm(strut, axis=1, keepdims=True)
+        self.strut_dir = strut / norm(strut, keepdims=True)
         normals = _perpendiculars(self.strut_dir)  # (n, 2, 3), knuckle-fixed
         self.const = np.concatenate([body.reshape(-1, 15), normals.reshape(-1, 6), anchor.reshape(-1, 9),
                                      length, hp7], axis=1)
@@ -158,19 +158,20 @@ class Mechanism(RigidKnuckle):
         hold_off, rack = self.drivers(s, lanes)
         P, arms, E, anchor, L, hp7 = self._turned(R, t, lanes, rack)
         D = P[:, :3] - anchor
-        F = np.empty((m, 6))
-        J = np.empty((m, 6, 6))
+        real = np.result_type(R, t, self.const)  # complex under a complex step
+        F = np.empty((m, 6), real)
+        J = np.empty((m, 6, 6), real)
         B = J[:, :5, 3:]                       # the gradients b_k, written in place
         grad = np.divide(D, L[:, :, None], out=B[:, :3])
         np.negative(E, out=B[:, 3:])
         F[:, :3] = 0.5 * ((D * grad).sum(2) - L)
         F[:, 3:5] = (E * (hp7 - P[:, _HP44])[:, None, :]).sum(2)
-        A = np.empty((m, 5, 3))
+        A = np.empty((m, 5, 3), real)
         A[:, :3] = arms[:, :3]
         A[:, 3:] = (hp7 - t)[:, None, :]
         J[:, :5, :3] = cross(A, B)
         self.drive(R, t, P[:, self._held], hold_off, lanes, F, J)
-        dFds = np.zeros((m, 6))
+        dFds = np.zeros((m, 6), real)
         if self.swept == "rack":
             dFds[:, 2] = -grad[:, 2, 1]
         else:
