@@ -1,4 +1,4 @@
-"""``suskin``: the command line (entry point ``addin.cli:main``).
+"""``suskin``: the command line (entry point ``addin.cli:run``, which calls ``main``).
 
     suskin run [TEMPLATE] -o RESULTS.xlsx [--comment TEXT] [--steer-mode ground|thesis]
     suskin read TEMPLATE TOOL
@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import signal
 import sys
 import threading
@@ -206,5 +207,18 @@ def _terminated(signum, _frame) -> None:
     raise SystemExit(128 + signum)
 
 
+def run() -> None:
+    """The ``suskin`` console command: main(), then end the process at once.
+
+    Every file is written and closed when main() returns; tearing the interpreter down
+    (freeing the loaded workbook's objects and every module one by one) would add tens
+    of ms to each command, so the process exits without it (os._exit, after flushing the
+    output), as other command-line tools do for the same reason."""
+    status = main()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    run()

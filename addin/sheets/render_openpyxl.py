@@ -17,6 +17,7 @@ from openpyxl.chart import ScatterChart, Series
 from openpyxl.chart.data_source import NumFmt
 from openpyxl.comments import Comment
 from openpyxl.styles import Border, Font, PatternFill, Side
+from openpyxl.utils.cell import range_boundaries
 from openpyxl.workbook import Workbook
 from openpyxl.worksheet.worksheet import Worksheet
 
@@ -51,11 +52,16 @@ def render_sheet(wb: Workbook, spec: SheetSpec) -> Worksheet:
     # name ties it to its document module in the VBA project: keep both with the sheet.
     ws.legacy_drawing = legacy_drawing
     ws.sheet_properties.codeName = code_name
-    write_blocks(ws, spec.blocks)
+    written = write_blocks(ws, spec.blocks)
     for ref, fmt in spec.number_formats.items():
-        for row in ws[ref] if ":" in ref else ((ws[ref],),):
-            for c in row:
-                c.number_format = fmt
+        # only the cells written: formatting a range's blank cells would create (and save)
+        # thousands of empty cells on a run sheet
+        first_col, first_row, last_col, last_row = range_boundaries(ref)
+        for r in range(first_row, last_row + 1):
+            for col in range(first_col, last_col + 1):
+                c = written.get((r, col))
+                if c is not None:
+                    c.number_format = fmt
     for ref, text in spec.notes.items():
         note = Comment(text, "suskin")
         note.width, note.height = 320, 110
@@ -71,20 +77,31 @@ def render_sheet(wb: Workbook, spec: SheetSpec) -> Worksheet:
     return ws
 
 
-def write_blocks(ws: Worksheet, blocks: list[Block]) -> None:
-    """Write cell values and styles of ``blocks``; strings are always text, never formulas."""
+def write_blocks(ws: Worksheet, blocks: list[Block]) -> dict:
+    """Write cell values and styles of ``blocks``; strings are always text, never formulas.
+
+    A blank of an unstyled block writes no cell (nothing to show; an existing cell there is
+    cleared). Returns (row, column) -> cell of the cells written.
+    """
+    written = {}
     for block in blocks:
         row0, col0 = parse_cell(block.anchor)
+        font = _FONTS.get(block.style)
         for dr, values in enumerate(block.rows):
             for dc, value in enumerate(values):
-                c = ws.cell(row=row0 + dr, column=col0 + dc)
-                c.value = value
+                at = (row0 + dr, col0 + dc)
+                if value is None and block.style is None:
+                    if ws.max_row >= at[0] and ws.max_column >= at[1]:
+                        ws.cell(*at).value = None
+                    continue
+                c = written[at] = ws.cell(*at, value=value)
                 if isinstance(value, str) and value.startswith("="):
                     c.data_type = "s"
-                if block.style in _FONTS:
-                    c.font = _FONTS[block.style]
+                if font is not None:
+                    c.font = font
                 if block.style == "header":
                     c.fill, c.border = _HEADER_FILL, _HEADER_BORDER
+    return written
 
 
 def render_charts(ws: Worksheet, charts: list[ChartSpec]) -> None:
