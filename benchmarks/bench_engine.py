@@ -1,13 +1,16 @@
-"""Speed benchmark of the kinematics engine (issue 2).  Prints figures; asserts nothing.
+"""Speed benchmark of the kinematics engine (issues 2 and 11).  Prints figures; asserts nothing.
 
-Run from the repository root:  python benchmarks/bench_engine.py  [--quick]
+Run from the repository root:  python benchmarks/bench_engine.py  [--quick] [--baseline DIR]
 
 Measured on the thesis stand-in vehicle (shared/reference/thesis_standin.json beside the clone,
 synthetic, not CEVT data; settings: rebound -110 .. bump 80 mm in 50 steps, rack +-82.6 mm):
-1. median wall time of one vertical sweep (51 points, every characteristic and the gains);
-2. median wall time of one steering sweep (41 points, mode "ground");
+1. median wall time of one vertical sweep (51 points, every characteristic and the gains),
+   without and with its JSON (``to_dict()``, what `suskin solve --json` and the workbook
+   commands use);
+2. the same for one steering sweep (41 points, mode "ground");
 3. design-sweeps per second of the batch vertical solve for 1000 designs (the stand-in's
-   primary hardpoints perturbed by N(0, 2 mm) per coordinate, fixed seed 2);
+   primary hardpoints perturbed by N(0, 2 mm) per coordinate, fixed seed 2), without and
+   with every result's ``to_dict()``;
 3a. median wall time of the roll run (both wheels, +-3 deg in 20 steps, gains) and of the
    bump-steer map (5 rack positions x 51 travels), each as a ratio to the vertical sweep
    of item 1 timed in the same run;
@@ -16,7 +19,11 @@ synthetic, not CEVT data; settings: rebound -110 .. bump 80 mm in 50 steps, rack
    previous step (engine/global_coordinates.py), once with SLSQP's own finite-difference
    gradients (as Excel Solver's GRG differences the sheet) and once with exact gradients
    (the stronger peer); the peer solves positions only (no characteristics), so the ratio
-   is conservative.  Ratio = peer / engine.
+   is conservative.  Ratio = peer / engine (vertical sweep with its JSON).
+--baseline DIR: items 1-3 also for the engine of another checkout DIR (e.g. a `git
+   archive` of an older commit), each tree measured in its own fresh process, in turn
+   (baseline, this, baseline, this, ...; three rounds, two with --quick): the figures are the
+   medians over the rounds and the speed-ups are this tree's against the baseline's.
 Timing: time.perf_counter, medians over repeated runs (engine 21, batch 5, peer 5 / 3).
 BLAS threads default to 1 (OPENBLAS/OMP/MKL_NUM_THREADS, unless set in the environment):
 on the shared 2-core machine, threaded BLAS inside scipy's solvers made the peer's times
@@ -27,23 +34,27 @@ import os
 for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
+import argparse  # noqa: E402
 import json  # noqa: E402
 import statistics  # noqa: E402
+import subprocess  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
 
+HERE = Path(__file__).resolve().parents[1]
+TREE = Path(os.environ.get("BENCH_ENGINE_TREE", HERE))   # the checkout whose engine is measured
+sys.path.insert(0, str(TREE))
 import numpy as np  # noqa: E402
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # run from a checkout
 import engine  # noqa: E402
-from engine import global_coordinates as gc  # noqa: E402
 
-ROOT = Path(__file__).resolve().parents[1]
-STANDIN = ROOT.parent / "shared" / "reference" / "thesis_standin.json"
+STANDIN = HERE.parent / "shared" / "reference" / "thesis_standin.json"
 if not STANDIN.exists():
-    STANDIN = ROOT / "templates" / "thesis_standin.json"
+    STANDIN = HERE / "templates" / "thesis_standin.json"
 PRIMARY = ("hp3", "hp4", "hp6", "hp7", "hp9", "hp12", "hp14", "hp44")
+#: the figures --baseline compares (seconds), in print order
+COMPARED = ("vertical", "vertical_json", "steering", "steering_json", "batch", "batch_json")
 
 
 def median_time(fn, repeats):
@@ -68,71 +79,114 @@ def perturbed_designs(base, n, sd_mm=2.0, seed=2):
     return out
 
 
-def batch_function():
-    for name in ("batch_vertical", "vertical_batch", "batch"):
-        if hasattr(engine, name):
-            return name, getattr(engine, name)
-    raise SystemExit("engine has no batch vertical function (looked for batch_vertical, "
-                     "vertical_batch, batch)")
-
-
-def main(quick=False):
+def measure(quick=False):
+    """Medians (s) of the engine figures (items 1-3a) of the engine imported here."""
     base = json.loads(STANDIN.read_text())
     design = engine.load_design(base)
-    s = design.settings
     rep = 5 if quick else 21
-
-    vres = engine.vertical(design)
-    n_v = len(vres.travel)
-    t_vert = median_time(lambda: engine.vertical(design), rep)
     steer_design = engine.load_design({**base, "settings": {**base["settings"], "steps": 40}})
-    sres = engine.steering(steer_design, mode="ground")
-    n_s = len(sres.to_dict()["rack_mm"])
-    t_steer = median_time(lambda: engine.steering(steer_design, mode="ground"), rep)
+    designs = perturbed_designs(base, 100 if quick else 1000)
+    brep = 2 if quick else 5
+    out = {"vertical": median_time(lambda: engine.vertical(design), rep),
+           "vertical_json": median_time(lambda: engine.vertical(design).to_dict(), rep),
+           "steering": median_time(lambda: engine.steering(steer_design, mode="ground"), rep),
+           "steering_json": median_time(lambda: engine.steering(steer_design, mode="ground").to_dict(), rep),
+           "batch": median_time(lambda: engine.batch_vertical(designs), brep),
+           "batch_json": median_time(lambda: [r.to_dict() for r in engine.batch_vertical(designs)], brep),
+           "n_designs": len(designs),
+           "n_stopped": sum(r.stopped is not None for r in engine.batch_vertical(designs)),
+           "n_vertical": len(engine.vertical(design).travel),
+           "n_steering": len(engine.steering(steer_design).travel)}
+    if hasattr(engine, "roll"):
+        out["roll"] = median_time(lambda: engine.roll(design), rep)
+        out["n_roll"] = len(engine.roll(design).roll_deg)
+    if hasattr(engine, "bump_steer_map"):
+        out["map"] = median_time(lambda: engine.bump_steer_map(design), rep)
+        res = engine.bump_steer_map(design)
+        out["map_shape"] = [int(res.rack_mm.size), int(res.travel_mm.size)]
+    return out
 
-    rres = engine.roll(design)
-    t_roll = median_time(lambda: engine.roll(design), rep)
-    mres = engine.bump_steer_map(design)
-    t_map = median_time(lambda: engine.bump_steer_map(design), rep)
 
-    name, batch = batch_function()
-    n_designs = 100 if quick else 1000
-    designs = perturbed_designs(base, n_designs)
-    t_batch = median_time(lambda: batch(designs), 2 if quick else 5)
-    n_stopped = sum(r.stopped is not None for r in batch(designs))
+def measure_tree(tree, quick):
+    """measure() of the engine in checkout ``tree``, in a fresh process."""
+    env = {**os.environ, "BENCH_ENGINE_TREE": str(tree)}
+    args = [sys.executable, __file__, "--measure-json"] + (["--quick"] if quick else [])
+    done = subprocess.run(args, env=env, capture_output=True, text=True, check=True)
+    return json.loads(done.stdout.strip().splitlines()[-1])
 
+
+def peer_figures(design, quick, vres):
+    """The thesis-method peer's medians (finite-difference, exact gradients) and the largest
+    difference of its positions from the engine's (they must solve the same thing)."""
+    from engine import global_coordinates as gc   # scipy: only the peer needs it
+    s = design.settings
     model = gc.GlobalModel(design.points_iso)
     peer_fd = lambda: model.thesis_vertical(s.rebound_mm, s.bump_mm, s.steps,  # noqa: E731
                                             analytic_gradients=False)
     peer_ex = lambda: model.thesis_vertical(s.rebound_mm, s.bump_mm, s.steps)  # noqa: E731
-    t_peer_fd = median_time(peer_fd, 1 if quick else 3)
-    t_peer_ex = median_time(peer_ex, 2 if quick else 5)
-    # the peer must solve the same positions, or the comparison is meaningless
+    t_fd = median_time(peer_fd, 1 if quick else 3)
+    t_ex = median_time(peer_ex, 2 if quick else 5)
     pr = peer_ex()
-    P = vres.points
     conv = gc.cevt_to_iso if design.frame == "cevt" else np.asarray
-    dev = max(float(np.max(np.abs(conv(np.asarray(P[c], float)) - pr.points[c])))
-              for c in ("hp6", "hp9", "hp12", "hp44", "hp20") if c in P)
+    dev = max(float(np.max(np.abs(conv(np.asarray(vres.points[c], float)) - pr.points[c])))
+              for c in ("hp6", "hp9", "hp12", "hp44", "hp20") if c in vres.points)
+    return t_fd, t_ex, dev, float(np.max(pr.residual_mm))
+
+
+def main(quick=False, baseline=None):
+    base = json.loads(STANDIN.read_text())
+    design = engine.load_design(base)
+    if baseline:
+        rounds = 2 if quick else 3
+        runs = {"baseline": [], "this": []}
+        for _ in range(rounds):
+            runs["baseline"].append(measure_tree(baseline, quick))
+            runs["this"].append(measure_tree(TREE, quick))
+        fig = {k: {key: statistics.median(r[key] for r in v) for key in v[0] if isinstance(v[0][key], float)}
+               | {key: val for key, val in v[0].items() if not isinstance(val, float)} for k, v in runs.items()}
+        f = fig["this"]
+    else:
+        f = measure(quick)
+    t_fd, t_ex, dev, peer_res = peer_figures(design, quick, engine.vertical(design))
 
     print(f"stand-in vehicle (synthetic, thesis_standin.json); numpy {np.__version__}; "
           f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS')}")
-    print(f"vertical sweep, {n_v} points, all characteristics : median {t_vert * 1e3:8.3f} ms "
-          f"({rep} runs)")
-    print(f"steering sweep, {n_s} points, mode ground          : median {t_steer * 1e3:8.3f} ms "
-          f"({rep} runs)")
-    print(f"roll run, {len(rres.roll_deg)} steps x 2 wheels, coefficients   : median {t_roll * 1e3:8.3f} ms "
-          f"= {t_roll / t_vert:5.2f} x vertical")
-    print(f"bump-steer map, {mres.rack_mm.size} racks x {mres.travel_mm.size} travels             : median "
-          f"{t_map * 1e3:8.3f} ms = {t_map / t_vert:5.2f} x vertical")
-    print(f"batch vertical (engine.{name}), {n_designs} designs  : median {t_batch:8.3f} s  "
-          f"= {n_designs / t_batch:8.0f} design-sweeps/s ({n_stopped} stopped early)")
-    print(f"thesis peer (SLSQP, finite-difference gradients)  : median {t_peer_fd * 1e3:8.1f} ms "
-          f"ratio peer/engine {t_peer_fd / t_vert:8.0f}x")
-    print(f"thesis peer (SLSQP, exact gradients)              : median {t_peer_ex * 1e3:8.1f} ms "
-          f"ratio peer/engine {t_peer_ex / t_vert:8.0f}x")
-    print(f"peer vs engine positions: max |difference| {dev:.2e} mm; "
-          f"peer max residual {np.max(pr.residual_mm):.1e} mm")
+    print(f"vertical sweep, {f['n_vertical']} points, all characteristics : median "
+          f"{f['vertical'] * 1e3:8.3f} ms, with to_dict() {f['vertical_json'] * 1e3:8.3f} ms")
+    print(f"steering sweep, {f['n_steering']} points, mode ground          : median "
+          f"{f['steering'] * 1e3:8.3f} ms, with to_dict() {f['steering_json'] * 1e3:8.3f} ms")
+    if "roll" in f:
+        print(f"roll run, {f['n_roll']} steps x 2 wheels, coefficients   : median {f['roll'] * 1e3:8.3f} ms "
+              f"= {f['roll'] / f['vertical']:5.2f} x vertical")
+    if "map" in f:
+        print(f"bump-steer map, {f['map_shape'][0]} racks x {f['map_shape'][1]} travels             : median "
+              f"{f['map'] * 1e3:8.3f} ms = {f['map'] / f['vertical']:5.2f} x vertical")
+    n = f["n_designs"]
+    print(f"batch vertical (engine.batch_vertical), {n} designs  : median {f['batch']:8.3f} s "
+          f"= {n / f['batch']:6.0f} design-sweeps/s; with to_dict() {f['batch_json']:8.3f} s "
+          f"= {n / f['batch_json']:6.0f}/s ({f['n_stopped']} stopped early)")
+    for name, t in (("finite-difference gradients", t_fd), ("exact gradients", t_ex)):
+        print(f"thesis peer (SLSQP, {name:27s}) : median {t * 1e3:8.1f} ms; ratio peer/engine "
+              f"{t / f['vertical_json']:6.0f}x (vertical with to_dict), {t / f['vertical']:6.0f}x (solve only)")
+    print(f"peer vs engine positions: max |difference| {dev:.2e} mm; peer max residual {peer_res:.1e} mm")
+    if baseline:
+        b = fig["baseline"]
+        print(f"\nagainst the baseline engine of {baseline} (fresh processes in turn, medians of "
+              f"{len(runs['this'])} rounds):")
+        for key in COMPARED:
+            print(f"  {key:14s} baseline {b[key] * 1e3:9.3f} ms   this {f[key] * 1e3:9.3f} ms   "
+                  f"speed-up {b[key] / f[key]:5.2f}x")
+        print(f"  thesis peer (finite differences) / baseline vertical with to_dict: "
+              f"{t_fd / b['vertical_json']:.0f}x")
 
 
 if __name__ == "__main__":
-    main(quick="--quick" in sys.argv)
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--baseline", type=Path, help="another checkout to compare against")
+    parser.add_argument("--measure-json", action="store_true", help=argparse.SUPPRESS)
+    args = parser.parse_args()
+    if args.measure_json:
+        print(json.dumps(measure(args.quick)))
+    else:
+        main(args.quick, args.baseline)

@@ -130,11 +130,19 @@ def _json(x):
 
 
 def _json_all(arrays):
-    """_json of each array, with one finiteness check for all of them in the common case."""
+    """_json of each array, with one finiteness check for all of them together."""
     arrays = [np.asarray(a, dtype=float) for a in arrays]
-    if arrays and np.isfinite(np.concatenate([a.ravel() for a in arrays])).all():
+    if not arrays:
+        return []
+    finite = np.isfinite(np.concatenate([a.ravel() for a in arrays]))
+    if finite.all():
         return [a.tolist() for a in arrays]
-    return [_json(a) for a in arrays]
+    out, start = [], 0
+    for a in arrays:
+        whole = finite[start:start + a.size].all()
+        start += a.size
+        out.append(a.tolist() if whole else _json(a))
+    return out
 
 
 def json_scalars(values):
