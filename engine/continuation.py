@@ -310,9 +310,11 @@ def _direct(mech, targets, tol, max_it, R0, t0, s0, tau0, J0, exact_tangents=Tru
         xi += (0.5 * ds * ds)[:, None] * kappa[lane_of]
     R = expmap(xi[:, :3]) @ R0[lane_of]
     t = t0[lane_of] + xi[:, 3:]
+    # the accepting pass's tangent is at the pre-polish pose: exact ones come from a pass
+    # at the final poses instead (and the Newton passes then solve for the step alone)
     ok, tau, corr, _ = _newton(mech, R, t, s, lane_of, tol[lane_of],
-                               np.minimum(max_it[lane_of], DIRECT_ITERATIONS))
-    if exact_tangents and ok.any():   # the accepting pass's tangent is at the pre-polish pose
+                               np.minimum(max_it[lane_of], DIRECT_ITERATIONS), with_tangent=not exact_tangents)
+    if exact_tangents and ok.any():
         tau[ok] = tangent(mech, R[ok], t[ok], s[ok], lane_of[ok])
     ok &= corr <= DIRECT_BRANCH * _norm6(xi) + 0.01                        # branch guard
     ok &= _norm6(tau) <= DIRECT_GROWTH * _norm6(tau0)[lane_of]            # no toggle near

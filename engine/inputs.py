@@ -26,6 +26,7 @@ MAX_TEXT_CHARS = 100                # a number given as text
 MAX_COORDINATE_MM = 10_000.0        # |x|, |y|, |z| in the design's frame
 MAX_LIST_SETTING = 1000             # values of a setting given as a list
 _SHOWN_CHARS = 40                   # of a bad value, in a message
+_MAX_SETTING_INT = 10 ** 15         # an integer setting beyond this is refused before float()
 
 
 _REPR = reprlib.Repr()
@@ -79,7 +80,8 @@ def read_json_file(path, what="design"):
     except RecursionError:
         raise DesignError(f"{where} is nested too deeply to be a {what}") from None
     except ValueError as exc:      # an integer of more digits than Python converts
-        raise DesignError(f"{where} is not readable JSON: {exc}") from None
+        what_ = "has an integer of more than 4300 digits" if "digits" in str(exc) else f"is not readable JSON: {exc}"
+        raise DesignError(f"{where} {what_}") from None
     except DesignError as exc:
         raise DesignError(f"{where}: {exc}") from None
     return raw
@@ -137,9 +139,9 @@ def check_design(raw, derived_codes=()):
             if len(v) > MAX_LIST_SETTING:
                 raise DesignError(f"setting {name}: {len(v)} values, at most {MAX_LIST_SETTING}")
             for i, x in enumerate(v):
-                _size(x, f"setting {name}[{i}]", 1e15, "")
+                _size(x, f"setting {name}[{i}]", _MAX_SETTING_INT, "", floats=False)
         else:
-            _size(v, f"setting {name}", 1e15, "")
+            _size(v, f"setting {name}", _MAX_SETTING_INT, "", floats=False)
     for code, body in (raw.get("bodies") or {}).items():
         if not _name(code) or not _name(body):
             raise DesignError(f"bodies: {shown(code)}: {shown(body)} is not a hardpoint code and a body name")
@@ -153,14 +155,15 @@ def _name(value):
     return isinstance(value, str) and 0 < len(value) <= MAX_NAME_CHARS
 
 
-def _size(value, where, limit, unit):
-    """Refuse a number too large to be meant (ints before float() overflows) or a long text."""
+def _size(value, where, limit, unit, floats=True):
+    """Refuse a number too large to be meant (ints before float() overflows) or a long text.
+    floats=False: finite floats are left to the field's parser (which knows its range)."""
     if isinstance(value, bool) or value is None:
         return                                    # the field's parser names these
     if isinstance(value, (int, float)):
         if isinstance(value, float) and not math.isfinite(value):
             raise DesignError(f"{where} {shown(value)} is not a finite number")
-        if abs(value) > limit:
+        if abs(value) > limit and (floats or isinstance(value, int)):
             raise DesignError(f"{where} {shown(value)} is beyond +-{limit:g}{' ' + unit if unit else ''}")
     elif isinstance(value, str):
         if len(value) > MAX_TEXT_CHARS:

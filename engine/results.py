@@ -137,12 +137,11 @@ def _json_all(arrays):
     finite = np.isfinite(np.concatenate([a.ravel() for a in arrays]))
     if finite.all():
         return [a.tolist() for a in arrays]
-    out, start = [], 0
-    for a in arrays:
-        whole = finite[start:start + a.size].all()
-        start += a.size
-        out.append(a.tolist() if whole else _json(a))
-    return out
+    sizes = np.array([a.size for a in arrays])
+    filled = np.flatnonzero(sizes)
+    bad = np.zeros(len(arrays), int)
+    bad[filled] = np.add.reduceat(~finite, (np.cumsum(sizes) - sizes)[filled])
+    return [_json(a) if n else a.tolist() for a, n in zip(arrays, bad)]
 
 
 def json_scalars(values):

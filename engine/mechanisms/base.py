@@ -41,7 +41,14 @@ class RigidKnuckle:
             raise ValueError(f"hold must be one of {HOLDS}")
         self.hold, self.swept = hold, swept
         pts = [d.points_iso for d in designs]
-        g = lambda c: np.array([p[c] for p in pts])  # noqa: E731 (n, 3)
+        points = {}
+
+        def g(code):
+            """The design points of ``code`` of every lane, (n, 3)."""
+            if code not in points:
+                points[code] = np.array([p[code] for p in pts])
+            return points[code]
+
         self.n = len(designs)
         spin = g("hp9") - g("hp20")
         self.spin_axis = spin / norm(spin, keepdims=True)  # outboard
@@ -49,8 +56,7 @@ class RigidKnuckle:
         self.ground_z = g("hp21")[:, 2]
         held = self.ball_joint if hold == "ball_joint" else "hp9"
         self.held_point = g(held)  # knuckle point whose height the driver sets
-        self.hold_ref = {"wheel_centre": g("hp9")[:, 2], "ground": self.ground_z,
-                         "ball_joint": g(self.ball_joint)[:, 2]}[hold]
+        self.hold_ref = self.ground_z if hold == "ground" else self.held_point[:, 2]
         self.hold_mm = np.broadcast_to(np.asarray(hold_mm, float), (self.n,)).copy()
         self.rack_mm = np.broadcast_to(np.asarray(rack_mm, float), (self.n,)).copy()
         self._setup(g)
