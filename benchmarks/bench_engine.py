@@ -4,8 +4,8 @@ Run from the repository root:  python benchmarks/bench_engine.py  [--quick] [--b
 
 Measured on the thesis stand-in vehicle (shared/reference/thesis_standin.json beside the clone,
 synthetic, not CEVT data; settings: rebound -110 .. bump 80 mm in 50 steps, rack +-82.6 mm):
-1. median wall time of one vertical sweep (51 points, every characteristic and the gains),
-   without and with its JSON (``to_dict()``, what `suskin solve --json` and the workbook
+1. median wall time of one vertical sweep (52 points: 51 grid points and travel 0, every
+   characteristic and the gains), without and with its JSON (``to_dict()``, what `suskin solve --json` and the workbook
    commands use);
 2. the same for one steering sweep (41 points, mode "ground");
 3. design-sweeps per second of the batch vertical solve for 1000 designs (the stand-in's
@@ -127,9 +127,12 @@ def peer_figures(design, quick, vres):
     t_fd = median_time(peer_fd, 1 if quick else 3)
     t_ex = median_time(peer_ex, 2 if quick else 5)
     pr = peer_ex()
+    # the engine's grid is the peer's linspace(rebound, bump, steps + 1) plus travel 0
+    on_peer = np.isclose(vres.travel[:, None], np.linspace(s.rebound_mm, s.bump_mm, s.steps + 1)).any(1)
+    P = {c: np.asarray(p, float)[on_peer] for c, p in vres.points.items()}
     conv = gc.cevt_to_iso if design.frame == "cevt" else np.asarray
-    dev = max(float(np.max(np.abs(conv(np.asarray(vres.points[c], float)) - pr.points[c])))
-              for c in ("hp6", "hp9", "hp12", "hp44", "hp20") if c in vres.points)
+    dev = max(float(np.max(np.abs(conv(P[c]) - pr.points[c])))
+              for c in ("hp6", "hp9", "hp12", "hp44", "hp20") if c in P)
     return t_fd, t_ex, dev, float(np.max(pr.residual_mm))
 
 

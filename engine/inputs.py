@@ -101,11 +101,13 @@ def _constant(name):
     raise DesignError(f"{name} is not a number (JSON has no NaN or Infinity)")
 
 
-def check_design(raw, derived_codes=()):
+def check_design(raw, derived_codes=(), aliases=None):
     """Refuse a raw design dict whose structure or numbers no parser should see.
 
-    derived_codes: the codes the engine derives itself (given ones are refused).
+    derived_codes: the codes the engine derives itself (given ones are refused, also under
+    a role name of ``aliases``: role name -> code).
     """
+    aliases = aliases or {}
     if not isinstance(raw, dict):
         raise DesignError(f"a design must be a table with 'hardpoints' and 'settings', not {_kind(raw)}")
     for key in ("frame", "suspension"):
@@ -123,7 +125,7 @@ def check_design(raw, derived_codes=()):
         for code, xyz in hps.items():
             if not _name(code):
                 raise DesignError(f"hardpoints: {shown(code)} is not a hardpoint code")
-            if code in derived_codes:
+            if aliases.get(code, code) in derived_codes:
                 raise DesignError(f"hardpoint {code} is derived by the engine from the other points and "
                                   "the settings (README, Conventions): remove it from the design")
             if xyz is None:

@@ -43,12 +43,12 @@ from . import characteristics as ch
 from .design import derive_points, load_design
 from .errors import DesignError, finite_number
 from .frames import to_iso
-from .results import (CHARACTERISTICS, GAIN_KEYS, GAIN_TRAVEL_MM, GAIN_UNITS, ROLL_GAIN_DEG, ROLL_GAINS,
-                      STEERING_SUMMARY, VERTICAL_KEYS)
+from .results import (ANTI_KEYS, CHARACTERISTICS, GAIN_KEYS, GAIN_TRAVEL_MM, GAIN_UNITS, REAR_AXLE_KEYS,
+                      ROLL_GAIN_DEG, ROLL_GAINS, SPRING_KEYS, STEERING_SUMMARY, VERTICAL_KEYS, vertical_keys)
 from .roll import axle, axle_characteristics, roll_coefficients
 from .rotation import degrees
 from .steering_package import kerb_diameter_mm, steering_ratio, turning_radius_mm
-from .sweeps import STEER_MODES, mechanism_points, solve_poses, travel_hold
+from .sweeps import STEER_MODES, check_steered, mechanism_points, solve_poses, travel_hold
 
 #: the static settings that are parameters too (deg)
 SETTING_PARAMETERS = ("static_camber_deg", "static_toe_deg")
@@ -248,6 +248,7 @@ def steering_derivatives(design, names, mode="ground", moved=None):
     steer angle, turning-circle radius and kerb-to-kerb diameter (STEERING_SUMMARY keys),
     as engine.steering(design, mode) gives them. moved: the complex-step designs of names,
     if already built."""
+    check_steered(design)  # a toe link has no steering table
     s = design.settings
     hold, n = STEER_MODES[mode], len(names)
     racks = np.array([0.0, -s.rack_travel_mm, s.rack_travel_mm]) if s.rack_travel_mm > 0 else np.zeros(1)
@@ -276,25 +277,52 @@ def steering_derivatives(design, names, mode="ground", moved=None):
     return {k: float(v[0].real) for k, v in out.items()}, {k: v.imag / STEP for k, v in out.items()}
 
 
-def anti_pct_factor(settings, fraction_name):
-    """% anti per unit tan (front share x wheelbase / CoG height x 100), or None if not set."""
+def anti_pct_factor(settings, fraction_name, rear=False):
+    """% anti per unit tan (the axle's share x wheelbase / CoG height x 100), or None if not
+    set; the share is the front fraction setting, or 1 - it for a rear axle's anti-squat."""
     fraction = getattr(settings, fraction_name)
     if fraction is None or settings.cog_height_mm is None:
         return None
-    return fraction * settings.wheelbase_mm / settings.cog_height_mm * 100.0
+    return ((1.0 - fraction) if rear else fraction) * settings.wheelbase_mm / settings.cog_height_mm * 100.0
+
+
+#: % anti gains: key -> (its tan, the fraction setting, the rear share 1 - it)
+ANTI_PCT = {"anti_dive_pct": ("anti_dive_tan", "brake_front_fraction", False),
+            "anti_lift_pct": ("anti_lift_tan", "drive_front_fraction", False),
+            "anti_squat_pct": ("anti_squat_tan", "drive_front_fraction", True)}
+
+
+def _anti_pct_keys(design):
+    """The % anti gains of the design's axle: front anti-dive / anti-lift, rear anti-squat."""
+    return ("anti_squat_pct",) if design.axle == "rear" else ("anti_dive_pct", "anti_lift_pct")
+
+
+def table_keys(design, table):
+    """The keys the "design" or "gains" table has for ``design``: its vertical keys
+    (engine.vertical_keys) and gains (the % ones whether or not their settings are given)."""
+    keys = vertical_keys(design)
+    if table == "design":
+        return keys
+    return ([k for k in GAIN_KEYS if k in keys] + [k for k in ANTI_KEYS if k in keys]
+            + list(_anti_pct_keys(design)))
 
 
 def gain_rows(design, rows_at):
     """The vertical gains from per-travel rows: rows_at(key, travel) -> array (value or
     derivative). Secants between -10 and +10 mm per metre; anti tangents at design and
-    as % where the settings give the CoG height and the front share."""
+    as % where the settings give the CoG height and the axle's share (front: anti-dive,
+    anti-lift; rear: anti-squat)."""
+    keys = vertical_keys(design)
     out = {k: (rows_at(k, GAIN_TRAVEL_MM) - rows_at(k, -GAIN_TRAVEL_MM)) / (2 * GAIN_TRAVEL_MM) * 1000.0
-           for k in GAIN_KEYS}
-    for kind, fraction in (("dive", "brake_front_fraction"), ("lift", "drive_front_fraction")):
-        out[f"anti_{kind}_tan"] = rows_at(f"anti_{kind}_tan", 0.0)
-        factor = anti_pct_factor(design.settings, fraction)
+           for k in GAIN_KEYS if k in keys}
+    pct = _anti_pct_keys(design)
+    for key in ANTI_KEYS:
+        if key in keys:
+            out[key] = rows_at(key, 0.0)
+        pct_key = key.replace("_tan", "_pct")
+        factor = anti_pct_factor(design.settings, *ANTI_PCT[pct_key][1:]) if pct_key in pct else None
         if factor is not None:
-            out[f"anti_{kind}_pct"] = out[f"anti_{kind}_tan"] * factor
+            out[pct_key] = out[key] * factor
     return out
 
 
@@ -304,9 +332,10 @@ def design_and_gains(design, motion):
     value}}; slopes the same with (P,) arrays of derivatives."""
     values, slopes = motion.vertical()
     at = {x: i for i, x in enumerate(GAIN_TRAVELS_MM)}
-    out_values = {"design": {k: values[k][at[0.0]] for k in VERTICAL_KEYS},
+    keys = vertical_keys(design)
+    out_values = {"design": {k: values[k][at[0.0]] for k in keys},
                   "gains": gain_rows(design, lambda k, x: values[k][at[x]])}
-    out_slopes = {"design": {k: slopes[k][at[0.0]] for k in VERTICAL_KEYS},
+    out_slopes = {"design": {k: slopes[k][at[0.0]] for k in keys},
                   "gains": gain_rows(design, lambda k, x: slopes[k][at[x]])}
     return out_values, out_slopes
 
@@ -322,10 +351,11 @@ def _floats(a):
 
 def _units_and_labels():
     """{table: {key: (unit, label)}} of every key a table may hold."""
-    design = {k: (CHARACTERISTICS[k].unit, CHARACTERISTICS[k].label) for k in VERTICAL_KEYS}
+    design = {k: (CHARACTERISTICS[k].unit, CHARACTERISTICS[k].label)
+              for k in VERTICAL_KEYS + SPRING_KEYS + REAR_AXLE_KEYS}
     gains = {k: (GAIN_UNITS[k], CHARACTERISTICS[k].label + " gain") for k in GAIN_KEYS}
     gains.update({f"anti_{k}_{kind}": (GAIN_UNITS[f"anti_{k}_{kind}"], f"Anti-{k}" + (" (tan)" if kind == "tan" else ""))
-                  for k in ("dive", "lift") for kind in ("tan", "pct")})
+                  for k in ("dive", "lift", "squat") for kind in ("tan", "pct")})
     return {"design": design, "gains": gains,
             "roll": {k: (c.unit, c.label) for k, c in ROLL_GAINS.items()},
             "steering": {k: (c.unit, c.label) for k, c in STEERING_SUMMARY.items()}}
@@ -374,7 +404,8 @@ class SensitivityResult:
     d parameter, in the value's unit per mm (or per deg)}. values: the same tables with
     the design's own values. frame: "cevt" | "iso". success / message: as SciPy's
     results; success is False when a table could not be made (the design cannot reach
-    +-10 mm of travel, the roll angle, the rack end), the message says which and why.
+    +-10 mm of travel, the roll angle, the rack end), the message says which and why. An
+    unsteered design (toe link) has an empty steering table.
     """
     coordinates: list
     tables: dict
@@ -498,11 +529,12 @@ def sensitivity(design, steer_mode="ground"):
             values["roll"], tables["roll"] = motion.roll()
     except DesignError as exc:              # +-10 mm out of reach: the design values alone
         at_design, slope = TravelMotion(design, names, [0.0], moved=moved).vertical()
-        values = {"design": {k: at_design[k][0] for k in VERTICAL_KEYS}, "gains": {}}
-        tables = {"design": {k: slope[k][0] for k in VERTICAL_KEYS}, "gains": {}}
+        values = {"design": {k: at_design[k][0] for k in vertical_keys(design)}, "gains": {}}
+        tables = {"design": {k: slope[k][0] for k in vertical_keys(design)}, "gains": {}}
         missing = [f"no gains and no roll table: {exc}"]
     try:
-        values["steering"], tables["steering"] = steering_derivatives(design, names, steer_mode, moved)
+        if design.steered:  # a toe-link axle has no steering table, and that is no failure
+            values["steering"], tables["steering"] = steering_derivatives(design, names, steer_mode, moved)
     except DesignError as exc:
         missing.append(f"no steering table: {exc}")
     values = {of: {k: _float(v) for k, v in values.get(of, {}).items()} for of in TABLES}

@@ -18,8 +18,8 @@ from . import steering_package as sp
 from .continuation import LaneLimits, distinct, solve_targets, tangent
 from .errors import DesignError
 from .inputs import shown
-from .mechanisms.base import HOLDS
-from .results import GAIN_KEYS, GAIN_TRAVEL_MM, SweepResult
+from .mechanisms.base import HOLDS, arm_point
+from .results import ANTI_KEYS, GAIN_KEYS, GAIN_TRAVEL_MM, SweepResult, vertical_keys
 from .settings import MAX_RACK_TRAVEL_MM, MAX_TARGETS, MAX_TRAVEL_MM
 
 STEER_MODES = {"ground": "ground", "thesis": "ball_joint"}
@@ -142,7 +142,8 @@ def solve_poses(designs, hold, swept, values, fixed=None, starts=None, exact_tan
     fixed = fixed or [(0.0, 0.0)] * n
     plan = _plan(values)
     lanes, targets = [], []
-    for d, p in zip(designs, plan):
+    for d, p, v, f in zip(designs, plan, values, fixed):
+        check_steered(d, v if swept == "rack" else f[1])
         lanes += [d, d]
         targets += [p.up, p.down]
     mech = mechanism_type(designs).Mechanism(lanes, hold, swept, np.repeat([f[0] for f in fixed], 2),
@@ -167,14 +168,24 @@ def mechanism_type(designs):
 
 
 def _own_codes(mech):
-    return {*mech.KNUCKLE_CODES, *mech.CHASSIS_CODES, mech.RACK_CODE, "hp21"}
+    return {*mech.KNUCKLE_CODES, *mech.CHASSIS_CODES, *mech.CARRIED_CODES, mech.RACK_CODE, "hp21"}
+
+
+def check_steered(design, rack=None):
+    """A design that is not steered (toe link fixed to the body) has no rack travel
+    (rack: the travel asked for; None: any)."""
+    if not design.steered and (rack is None or np.any(np.asarray(rack, float) != 0)):
+        raise DesignError(f"the design is not steered (\"steered\": false: {design.mechanism.RACK_CODE} "
+                          "is a toe link fixed to the body): it has no rack travel")
 
 
 def mechanism_points(designs, counts, R, t, rack):
     """The mechanism's hardpoints (ISO, (m, 3) each) at stacked poses and rack travel (m,).
 
     Knuckle points move with the knuckle, the rack point with the rack in y, chassis
-    points stay; hp21 is the tyre contact centre: the lowest point of the wheel disc.
+    points stay; the type's carried points (e.g. a damper's lower end) move with the
+    body each design puts them on (the knuckle, or an arm turning about its pivot axis);
+    hp21 is the tyre contact centre: the lowest point of the wheel disc.
     Returns (code -> points, outboard spin axes (m, 3), characteristics.Wheels).
     """
     codes, block, axis, wheels = _mechanism_block(designs, counts, R, t, rack)
@@ -184,15 +195,25 @@ def mechanism_points(designs, counts, R, t, rack):
 def _mechanism_block(designs, counts, R, t, rack):
     """mechanism_points as one array: (codes, points (m, len(codes), 3), axis, wheels)."""
     mech = mechanism_type(designs)
-    fixed = (*mech.CHASSIS_CODES, mech.RACK_CODE)
-    codes = (*mech.KNUCKLE_CODES, *fixed)
+    turned = (*mech.KNUCKLE_CODES, *mech.CARRIED_CODES)
+    codes = (*turned, *mech.CHASSIS_CODES, mech.RACK_CODE)
     design = np.array([[d.points_iso[c] for c in codes] for d in designs])  # (designs, k, 3)
     rows = design if len(designs) == 1 else np.repeat(design, counts, axis=0)
-    m, nk = len(t), len(mech.KNUCKLE_CODES)
+    m, nk = len(t), len(turned)
     block = np.empty((m, len(codes) + 1, 3), np.result_type(rows, R, t))  # complex under a complex step
     block[:, :nk] = rows[:, :nk] @ R.transpose(0, 2, 1) + t[:, None, :]
     block[:, nk:-1] = rows[:, nk:]
     block[:, -2, 1] += rack
+    if mech.CARRIED_CODES:   # those on an arm turn with it instead
+        full = np.broadcast_to(rows, (m,) + rows.shape[1:])
+        at = {c: j for j, c in enumerate(codes)}
+        for code in mech.CARRIED_CODES:
+            body = np.repeat([d.bodies[code] for d in designs], counts)
+            for arm, (front, rear, ball) in mech.ARMS.items():
+                on = body == arm
+                if on.any():
+                    block[on, at[code]] = arm_point(full[on, at[front]], full[on, at[rear]], full[on, at[ball]],
+                                                    block[on, at[ball]], full[on, at[code]])
     wheels = ch.Wheels.of(designs, counts)
     axis = np.einsum("nij,nj->ni", R, wheels.spin0)
     block[:, -1] = ch.contact_point(wheels.radius, block[:, codes.index("hp9")], axis)
@@ -251,7 +272,17 @@ def stop_info(key, upper, lower):
 
 
 def _grid(lo, hi, steps):
-    return np.linspace(lo, hi, steps + 1)
+    """The sweep grid: ``steps`` equal intervals from lo to hi, plus the design position 0.
+
+    0 is always a row, so every sweep gives its values at design: it is inserted when it
+    is not a grid point (then the sweep has steps + 2 rows), and a grid point within
+    1e-9 of the range's span from 0 is snapped to exactly 0.
+    """
+    grid = np.linspace(lo, hi, steps + 1)
+    grid[np.abs(grid) <= 1e-9 * max(hi - lo, 1.0)] = 0.0
+    if not np.any(grid == 0.0):
+        grid = np.insert(grid, np.searchsorted(grid, 0.0), 0.0)
+    return grid
 
 
 def _finite(name, value, limit):
@@ -287,10 +318,30 @@ def _travels(name, values):
 
 
 def _anti_pct(tan, fraction, s):
-    """% anti-dive / anti-lift = tan * front share * wheelbase / CoG height; None if not set."""
+    """% anti = tan * the axle's share of the force * wheelbase / CoG height; None if not set."""
     if fraction is None or s.cog_height_mm is None:
         return None
     return tan * fraction * s.wheelbase_mm / s.cog_height_mm * 100.0
+
+
+def _anti_gains(design, tan):
+    """Anti-dive / anti-lift (front axle) and anti-squat (rear axle) at design: tan (the
+    characteristics at design: anti_dive_tan, anti_lift_tan, anti_squat_tan) and %.
+
+    Front: % anti-dive on the front braking share, % anti-lift on the front driving share.
+    Rear: % anti-squat on the rear driving share 1 - drive_front_fraction; the front-axle
+    percentages are None there.
+    """
+    s = design.settings
+    out = {"anti_dive_tan": tan["anti_dive_tan"], "anti_lift_tan": tan["anti_lift_tan"]}
+    if design.axle == "rear":
+        rear = None if s.drive_front_fraction is None else 1.0 - s.drive_front_fraction
+        out.update(anti_dive_pct=None, anti_lift_pct=None, anti_squat_tan=tan["anti_squat_tan"],
+                   anti_squat_pct=_anti_pct(tan["anti_squat_tan"], rear, s))
+    else:
+        out["anti_dive_pct"] = _anti_pct(tan["anti_dive_tan"], s.brake_front_fraction, s)
+        out["anti_lift_pct"] = _anti_pct(tan["anti_lift_tan"], s.drive_front_fraction, s)
+    return out
 
 
 def batch_vertical(designs, rack_mm=0.0, travel_mm=None):
@@ -338,29 +389,33 @@ def _vertical_results(designs, grids, sol, rack_mm, gains):
         ok = sol.ok[rows]
         c = table[:, rows]
         keep = np.flatnonzero(ok[:m]) if not ok.all() else np.arange(m)
-        values = _vertical_gains(d, names, c, ok, m) if gains else {}
+        keys = vertical_keys(d)  # a front design batched with rear ones has no anti-squat
+        picked = [j for j, k in enumerate(names) if k in keys]
+        c = c[picked]
+        values = _vertical_gains(d, [names[j] for j in picked], c, ok, m) if gains else {}
         points = _block_in_input_frame(d, codes, block[rows], R[rows], t[rows], rack[rows], keep)
         poses = {"R": R[rows][keep], "t": t[rows][keep], "tau": sol.tau[rows][keep], "rack_mm": float(rack_mm)}
-        results.append(SweepResult("vertical", g[keep], dict(zip(names, c[:, keep])), values, points,
+        results.append(SweepResult("vertical", g[keep], dict(zip((names[j] for j in picked), c[:, keep])), values, points,
                                    sol.residual[rows][keep], stop_info("travel_mm", *sol.stops[i]), d.frame,
                                    travel_at=d.settings.travel_at, poses=poses))
     return results
 
 
 def _vertical_gains(d, names, c, ok, m):
-    """The value table of one design: c (keys, rows), rows m, m+1, m+2 at -10, 0, +10 mm."""
+    """The value table of one design: c (keys ``names``, rows), rows m, m+1, m+2 at -10,
+    0 and +10 mm: the secant gains and the anti values at design (_anti_gains)."""
     lo, mid, hi = m, m + 1, m + 2
     secant = (c[:, hi] - c[:, lo]) * (1000.0 / (2 * GAIN_TRAVEL_MM))
-    gains = {k: float(secant[names.index(k)]) if ok[lo] and ok[hi] else None for k in GAIN_KEYS}
-    gains["anti_dive_tan"] = float(c[names.index("anti_dive_tan"), mid])
-    gains["anti_lift_tan"] = float(c[names.index("anti_lift_tan"), mid])
-    gains["anti_dive_pct"] = _anti_pct(gains["anti_dive_tan"], d.settings.brake_front_fraction, d.settings)
-    gains["anti_lift_pct"] = _anti_pct(gains["anti_lift_tan"], d.settings.drive_front_fraction, d.settings)
+    gains = {k: float(secant[names.index(k)]) if ok[lo] and ok[hi] else None for k in GAIN_KEYS if k in names}
+    gains.update(_anti_gains(d, {k: float(c[names.index(k), mid]) for k in ANTI_KEYS if k in names}))
     return gains
 
 
 def vertical(design, rack_mm=0.0, travel_mm=None):
     """Vertical (parallel wheel travel) sweep of one design; engine.SweepResult.
+
+    Default grid: ``steps`` intervals from rebound to bump, plus travel 0 (the design
+    position) when it is not one of them.
 
     travel_mm: wheel travels (mm, any order) to solve instead of the settings' grid;
     the gains are still the secants between -10 and +10 mm. Travel is measured where
@@ -419,14 +474,16 @@ class _OneTargetLanes(Solved):
 
 
 def steering(design, mode="ground"):
-    """Steering sweep over rack travel -T..+T; mode "ground" (contact centre held at
-    ground height) or "thesis" (ball-joint z held, as the thesis did).
+    """Steering sweep over rack travel -T..+T (``steps`` intervals, plus rack 0); mode
+    "ground" (contact centre held at ground height) or "thesis" (ball-joint z held, as
+    the thesis did).
 
     The summary holds the steering package (engine.results.STEERING_SUMMARY): the rack
     gain at centre (exact, from the mechanism's tangent at the design position), the
     overall steering ratio (with rack_travel_per_rev_mm) and the lock values."""
     if not isinstance(mode, str) or mode not in STEER_MODES:
         raise DesignError(f"steering mode {shown(mode)} is not one of {', '.join(STEER_MODES)}")
+    check_steered(design)
     s = design.settings
     rack = _grid(-s.rack_travel_mm, s.rack_travel_mm, s.steps)
     sol = solve_poses([design], STEER_MODES[mode], "rack", [rack], exact_tangents=False)

@@ -2,9 +2,9 @@
 
     python tests/pinned_cases.py     # writes tests/data/pinned_numbers.json
 
-The stored file was made with the engine of main at 413e246 (before issue 11's speed work
-was merged into it; an earlier pin from b7cd735 agreed with it wherever both had results)
-and is what tests/test_pinned_numbers.py compares against: a regression pin (the solver
+The stored file was made with the engine of main at 06834c6 (main before issue 11's
+solver changes were merged into it; it is re-made from main's engine when main changes
+the engine's behaviour on purpose, e.g. travel 0 added to every grid) and is what tests/test_pinned_numbers.py compares against: a regression pin (the solver
 may be restructured, its numbers may not move by more than 1e-9), not an accuracy check -
 accuracy is checked against physics elsewhere (residuals, link lengths, the independent
 global-coordinate formulation, Project Chrono). Do not regenerate it to make a failing

@@ -448,7 +448,7 @@ def test_comment_from_the_excel_dialog_is_checked_on_the_python_side(tool):
     with pytest.raises(WorkbookError, match=re.escape("comment: character U+001B at position 1")):
         actions.export_cells(cells, TEMPLATE_SHEET, grid, 10, "\x1b[31m", WHEN)
     tabbed = actions.run_outcome("vertical", "line one\nline two\tend", cells, WHEN)
-    assert tabbed.steps == 51
+    assert tabbed.steps == 52   # 50 intervals and travel 0
 
 
 # --- export beyond XFD (12.1) ---------------------------------------------------------------
@@ -486,9 +486,8 @@ def test_stopped_steering_run_says_the_other_wheel_is_blank(folder, tool):
     wb.save(tool)
     assert main(["steering", str(tool)]) == 0
     [name] = run_sheets(tool)
-    summary = {r[0]: r[1] for r in openpyxl.load_workbook(tool)[name].iter_rows(min_row=3, max_row=11, max_col=2,
-                                                                                 values_only=True)}
-    assert summary["Result"].startswith("stopped at rack_mm = ") and summary["Result"].endswith(OTHER_WHEEL_NOTE)
+    result = openpyxl.load_workbook(tool)[name]["A3"].value      # the run sheet's result line
+    assert result.startswith("STOPPED: rack ") and f"; {OTHER_WHEEL_NOTE}. " in result
 
 
 def test_stopped_steering_sweep_other_wheel_is_the_mirror_where_solved(standin_raw):

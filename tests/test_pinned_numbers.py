@@ -1,9 +1,10 @@
 """The engine's numbers stay what they were before the solver was restructured (issue 11).
 
-tests/data/pinned_numbers.json holds to_dict() of fixed cases (tests/pinned_cases.py: vertical and steering sweeps of the stand-in, both sides, chosen travels,
-at a rack offset, stopped sweeps at a lock-up, general sweeps, batches of perturbed
-designs that lock) as the engine of main at 413e246, before issue 11's solver changes, computed them. This is a regression
-pin, not an accuracy check: every value must agree to 1e-9 (absolute or relative), the
+tests/data/pinned_numbers.json holds to_dict() of fixed cases (tests/pinned_cases.py:
+vertical and steering sweeps of the stand-in, both sides, chosen travels, at a rack
+offset, stopped sweeps at a lock-up, general sweeps, batches of perturbed designs that
+lock) as the engine of main at 06834c6, before issue 11's solver changes, computed them.
+This is a regression pin, not an accuracy check: every value must agree to 1e-9 (absolute or relative), the
 same steps must be solved and the same stop reported. The solved steps' residuals are
 checked against the tolerance instead of pinned (they are round-off). Keys that later
 features add to the results are not part of the pin.

@@ -73,7 +73,7 @@ def _central_differences(design, names):
     res = engine.batch_vertical(moved, travel_mm=[0.0])
     plus, minus = res[0::2], res[1::2]
     d = {k: np.array([(a.characteristics[k][0] - b.characteristics[k][0]) / (2 * FD_STEP)
-                      for a, b in zip(plus, minus)]) for k in engine.VERTICAL_KEYS}
+                      for a, b in zip(plus, minus)]) for k in engine.vertical_keys(design)}
     g = {k: np.array([(a.gains[k] - b.gains[k]) / (2 * FD_STEP) for a, b in zip(plus, minus)])
          for k in plus[0].gains if plus[0].gains[k] is not None}
     return d, g
@@ -130,7 +130,7 @@ def test_sensitivity_matches_central_differences_of_full_sweeps(name):
     _compare(res.gains, fd_gains, name + " gains")
     # the values carried along are the sweep's own
     sweep = engine.vertical(design, travel_mm=[0.0])
-    for k in engine.VERTICAL_KEYS:
+    for k in engine.vertical_keys(design):
         assert res.values["design"][k] == pytest.approx(sweep.characteristics[k][0], rel=1e-9, abs=1e-9)
     for k, v in sweep.gains.items():
         if v is not None:
@@ -143,14 +143,19 @@ def test_roll_and_steering_tables_match_central_differences_of_full_runs(name):
     summary: rack gain, steering ratio, lock angles, radius and kerb diameter) likewise."""
     design = DESIGNS[name]
     res = engine.sensitivity(design)
-    assert res.roll and res.steering
+    assert res.success and res.roll and bool(res.steering) == design.steered   # a toe link: no steering
     moved = _moved_designs(design, res.coordinates, roll_steps=2, steps=4)   # coarse grids: same values
     fd_roll = _fd_of([engine.roll(d) for d in moved], lambda r: r.gains)
-    fd_steer = _fd_of([engine.steering(d) for d in moved], lambda r: r.summary)
-    assert set(fd_roll) == set(res.roll) and set(fd_steer) == set(res.steering)
+    assert set(fd_roll) == set(res.roll)
     _compare(res.roll, fd_roll, name + " roll")
-    _compare(res.steering, fd_steer, name + " steering")
     assert res.values["roll"] == pytest.approx(engine.roll(design).gains, rel=1e-9, abs=1e-9)
+    if not design.steered:
+        with pytest.raises(engine.DesignError, match="not steered"):
+            engine.steering(design)
+        return
+    fd_steer = _fd_of([engine.steering(d) for d in moved], lambda r: r.summary)
+    assert set(fd_steer) == set(res.steering)
+    _compare(res.steering, fd_steer, name + " steering")
     summary = engine.steering(design).summary
     assert res.values["steering"] == pytest.approx({k: summary[k] for k in res.values["steering"]}, rel=1e-9)
 
@@ -290,8 +295,8 @@ def test_to_dict_is_the_documented_json():
     obj = json.loads(json.dumps(res.to_dict()))
     n = len(obj["coordinates"])
     assert obj["coordinates"][:3] == ["hp3.x", "hp3.y", "hp3.z"] and n == 9 * 3 + 2
-    assert set(obj["design"]) == set(engine.VERTICAL_KEYS)
-    assert set(GAIN_KEYS) | {"anti_dive_pct", "anti_lift_pct"} <= set(obj["gains"])
+    assert set(obj["design"]) == set(engine.VERTICAL_KEYS) == set(engine.vertical_keys(design))
+    assert set(GAIN_KEYS) - {"ir_spring"} | {"anti_dive_pct", "anti_lift_pct"} <= set(obj["gains"])
     assert all(len(v) == n for v in [*obj["design"].values(), *obj["gains"].values()])
     assert obj["units"]["coordinates"]["hp3.x"] == "mm" and obj["units"]["coordinates"]["static_toe_deg"] == "deg"
     assert obj["units"]["design"]["rch_mm"] == "mm" and obj["units"]["gains"]["toe_deg"] == "deg/m"
