@@ -19,7 +19,8 @@ synthetic, not CEVT data; settings: rebound -110 .. bump 80 mm in 50 steps, rack
    previous step (engine/global_coordinates.py), once with SLSQP's own finite-difference
    gradients (as Excel Solver's GRG differences the sheet) and once with exact gradients
    (the stronger peer); the peer solves positions only (no characteristics), so the ratio
-   is conservative.  Ratio = peer / engine (vertical sweep with its JSON).
+   is conservative.  Ratio = peer / engine (vertical sweep with its JSON), each peer call
+   timed beside a median of 11 engine sweeps, the median of those rounds' ratios.
 --baseline DIR: items 1-3 also for the engine of another checkout DIR (e.g. a `git
    archive` of an older commit), each tree measured in its own fresh process, in turn
    (baseline, this, baseline, this, ...; three rounds, two with --quick): the figures are the
@@ -115,17 +116,33 @@ def measure_tree(tree, quick):
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
+def paired_ratio(peer, ours, rounds, calls=11):
+    """(median peer time, median of the rounds' ratios peer / ours): each round times one
+    peer call and the median of ``calls`` calls of ours right beside it, so the ratio holds
+    while the machine's load drifts."""
+    peer(), ours()
+    tp, ratios = [], []
+    for _ in range(rounds):
+        t0 = time.perf_counter()
+        peer()
+        tp.append(time.perf_counter() - t0)
+        ratios.append(tp[-1] / median_time(ours, calls))
+    return statistics.median(tp), statistics.median(ratios)
+
+
 def peer_figures(design, quick, vres):
-    """The thesis-method peer's medians (finite-difference, exact gradients) and the largest
-    difference of its positions from the engine's (they must solve the same thing)."""
+    """The thesis-method peer (finite-difference, exact gradients): its medians and its
+    ratios to the vertical sweep with to_dict(), timed in turn; and the largest difference
+    of its positions from the engine's (they must solve the same thing)."""
     from engine import global_coordinates as gc   # scipy: only the peer needs it
     s = design.settings
     model = gc.GlobalModel(design.points_iso)
     peer_fd = lambda: model.thesis_vertical(s.rebound_mm, s.bump_mm, s.steps,  # noqa: E731
                                             analytic_gradients=False)
     peer_ex = lambda: model.thesis_vertical(s.rebound_mm, s.bump_mm, s.steps)  # noqa: E731
-    t_fd = median_time(peer_fd, 1 if quick else 3)
-    t_ex = median_time(peer_ex, 2 if quick else 5)
+    ours = lambda: engine.vertical(design).to_dict()  # noqa: E731
+    fd = paired_ratio(peer_fd, ours, 2 if quick else 5)
+    ex = paired_ratio(peer_ex, ours, 3 if quick else 9)
     pr = peer_ex()
     # the engine's grid is the peer's linspace(rebound, bump, steps + 1) plus travel 0
     on_peer = np.isclose(vres.travel[:, None], np.linspace(s.rebound_mm, s.bump_mm, s.steps + 1)).any(1)
@@ -133,7 +150,7 @@ def peer_figures(design, quick, vres):
     conv = gc.cevt_to_iso if design.frame == "cevt" else np.asarray
     dev = max(float(np.max(np.abs(conv(P[c]) - pr.points[c])))
               for c in ("hp6", "hp9", "hp12", "hp44", "hp20") if c in P)
-    return t_fd, t_ex, dev, float(np.max(pr.residual_mm))
+    return fd, ex, dev, float(np.max(pr.residual_mm))
 
 
 def main(quick=False, baseline=None):
@@ -150,7 +167,7 @@ def main(quick=False, baseline=None):
         f = fig["this"]
     else:
         f = measure(quick)
-    t_fd, t_ex, dev, peer_res = peer_figures(design, quick, engine.vertical(design))
+    fd, ex, dev, peer_res = peer_figures(design, quick, engine.vertical(design))
 
     print(f"stand-in vehicle (synthetic, thesis_standin.json); numpy {np.__version__}; "
           f"OPENBLAS_NUM_THREADS={os.environ.get('OPENBLAS_NUM_THREADS')}")
@@ -168,9 +185,9 @@ def main(quick=False, baseline=None):
     print(f"batch vertical (engine.batch_vertical), {n} designs  : median {f['batch']:8.3f} s "
           f"= {n / f['batch']:6.0f} design-sweeps/s; with to_dict() {f['batch_json']:8.3f} s "
           f"= {n / f['batch_json']:6.0f}/s ({f['n_stopped']} stopped early)")
-    for name, t in (("finite-difference gradients", t_fd), ("exact gradients", t_ex)):
-        print(f"thesis peer (SLSQP, {name:27s}) : median {t * 1e3:8.1f} ms; ratio peer/engine "
-              f"{t / f['vertical_json']:6.0f}x (vertical with to_dict), {t / f['vertical']:6.0f}x (solve only)")
+    for name, (t, ratio) in (("finite-difference gradients", fd), ("exact gradients", ex)):
+        print(f"thesis peer (SLSQP, {name:27s}) : median {t * 1e3:8.1f} ms; ratio peer / vertical "
+              f"sweep with to_dict(), timed in turn: {ratio:6.0f}x")
     print(f"peer vs engine positions: max |difference| {dev:.2e} mm; peer max residual {peer_res:.1e} mm")
     if baseline:
         b = fig["baseline"]
@@ -180,7 +197,7 @@ def main(quick=False, baseline=None):
             print(f"  {key:14s} baseline {b[key] * 1e3:9.3f} ms   this {f[key] * 1e3:9.3f} ms   "
                   f"speed-up {b[key] / f[key]:5.2f}x")
         print(f"  thesis peer (finite differences) / baseline vertical with to_dict: "
-              f"{t_fd / b['vertical_json']:.0f}x")
+              f"{fd[0] / b['vertical_json']:.0f}x (peer and baseline not timed in turn)")
 
 
 if __name__ == "__main__":

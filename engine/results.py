@@ -1,7 +1,9 @@
 """Results and their JSON form (the object `suskin solve --json` prints); the labels,
 units and signs of every key (CHARACTERISTICS, GAIN_UNITS, ROLL_GAINS / ROLL_GAIN_UNITS,
 STEERING_SUMMARY) and the charts each kind of run draws (RUN_CHARTS)."""
+import gc
 import math
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -150,6 +152,20 @@ def _json(x):
     return out.tolist()
 
 
+@contextmanager
+def _collector_paused():
+    """Python's cyclic garbage collector off while the JSON lists are built (tolist makes
+    thousands of small lists per result; the collector would keep rescanning them: 4x
+    slower for a batch's to_dict()). The lists hold no cycles; the previous state returns."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
+
+
 def _json_all(arrays):
     """_json of each array, with one finiteness check for all of them together."""
     arrays = [np.asarray(a, dtype=float) for a in arrays]
@@ -157,12 +173,14 @@ def _json_all(arrays):
         return []
     finite = np.isfinite(np.concatenate([a.ravel() for a in arrays]))
     if finite.all():
-        return [a.tolist() for a in arrays]
+        with _collector_paused():
+            return [a.tolist() for a in arrays]
     sizes = np.array([a.size for a in arrays])
     filled = np.flatnonzero(sizes)
     bad = np.zeros(len(arrays), int)
     bad[filled] = np.add.reduceat(~finite, (np.cumsum(sizes) - sizes)[filled])
-    return [_json(a) if n else a.tolist() for a, n in zip(arrays, bad)]
+    with _collector_paused():
+        return [_json(a) if n else a.tolist() for a, n in zip(arrays, bad)]
 
 
 def json_scalars(values):
