@@ -23,8 +23,8 @@ synthetic, not CEVT data; settings: rebound -110 .. bump 80 mm in 50 steps, rack
    timed beside a median of 11 engine sweeps, the median of those rounds' ratios.
 --baseline DIR: items 1-3 also for the engine of another checkout DIR (e.g. a `git
    archive` of an older commit), each tree measured in its own fresh process, in turn
-   (baseline, this, baseline, this, ...; three rounds, two with --quick): the figures are the
-   medians over the rounds and the speed-ups are this tree's against the baseline's.
+   (baseline, this, baseline, this, ...; five rounds, two with --quick): the figures are the
+   medians over the rounds, the speed-ups the medians of each round's ratio baseline/this.
 Timing: time.perf_counter, medians over repeated runs (engine 21, batch 5, peer 5 / 3).
 BLAS threads default to 1 (OPENBLAS/OMP/MKL_NUM_THREADS, unless set in the environment):
 on the shared 2-core machine, threaded BLAS inside scipy's solvers made the peer's times
@@ -157,7 +157,7 @@ def main(quick=False, baseline=None):
     base = json.loads(STANDIN.read_text())
     design = engine.load_design(base)
     if baseline:
-        rounds = 2 if quick else 3
+        rounds = 2 if quick else 5
         runs = {"baseline": [], "this": []}
         for _ in range(rounds):
             runs["baseline"].append(measure_tree(baseline, quick))
@@ -194,8 +194,9 @@ def main(quick=False, baseline=None):
         print(f"\nagainst the baseline engine of {baseline} (fresh processes in turn, medians of "
               f"{len(runs['this'])} rounds):")
         for key in COMPARED:
+            pairs = statistics.median(x[key] / y[key] for x, y in zip(runs["baseline"], runs["this"]))
             print(f"  {key:14s} baseline {b[key] * 1e3:9.3f} ms   this {f[key] * 1e3:9.3f} ms   "
-                  f"speed-up {b[key] / f[key]:5.2f}x")
+                  f"speed-up {pairs:5.2f}x (median of the rounds' ratios)")
         print(f"  thesis peer (finite differences) / baseline vertical with to_dict: "
               f"{fd[0] / b['vertical_json']:.0f}x (peer and baseline not timed in turn)")
 

@@ -31,7 +31,7 @@ Newton step computed at that point is applied as well (a free polish to round-of
 Every solved pose's exact residual (mech.residual_mm) is checked against the tolerance
 last; a lane keeps its solved prefix. Each solved target carries its tangent.
 The direct stage gives the same poses as stage 2 (both converge to round-off on the
-branch connected to the start); it needs ~5 vectorised passes where the walk needs ~13.
+branch connected to the start); it needs 6-7 vectorised passes where the walk needs 13-15.
 """
 import time
 from dataclasses import dataclass
