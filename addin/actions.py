@@ -14,26 +14,66 @@ The layouts are the headless ones (``addin.sheets.toolbook``, ``addin.sheets.run
 
 from __future__ import annotations
 
+import re
 import time
 from dataclasses import dataclass
 from datetime import datetime
 
+import numpy as np
+
 import engine
 from engine.frames import from_iso, to_iso
+from engine.results import GAIN_TRAVEL_MM
+from engine.sensitivity import SETTING_PARAMETERS
 from addin.errors import WorkbookError
 from addin.templateio.export import check_complete, hardpoint_columns
 from addin.sheets.figures import (FIGURE_SHEETS, PLOT_COL, RUNS_ROW, Figure, RunEntry, figure_spec,
                                   plotted_copy, read_figure, run_summary)
 from addin.sheets.runsheet import (DERIVED_NAMES, Run, describe_changes, previous_run, read_run_inputs,
                                    run_sheet_name, run_sheet_spec)
-from addin.sheets.spec import SheetSpec, cell
-from addin.sheets.tables import Grid, read_data_tables
+from addin.sheets.proposal import HARDPOINTS_MARKER as PROPOSAL_HARDPOINTS
+from addin.sheets.proposal import Proposal, headline, proposal_name, proposal_spec, read_proposal
+from addin.sheets.sensitivity import SHEET as SENSITIVITY_SHEET
+from addin.sheets.sensitivity import Sensitivity, default_tolerance, read_tolerances, sensitivity_spec
+from addin.sheets.sensitivity import empty_spec as empty_sensitivity_spec
+from addin.sheets.sensitivity import columns as sensitivity_columns
+from addin.sheets.sensitivity import listed
+from addin.sheets.spec import SheetSpec, cell, parse_cell
+from addin.sheets.tables import Grid, find_marker, read_data_tables
+from addin.sheets.targets import SHEET as TARGETS_SHEET
+from addin.sheets.targets import read_problem, targets_spec
 from addin.templateio.template import HardpointTable, cell_text, hardpoints_from_grid
 from addin.sheets.toolbook import INPUT, SETTINGS, InputData, cover_spec, input_spec, raw_settings, read_input
 
+@dataclass(frozen=True)
+class MapRun:
+    """A bump-steer map with its gains: per characteristic and rack position the secant
+    between -GAIN_TRAVEL_MM and +GAIN_TRAVEL_MM of wheel travel, per m (as the vertical
+    run's gains), from a second exact solve at those two travels."""
+
+    map: engine.MapResult
+    ends: engine.MapResult
+
+    def to_dict(self) -> dict:
+        chars = self.ends.characteristics
+        span = 2 * GAIN_TRAVEL_MM / 1000.0
+        gains = {key: [None if not np.isfinite(g) else float(g) for g in (chars[key][:, 1] - chars[key][:, 0]) / span]
+                 for key in chars}
+        return {**self.map.to_dict(), "gains": gains}
+
+
+def bump_steer_map(design: engine.Design) -> MapRun:
+    """The bump-steer map of ``design`` and its gains at the same rack positions."""
+    res = engine.bump_steer_map(design)
+    g = GAIN_TRAVEL_MM
+    return MapRun(res, engine.bump_steer_map(design, travel_mm=[-g, g], rack_mm=res.rack_mm))
+
+
 #: How each run kind is solved: kind -> f(design, steering mode) -> engine result.
 SOLVERS = {"vertical": lambda design, mode: engine.vertical(design),
-           "steering": lambda design, mode: engine.steering(design, mode=mode)}
+           "steering": lambda design, mode: engine.steering(design, mode=mode),
+           "roll": lambda design, mode: engine.roll(design),
+           "map": lambda design, mode: bump_steer_map(design)}
 
 
 @dataclass
@@ -75,26 +115,47 @@ def cevt_points(data) -> dict[str, tuple[float, float, float]]:
 def read_specs(table: HardpointTable, cells: Cells, source: str) -> list[SheetSpec]:
     """Read: the template's hardpoints into Input, keeping the settings typed there.
 
-    A workbook without an Input sheet gets the whole tool (Cover, Input, figure sheets),
-    which is how the add-in's Read works on any open workbook; a missing figure sheet is
-    added again.
+    A workbook without an Input sheet gets the whole tool (Cover, Input, figure sheets,
+    Sensitivity, Targets), which is how the add-in's Read works on any open workbook; a
+    missing one of those sheets is added again.
     """
     if INPUT in cells.grids:
         kept = {key: value for key, (value, _) in raw_settings(cells.grid(INPUT)).items()}
         specs = [input_spec(kept, table.rows, source=source)]
     else:
         specs = [cover_spec(), input_spec({}, table.rows, source=source)]
-    return specs + [figure_spec(Figure(kind, [], [])) for kind, sheet in FIGURE_SHEETS.items()
-                    if sheet not in cells.grids]
+    return specs + [spec for spec in blank_sheets() if spec.name not in cells.grids]
+
+
+def blank_sheets() -> list[SheetSpec]:
+    """The tool's sheets after Input as a new tool workbook holds them: the figure sheets
+    without runs, Sensitivity before its first computation, Targets with the example."""
+    return ([figure_spec(Figure(kind, [], [])) for kind in FIGURE_SHEETS]
+            + [empty_sensitivity_spec(), targets_spec()])
 
 
 def input_design(cells: Cells) -> tuple[InputData, engine.Design]:
     """Input's data and the engine's design built from it; errors name Input's cells."""
-    data = read_input(cells.grid(INPUT))
+    grid = cells.grid(INPUT)
+    data = read_input(grid)
     try:
         return data, engine.load_design(data.design_dict())
     except engine.DesignError as exc:
-        raise WorkbookError(f"{INPUT}: {exc}") from None
+        raise WorkbookError(input_error(exc, grid)) from None
+
+
+_SETTING = re.compile(r"^settings? (\w+)")
+
+
+def input_error(error: engine.DesignError, grid: Grid) -> str:
+    """The engine's message about Input's design, naming the cell of the setting it is
+    about ("Input!B24 (roll_deg): 20 must be ..."), else the sheet."""
+    text = str(error)
+    match = _SETTING.match(text)
+    found = raw_settings(grid).get(match.group(1)) if match else None
+    if found is None:
+        return f"{INPUT}: {text}"
+    return f"{INPUT}!{found[1]} ({match.group(1)}){text[match.end():]}"
 
 
 def check_run_input(comment: str, cells: Cells) -> None:
@@ -122,9 +183,20 @@ def _changes(kind: str, cells: Cells, figure: Figure, frame: str, settings: dict
                                       to_now if old_frame != frame else None)
 
 
+def setting_rows(data: InputData, mode: str, design: engine.Design | None = None) -> list[tuple[str, object, str, str]]:
+    """Input's settings as a run sheet lists them: (label, value, unit, key); rack
+    positions as typed on Input, a setting Input lacks (a sheet made before it existed)
+    with the value ``design`` (its engine design) takes."""
+    words = {"frame": data.frame, "steer_mode": mode}
+    defaults = design.settings if design is not None else None
+    return [(s.label, words.get(s.key, data.typed.get(s.key, data.settings.get(s.key, getattr(defaults, s.key, None)))),
+             s.unit, s.key) for s in SETTINGS]
+
+
 def run_outcome(kind: str, comment: str, cells: Cells, finished: datetime,
                 mode: str | None = None) -> RunOutcome:
-    """Vertical or Steering: solve Input's design; its run sheet and the updated figure sheet.
+    """A run of ``kind`` (vertical, steering, roll, map): solve Input's design; its run
+    sheet and the updated figure sheet.
 
     ``mode``: the steering mode (default: Input's ``steer_mode``). An empty ``comment``
     becomes the list of changes since the previous run of the same kind.
@@ -138,11 +210,10 @@ def run_outcome(kind: str, comment: str, cells: Cells, finished: datetime,
         res = SOLVERS[kind](design, mode)
         seconds = time.perf_counter() - start
     except engine.DesignError as exc:
-        raise WorkbookError(f"{INPUT}: {exc}") from None
+        raise WorkbookError(input_error(exc, cells.grid(INPUT))) from None
     result = res.to_dict()
     names = {row.code: row.name for row in data.table.rows}
-    words = {"frame": data.frame, "steer_mode": mode}
-    settings = [(s.label, words.get(s.key, data.settings.get(s.key)), s.unit, s.key) for s in SETTINGS]
+    settings = setting_rows(data, mode, design)
     previous, changes = _changes(kind, cells, figure, data.frame,
                                  {key: value for _, value, _, key in settings}, data.table.points())
     if not comment.strip():
@@ -156,7 +227,7 @@ def run_outcome(kind: str, comment: str, cells: Cells, finished: datetime,
         result=result, previous=previous, changes=changes,
     )
     figure.runs.append(RunEntry(run.name, comment, False, f"{finished:%Y-%m-%d}"))
-    steps = len(result["residual_mm"])
+    steps = len(run.steps["residual_mm"])
     stopped = result.get("stopped")
     summary = f"{run.name}: {kind} run, {steps} steps" + (f"; stopped early: {stopped['reason']}" if stopped else "")
     return RunOutcome(run.name, [run_sheet_spec(run), figure_spec(figure)], summary, seconds, steps, stopped)
@@ -167,8 +238,8 @@ def figure_kind(sheet: str) -> str:
     for kind, name in FIGURE_SHEETS.items():
         if name == sheet:
             return kind
-    raise WorkbookError(f"'{sheet}' is not a figure sheet: select '{FIGURE_SHEETS['vertical']}' "
-                        f"or '{FIGURE_SHEETS['steering']}' first")
+    names = [f"'{name}'" for name in FIGURE_SHEETS.values()]
+    raise WorkbookError(f"'{sheet}' is not a figure sheet: select {', '.join(names[:-1])} or {names[-1]} first")
 
 
 def plot_spec(kind: str, cells: Cells, names: list[str] | None = None) -> SheetSpec:
@@ -219,3 +290,107 @@ def export_cells(cells: Cells, template_sheet: str, template_grid: Grid, used_co
     points = cevt_points(data)
     check_complete(table, points, f"{INPUT} -> {template_sheet}: ")
     return hardpoint_columns(table, points, comment, when, used_columns + 2)
+
+
+# --- design assistance: the Sensitivity sheet, Solve targets, Apply proposal --------------
+
+def _coordinates(data: InputData) -> tuple[list[str], dict[str, str], dict[str, float]]:
+    """Input's coordinates in its order ("hp3.x", ..., then the static camber and toe),
+    code -> name, and coordinate -> value as on Input."""
+    order = [f"{r.code}.{a}" for r in data.table.rows for a in "xyz"] + list(SETTING_PARAMETERS)
+    values = {f"{r.code}.{a}": v for r in data.table.rows for a, v in zip("xyz", r.xyz)}
+    values.update({k: float(data.settings[k]) for k in SETTING_PARAMETERS if k in data.settings})
+    return order, {r.code: r.name for r in data.table.rows}, values
+
+
+def sensitivity_outcome(cells: Cells, finished: datetime) -> tuple[SheetSpec, str]:
+    """Sensitivity: the Sensitivity sheet for Input's design (the tolerances typed on the
+    present sheet kept), and a one-line summary."""
+    data, design = input_design(cells)
+    typed = read_tolerances(cells.grids.get(SENSITIVITY_SHEET, []))
+    try:
+        res = engine.sensitivity(design, data.steer_mode)
+    except engine.DesignError as exc:
+        raise WorkbookError(f"{INPUT}: {exc}") from None
+    order, names, values = _coordinates(data)
+    tolerances = {c: typed.get(c, default_tolerance(c)) for c in res.coordinates}
+    sens = Sensitivity(res, order, names, values, tolerances, finished, design.side_name)
+    shown, _ = sensitivity_columns(sens)
+    rows, idle = listed(sens, shown)
+    summary = (f"sheet '{SENSITIVITY_SHEET}': {len(shown)} values x {len(rows)} coordinates"
+               + (f" ({len(idle)} more move nothing)" if idle else ""))
+    toe = next((c for c in shown if (c.of, c.key) == ("gains", "toe_deg")), None)
+    if toe is not None and toe.levers(order):
+        name, entry = toe.levers(order)[0]
+        summary += f"; strongest lever of the toe gain: {name} {entry:+.3g} deg/m per mm"
+    return sensitivity_spec(sens), summary + ("" if res.success else f"; INCOMPLETE: {res.message}")
+
+
+@dataclass(frozen=True)
+class ProposalOutcome:
+    """Solve targets: the proposal sheet, a summary and the engine's result."""
+
+    name: str
+    specs: list[SheetSpec]
+    summary: str
+    result: engine.TargetResult
+
+
+def targets_outcome(comment: str, cells: Cells, finished: datetime) -> ProposalOutcome:
+    """Solve targets: the targets and free coordinates of the Targets sheet for Input's
+    design; a new proposal sheet. Input is not changed."""
+    cell_text(comment, "comment")
+    data, design = input_design(cells)
+    targets, free, options = read_problem(cells.grid(TARGETS_SHEET), design)
+    try:
+        res = engine.solve_targets(design, targets, free, options)
+        runs = (engine.vertical(design).to_dict(), engine.vertical(res.design).to_dict())
+    except engine.DesignError as exc:
+        raise WorkbookError(f"{TARGETS_SHEET}: {exc}") from None
+    name = proposal_name(finished, cells.names)
+    _, names, _ = _coordinates(data)
+    proposal = Proposal(name, comment, finished, data.frame, design.side_name, res, free,
+                        {r.code: r.xyz for r in data.table.rows}, names, setting_rows(data, data.steer_mode, design), runs)
+    summary = f"proposal '{name}': {'met' if res.success else 'NOT MET'} - {res.message}; {headline(proposal)}"
+    return ProposalOutcome(name, [proposal_spec(proposal)], summary, res)
+
+
+def latest_proposal(cells: Cells) -> str:
+    """The last proposal sheet of the workbook (sheet order); WorkbookError if there is none."""
+    for name in reversed(cells.names):
+        if find_marker(cells.grids[name], PROPOSAL_HARDPOINTS):
+            return name
+    raise WorkbookError("no proposal sheet in this workbook yet: click Solve targets (suskin targets TOOL) first")
+
+
+def apply_cells(name: str, cells: Cells) -> tuple[str, dict[tuple[int, int], float], list[str]]:
+    """Apply proposal: (the proposal sheet, (row, col) -> value of every Input cell that
+    changes, the changes in words "hp14 z 271.5 -> 277.632") for the proposal ``name``
+    (blank: the last one): its coordinates and static settings. Only differing cells
+    are written."""
+    name = name.strip() or latest_proposal(cells)
+    sheet = next((n for n in cells.names if n.strip().casefold() == name.casefold()), name)
+    proposal = read_proposal(sheet, cells.grids.get(sheet))
+    grid = cells.grid(INPUT)
+    data = read_input(grid)
+    if data.frame != proposal.frame:
+        raise WorkbookError(f"{INPUT}: the frame is {data.frame}, proposal '{sheet}' is in {proposal.frame}: set "
+                            f"the frame back to {proposal.frame}, or solve the targets again")
+    rows = {r.code: r for r in data.table.rows}
+    missing = [code for code in proposal.hardpoints if code not in rows]
+    if missing:
+        raise WorkbookError(f"{INPUT}: hardpoint {', '.join(missing)} of proposal '{sheet}' is not on Input")
+    writes, changes = {}, []
+    for code, xyz in proposal.hardpoints.items():
+        row = rows[code]
+        for axis, col, old, new in zip("xyz", data.table.xyz_cols, row.xyz, xyz):
+            if new != old:
+                writes[(row.row, col)] = new
+                changes.append(f"{code} {axis} {old:g} -> {new:.6g}")
+    raw = raw_settings(grid)
+    for key, new in proposal.settings.items():
+        old, ref = data.settings[key], raw[key][1]
+        if new != old:
+            writes[parse_cell(ref)] = new
+            changes.append(f"{key} {old:g} -> {new:.6g}")
+    return sheet, writes, changes

@@ -4,8 +4,13 @@
     suskin read TEMPLATE TOOL
     suskin vertical TOOL [--comment TEXT]
     suskin steering TOOL [--comment TEXT] [--steer-mode ground|thesis]
-    suskin plot TOOL [--figure vertical|steering] [--runs NAME ...] [--delete]
+    suskin roll TOOL [--comment TEXT]
+    suskin map TOOL [--comment TEXT]
+    suskin plot TOOL [--figure vertical|steering|roll|map] [--runs NAME ...] [--delete]
     suskin export TOOL TEMPLATE [--comment TEXT]
+    suskin sensitivity TOOL
+    suskin targets TOOL [--comment TEXT]
+    suskin apply TOOL RUN
     suskin solve DESIGN.json --analysis vertical|steering|roll|map|sensitivity [--steer-mode ...] --json
     suskin solve DESIGN.json --targets TARGETS.json --json
 
@@ -47,10 +52,11 @@ def _run_summary(run: commands.RunResult) -> str:
 
 def _cmd_run(args) -> None:
     start = time.perf_counter()
-    numbers = iter(range(1, 6))  # read, vertical, steering, figures, save
+    total = 3 + len(commands.RUN_ORDER)      # read, every run, figures, save
+    numbers = iter(range(1, total + 1))
 
     def progress(step: str) -> None:
-        _say(f"[{next(numbers)}/5] {step}")
+        _say(f"[{next(numbers)}/{total}] {step}")
 
     runs = commands.run_command(args.template, args.output, args.comment, args.steer_mode,
                                 progress)
@@ -73,6 +79,14 @@ def _cmd_steering(args) -> None:
     _say(_run_summary(commands.steering_command(args.tool, args.comment, args.steer_mode)))
 
 
+def _cmd_roll(args) -> None:
+    _say(_run_summary(commands.roll_command(args.tool, args.comment)))
+
+
+def _cmd_map(args) -> None:
+    _say(_run_summary(commands.map_command(args.tool, args.comment)))
+
+
 def _cmd_plot(args) -> None:
     runs = [] if args.delete else args.runs
     plotted = commands.plot_command(args.tool, runs, [args.figure] if args.figure else None)
@@ -85,6 +99,21 @@ def _cmd_export(args) -> None:
     done = commands.export_command(args.tool, args.template, args.comment)
     _say(f"exported {done.rows} hardpoints to '{done.sheet}' columns {done.first_column}.. "
          f"of {done.path}")
+
+
+def _cmd_sensitivity(args) -> None:
+    _say("sensitivity: " + commands.sensitivity_command(args.tool))
+
+
+def _cmd_targets(args) -> None:
+    outcome = commands.targets_command(args.tool, args.comment)
+    _say(f"targets: {outcome.summary}. Input unchanged: suskin apply {args.tool} '{outcome.name}' copies it")
+
+
+def _cmd_apply(args) -> None:
+    name, changes = commands.apply_command(args.tool, args.run)
+    _say(f"apply: proposal '{name}' into Input: " + ("; ".join(changes) if changes else
+                                                     "nothing to change, Input already holds it"))
 
 
 def _solve_summary(analysis, res) -> str:
@@ -137,7 +166,7 @@ def build_parser() -> argparse.ArgumentParser:
                        help="ground: contact centre held at ground height; thesis: the "
                             "thesis's constraint set (default: Input's steer_mode, ground)")
 
-    p = sub.add_parser("run", help="read + vertical + steering + figures into a new workbook")
+    p = sub.add_parser("run", help="read + vertical + steering + roll + map + figures into a new workbook")
     p.add_argument("template", nargs="?", type=Path,
                    help="CEVT template (default: the bundled synthetic example)")
     p.add_argument("-o", "--output", type=Path, required=True, help="results workbook (.xlsx)")
@@ -151,7 +180,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_read)
 
     for name, func, help_text in (("vertical", _cmd_vertical, "vertical (wheel travel) run"),
-                                  ("steering", _cmd_steering, "steering (rack travel) run")):
+                                  ("steering", _cmd_steering, "steering (rack travel) run"),
+                                  ("roll", _cmd_roll, "roll (both wheels, opposite travel) run"),
+                                  ("map", _cmd_map, "bump-steer map (wheel travel x rack positions)")):
         p = sub.add_parser(name, help=help_text + " of Input's design onto a new run sheet")
         p.add_argument("tool", type=Path)
         comment(p)
@@ -164,9 +195,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--runs", nargs="+", metavar="NAME",
                    help="plot exactly these runs (sets the Plot flags), e.g. '13 05 01 v'")
     p.add_argument("--figure", choices=tuple(FIGURE_KINDS),
-                   help="redraw only this figure sheet (default: both, or those listing --runs)")
+                   help="redraw only this figure sheet (default: all, or those listing --runs)")
     p.add_argument("--delete", action="store_true",
-                   help="clear the Plot flags and figures (of --figure, else of both)")
+                   help="clear the Plot flags and figures (of --figure, else of all)")
     p.set_defaults(func=_cmd_plot)
 
     p = sub.add_parser("export", help="Input hardpoints into the template's next free columns")
@@ -174,6 +205,22 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("template", type=Path)
     comment(p)
     p.set_defaults(func=_cmd_export)
+
+    p = sub.add_parser("sensitivity", help="the Sensitivity sheet: d(characteristic, gain)/d(coordinate) "
+                                           "of Input's design, tolerance spread")
+    p.add_argument("tool", type=Path)
+    p.set_defaults(func=_cmd_sensitivity)
+
+    p = sub.add_parser("targets", help="solve the Targets sheet for Input's design onto a new proposal sheet "
+                                       "(Input is not changed)")
+    p.add_argument("tool", type=Path)
+    comment(p)
+    p.set_defaults(func=_cmd_targets)
+
+    p = sub.add_parser("apply", help="copy a proposal sheet's hardpoints into Input")
+    p.add_argument("tool", type=Path)
+    p.add_argument("run", help="the proposal sheet, e.g. '13 05 01 t'")
+    p.set_defaults(func=_cmd_apply)
 
     p = sub.add_parser("solve", help="solve a design JSON file (no workbook)")
     p.add_argument("design", type=Path)

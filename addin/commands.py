@@ -4,9 +4,14 @@
 ``read_command``               template hardpoints -> Input (creates the tool file)
 ``vertical_command``           Input -> engine.vertical -> new run sheet
 ``steering_command``           Input -> engine.steering -> new run sheet
+``roll_command``               Input -> engine.roll (both wheels) -> new run sheet
+``map_command``                Input -> engine.bump_steer_map -> new run sheet
 ``plot_command``               flagged (or named) runs -> figure sheets
 ``export_command``             Input hardpoints -> template (lossless, addin.templateio.export)
-``run_command``                read + vertical + steering + plot into a new file
+``run_command``                read + vertical + steering + roll + map + plot into a new file
+``sensitivity_command``        Input -> engine.sensitivity -> the Sensitivity sheet
+``targets_command``            Targets + Input -> engine.solve_targets -> new proposal sheet
+``apply_command``              a proposal sheet's hardpoints -> Input (changed cells only)
 =============================  =================================================
 
 Every command holds the workbook's lock (``addin.safe_write``) while it loads the workbook,
@@ -31,7 +36,7 @@ import engine
 from addin import actions, safe_write
 from addin.errors import WorkbookError
 from addin.templateio.export import ExportResult, export_hardpoints
-from addin.sheets.figures import FIGURE_SHEETS, Figure, figure_spec, read_figure
+from addin.sheets.figures import FIGURE_SHEETS, read_figure
 from addin.sheets.render_openpyxl import render_sheet, restore_charts
 from addin.templateio.template import HardpointTable, not_readable, read_template, sheet_grid
 from addin.sheets.toolbook import INPUT, cover_spec, input_spec, raw_settings, read_input
@@ -41,6 +46,7 @@ EXAMPLE_TEMPLATE = TEMPLATES / "example_template.xlsx"
 TOOL_XLSM = TEMPLATES / "SuspensionKinematics.xlsm"   # built by python -m addin.build
 TOOL_SUFFIXES = (".xlsx", ".xlsm")
 STEER_MODES = tuple(engine.STEER_MODES)   # "ground", "thesis"
+RUN_ORDER = ("vertical", "steering", "roll", "map")     # the runs of ``suskin run``
 
 Progress = Callable[[str], None]
 
@@ -63,13 +69,12 @@ class RunResult:
 # --- workbook files -------------------------------------------------------------------
 
 def new_tool_workbook() -> Workbook:
-    """A fresh tool workbook: Cover, Input (default settings, no hardpoints), figures."""
+    """A fresh tool workbook: Cover, Input (default settings, no hardpoints), figures,
+    Sensitivity and Targets (``actions.blank_sheets``)."""
     wb = Workbook()
     wb.remove(wb.active)
-    render_sheet(wb, cover_spec())
-    render_sheet(wb, input_spec({}, []))
-    for kind in FIGURE_SHEETS:
-        render_sheet(wb, figure_spec(Figure(kind, [], [])))
+    for spec in [cover_spec(), input_spec({}, [])] + actions.blank_sheets():
+        render_sheet(wb, spec)
     return wb
 
 
@@ -120,9 +125,13 @@ def save_workbook(wb: Workbook, path: Path) -> None:
 # --- in-memory operations ---------------------------------------------------------------
 
 def apply_template(wb: Workbook, table: HardpointTable, source: str) -> None:
-    """Put a template's hardpoints into Input (redrawn), keeping the settings typed there."""
+    """Put a template's hardpoints into Input (redrawn), keeping the settings typed there;
+    a tool sheet the workbook lacks (one added in a later version) is added."""
     kept = {key: value for key, (value, _) in raw_settings(sheet_grid(wb[INPUT])).items()}
     render_sheet(wb, input_spec(kept, table.rows, source=source))
+    for spec in actions.blank_sheets():
+        if spec.name not in wb.sheetnames:
+            render_sheet(wb, spec)
 
 
 def snapshot(wb: Workbook) -> actions.Cells:
@@ -132,8 +141,8 @@ def snapshot(wb: Workbook) -> actions.Cells:
 
 def add_run(wb: Workbook, kind: str, comment: str = "", mode: str | None = None,
             clock: Callable[[], datetime] = datetime.now) -> RunResult:
-    """Solve Input's design (``kind`` vertical or steering), add its run sheet and list it
-    on its figure sheet - the same layouts as the Vertical/Steering buttons draw.
+    """Solve Input's design (``kind`` vertical, steering, roll or map), add its run sheet
+    and list it on its figure sheet - the same layouts as the buttons of that name draw.
     ``mode``: steering mode (default: Input's steer_mode setting)."""
     outcome = actions.run_outcome(kind, comment, snapshot(wb), clock(), mode)
     for spec in outcome.specs:
@@ -194,6 +203,18 @@ def steering_command(tool: Path, comment: str = "", mode: str | None = None,
     return _add_run_command(tool, "steering", comment, mode, clock)
 
 
+def roll_command(tool: Path, comment: str = "",
+                 clock: Callable[[], datetime] = datetime.now) -> RunResult:
+    """``suskin roll``: a roll run (both wheels, opposite travel) onto a new run sheet."""
+    return _add_run_command(tool, "roll", comment, "ground", clock)
+
+
+def map_command(tool: Path, comment: str = "",
+                clock: Callable[[], datetime] = datetime.now) -> RunResult:
+    """``suskin map``: a bump-steer map (wheel travel x rack positions) onto a new run sheet."""
+    return _add_run_command(tool, "map", comment, "ground", clock)
+
+
 def _add_run_command(tool: Path, kind: str, comment: str, mode: str,
                      clock: Callable[[], datetime]) -> RunResult:
     """Load, solve, add the run sheet, save - holding the tool's lock throughout, so a
@@ -224,10 +245,49 @@ def export_command(tool: Path, template: Path, comment: str = "",
     return export_hardpoints(Path(template), actions.cevt_points(data), comment, clock())
 
 
+def sensitivity_command(tool: Path, clock: Callable[[], datetime] = datetime.now) -> str:
+    """``suskin sensitivity``: the Sensitivity sheet for Input's design (its tolerances
+    kept); returns the summary line."""
+    with safe_write.locked(tool):
+        wb = load_tool_workbook(tool)
+        spec, summary = actions.sensitivity_outcome(snapshot(wb), clock())
+        render_sheet(wb, spec)
+        save_workbook(wb, tool)
+    return summary
+
+
+def targets_command(tool: Path, comment: str = "",
+                    clock: Callable[[], datetime] = datetime.now) -> actions.ProposalOutcome:
+    """``suskin targets``: solve the Targets sheet's problem for Input's design; a new
+    proposal sheet (Input stays as it is)."""
+    with safe_write.locked(tool):
+        wb = load_tool_workbook(tool)
+        outcome = actions.targets_outcome(comment, snapshot(wb), clock())
+        for spec in outcome.specs:
+            render_sheet(wb, spec)
+        save_workbook(wb, tool)
+    return outcome
+
+
+def apply_command(tool: Path, run: str) -> tuple[str, list[str]]:
+    """``suskin apply``: the proposal ``run``'s hardpoints (and static settings) into
+    Input, only the cells that change; returns (proposal, changes in words)."""
+    with safe_write.locked(tool):
+        wb = load_tool_workbook(tool)
+        name, writes, changes = actions.apply_cells(run, snapshot(wb))
+        ws = wb[INPUT]
+        for (row, col), value in writes.items():
+            ws.cell(row=row, column=col).value = value
+        if writes:
+            save_workbook(wb, tool)
+    return name, changes
+
+
 def run_command(template: Path | None, output: Path, comment: str = "",
                 mode: str | None = None, progress: Progress = _quiet,
                 clock: Callable[[], datetime] = datetime.now) -> list[RunResult]:
-    """``suskin run``: read + vertical + steering + figures into a new results workbook.
+    """``suskin run``: read + every run kind (vertical, steering, roll, map) + figures into a
+    new results workbook.
 
     Every input is checked before the first progress line: the output file, the
     template, the design and the comment; a bad one raises WorkbookError alone.
@@ -246,7 +306,7 @@ def run_command(template: Path | None, output: Path, comment: str = "",
     actions.check_run_input(comment, snapshot(wb))
     progress(f"read {len(table.rows)} hardpoints from {template.name}")
     runs = []
-    for kind in ("vertical", "steering"):
+    for kind in RUN_ORDER:
         progress(f"{kind} run")
         runs.append(add_run(wb, kind, comment, mode=mode, clock=clock))
     progress("figures")

@@ -176,8 +176,11 @@ def test_buttons_sit_where_the_sheet_specs_put_them_and_run_existing_macros(buil
     for b in build.tool_buttons():
         expected.setdefault(b.sheet, []).append((b.label, b.macro))
     assert buttons == expected
-    assert [label for label, _ in buttons["Input"]] == ["Read", "Vertical", "Steering", "Export"]
+    assert [label for label, _ in buttons["Input"]] == ["Read", "Vertical", "Steering", "Roll", "Map", "Export",
+                                                        "Sensitivity", "Solve targets"]
     assert [label for label, _ in buttons["Vertical figure"]] == ["Plot", "Delete"]
+    assert buttons["Sensitivity"] == [("Sensitivity", "SK_Sensitivity")]
+    assert buttons["Targets"] == [("Solve targets", "SK_Targets"), ("Apply proposal", "SK_Apply")]
     subs = public_subs(modules_of(built["xlsm"])["SuspensionButtons"])
     for sheet, items in buttons.items():
         for label, macro in items:
@@ -245,19 +248,26 @@ def test_each_button_sits_where_its_anchor_says_and_in_view_on_a_small_screen(bu
             assert top == pytest.approx(row_px(r0) + dy0) and top + height == pytest.approx(row_px(r1) + dy1)
             assert left + width <= 1300 and top + height <= 450, (sheet, left, top)
             checked += 1
-    assert checked == 4 + 2 + 2
+    assert checked == 8 + 2 * 4 + 1 + 2     # Input; Plot and Delete on the four figure sheets; Sensitivity, Targets
 
 
 def test_input_cells_carry_validation_and_the_input_style(built):
     ws = openpyxl.load_workbook(built["xlsm"])["Input"]
     rules = {str(r.sqref): r for r in ws.data_validations.dataValidation}
-    by_key = {ws.cell(row=r, column=4).value: f"B{r}" for r in range(7, 7 + 16)}
+    by_key = {ws.cell(row=r, column=4).value: f"B{r}" for r in range(7, 7 + 22)}
     assert rules[by_key["frame"]].type == "list" and rules[by_key["frame"]].formula1 == '"cevt,iso"'
     assert rules[by_key["steer_mode"]].formula1 == '"ground,thesis"'
     steps = rules[by_key["steps"]]
     assert (steps.type, steps.operator, steps.formula1, steps.formula2) == ("whole", "between", "1", "1000")
     assert rules[by_key["brake_front_fraction"]].formula2 == "1" and rules[by_key["steps"]].allow_blank
     assert ws[by_key["steps"]].style == "Input" and ws["A7"].style != "Input"
+    assert rules[by_key["travel_at"]].formula1 == '"wheel_centre,contact_patch"'     # a drop-down
+    roll = rules[by_key["roll_deg"]]
+    assert (roll.type, roll.formula1, roll.formula2) == ("decimal", "0", "15")
+    assert rules[by_key["roll_steps"]].type == "whole" and rules[by_key["tyre_width_mm"]].allow_blank
+    assert by_key["map_rack_mm"] not in rules and ws[by_key["map_rack_mm"]].style == "Input"   # a list: free text
+    for key in ("travel_at", "roll_deg", "map_rack_mm", "rack_travel_per_rev_mm"):
+        assert ws[by_key[key]].comment is not None
 
 
 def test_ribbon_tab_controls_call_the_callback_with_tags_it_handles(built):
@@ -270,7 +280,8 @@ def test_ribbon_tab_controls_call_the_callback_with_tags_it_handles(built):
     tab = ribbon.find(f"{ns}ribbon/{ns}tabs/{ns}tab")
     assert tab.get("label") == "Suspension"
     controls = [e for e in tab.iter(ns + "button")]
-    assert [c.get("tag") for c in controls] == ["read", "export", "vertical", "steering", "plot", "delete"]
+    assert [c.get("tag") for c in controls] == ["read", "export", "vertical", "steering", "roll", "map",
+                                                "plot", "delete", "sensitivity", "targets", "apply"]
     vba = modules_of(built["xlam"])
     cases = dict(re.findall(r'Case "(\w+)": (\w+)', vba["SuspensionRibbon"]))
     buttons_subs = public_subs(vba["SuspensionButtons"])

@@ -10,9 +10,14 @@ Sub SK_RibbonAction(control As Object)
         Case "read": SK_Read
         Case "vertical": SK_Vertical
         Case "steering": SK_Steering
+        Case "roll": SK_Roll
+        Case "map": SK_Map
         Case "export": SK_Export
         Case "plot": SK_Plot
         Case "delete": SK_Delete
+        Case "sensitivity": SK_Sensitivity
+        Case "targets": SK_Targets
+        Case "apply": SK_Apply
         Case Else: MsgBox "Unknown ribbon command '" & control.Tag & "'.", vbCritical, "Suspension Kinematics"
     End Select
 End Sub
