@@ -17,7 +17,6 @@ Derived points (thesis appendix C, done exactly for either side), for every type
 * hp21 tyre contact point: hp9 + loaded radius along the wheel plane's lowest direction.
 and the type's own (MacPherson: hp46, 10 % of the way from hp44 towards hp7).
 """
-import json
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
@@ -25,6 +24,7 @@ import numpy as np
 
 from .errors import DesignError, finite_number, quoted
 from .frames import FRAMES, from_iso, to_iso
+from .inputs import MAX_COORDINATE_MM, check_design, read_json_file, shown
 from .mechanisms import DEFAULT as DEFAULT_SUSPENSION
 from .mechanisms import MECHANISMS
 from .rotation import norm
@@ -115,8 +115,13 @@ def lowest_direction(axis):
 
 def _point(code, value):
     if not isinstance(value, (list, tuple)) or len(value) != 3:
-        raise DesignError(f"hardpoint {code}: expected [x, y, z], got {value!r}")
-    return np.array([finite_number(v, f"hardpoint {code}: {axis} =") for axis, v in zip("xyz", value)])
+        raise DesignError(f"hardpoint {code}: expected [x, y, z], got {shown(value)}")
+    xyz = np.array([finite_number(v, f"hardpoint {code}: {axis} =") for axis, v in zip("xyz", value)])
+    far = np.flatnonzero(np.abs(xyz) > MAX_COORDINATE_MM)
+    if far.size:
+        raise DesignError(f"hardpoint {code}: {'xyz'[far[0]]} = {xyz[far[0]]:g} is beyond "
+                          f"+-{MAX_COORDINATE_MM:g} mm (10 m from the origin)")
+    return xyz
 
 
 def derive_points(p, s, side, mech):
@@ -131,16 +136,10 @@ def derive_points(p, s, side, mech):
 
 def read_json(source, what):
     """The parsed JSON of a path (str or Path), or ``source`` itself (a dict, ...);
-    DesignError "<what> file ... does not exist / is not readable JSON"."""
+    DesignError "<what> file ... <what is wrong>" (engine.inputs.read_json_file)."""
     if not isinstance(source, (str, Path)):
         return source
-    path = Path(source)
-    try:
-        return json.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise DesignError(f"{what} file {path} does not exist") from None
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as exc:
-        raise DesignError(f"{what} file {path} is not readable JSON: {exc}") from None
+    return read_json_file(source, what)
 
 
 def load_design(source):
@@ -153,19 +152,18 @@ def load_design(source):
     Raises DesignError naming the hardpoint or setting at fault.
     """
     raw = read_json(source, "design")
-    if not isinstance(raw, dict):
-        raise DesignError("a design must be a table with 'hardpoints' and 'settings'")
-    frame = str(raw.get("frame", "iso")).lower()
+    suspension = raw.get("suspension", DEFAULT_SUSPENSION) if isinstance(raw, dict) else None
+    mech = MECHANISMS.get(suspension) if isinstance(suspension, str) else None
+    check_design(raw, mech.DERIVED_CODES if mech else (), mech.ALIASES if mech else {})
+    frame = raw.get("frame", "iso").lower()
     if frame not in FRAMES:
-        raise DesignError(f"frame {raw.get('frame')!r} is not one of {', '.join(FRAMES)}")
+        raise DesignError(f"frame {shown(raw.get('frame'))} is not one of {', '.join(FRAMES)}")
     hps = raw.get("hardpoints")
-    if not isinstance(hps, dict) or not hps:
+    if not hps:
         raise DesignError("the design has no 'hardpoints' table")
-    suspension = raw.get("suspension", DEFAULT_SUSPENSION)
-    if suspension not in MECHANISMS:
-        raise DesignError(f"suspension {suspension!r} is not one of {', '.join(MECHANISMS)}")
-    mech = MECHANISMS[suspension]
-    settings = settings_from_dict(raw.get("settings", {}))
+    if mech is None:
+        raise DesignError(f"suspension {shown(suspension)} is not one of {', '.join(MECHANISMS)}")
+    settings = settings_from_dict(raw.get("settings") or {})
     hps = _codes(hps, mech)
     for code in mech.REQUIRED_CODES:
         if code not in hps or hps[code] is None:
@@ -183,7 +181,7 @@ def load_design(source):
     bodies = dict(fixed)
     for code, body in (raw.get("bodies") or {}).items():
         if body not in mech.BODIES:
-            raise DesignError(f"hardpoint {code}: body {body!r} is not one of {', '.join(mech.BODIES)}")
+            raise DesignError(f"hardpoint {code}: body {shown(body)} is not one of {', '.join(mech.BODIES)}")
         if code in fixed:
             raise DesignError(f"hardpoint {code}: its body is fixed by the mechanism ({fixed[code]})")
         bodies[code] = body

@@ -1,6 +1,9 @@
 """Results and their JSON form (the object `suskin solve --json` prints); the labels,
 units and signs of every key (CHARACTERISTICS, GAIN_UNITS, ROLL_GAINS / ROLL_GAIN_UNITS,
 STEERING_SUMMARY) and the charts each kind of run draws (RUN_CHARTS)."""
+import gc
+import math
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -138,19 +141,55 @@ RUN_CHARTS = {
 
 
 def _json(x):
-    """Floats for JSON: NaN/inf become None."""
-    if isinstance(x, np.ndarray):
-        return [_json(v) for v in x.tolist()]
-    if isinstance(x, list):
-        return [_json(v) for v in x]
-    if isinstance(x, float) and not np.isfinite(x):
-        return None
-    return x
+    """An array (any shape) or a number as JSON values: nested lists of floats (or a
+    float), NaN/inf as None. Whole arrays at once (tolist), not value by value."""
+    a = np.asarray(x, dtype=float)
+    finite = np.isfinite(a)
+    if finite.all():
+        return a.tolist()
+    out = a.astype(object)
+    out[~finite] = None
+    return out.tolist()
+
+
+@contextmanager
+def _collector_paused():
+    """Python's cyclic garbage collector off while the JSON lists are built (tolist makes
+    thousands of small lists per result; the collector would keep rescanning them: 4x
+    slower for a batch's to_dict()). The lists hold no cycles; the previous state returns."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
+
+
+def _json_all(arrays):
+    """_json of each array, with one finiteness check for all of them together."""
+    arrays = [np.asarray(a, dtype=float) for a in arrays]
+    if not arrays:
+        return []
+    finite = np.isfinite(np.concatenate([a.ravel() for a in arrays]))
+    if finite.all():
+        with _collector_paused():
+            return [a.tolist() for a in arrays]
+    sizes = np.array([a.size for a in arrays])
+    filled = np.flatnonzero(sizes)
+    bad = np.zeros(len(arrays), int)
+    bad[filled] = np.add.reduceat(~finite, (np.cumsum(sizes) - sizes)[filled])
+    with _collector_paused():
+        return [_json(a) if n else a.tolist() for a, n in zip(arrays, bad)]
 
 
 def json_scalars(values):
     """A dict of floats / None for JSON (numpy scalars to float, NaN to None)."""
-    return {k: None if v is None else _json(float(v)) for k, v in values.items()}
+    out = {}
+    for k, v in values.items():
+        v = None if v is None else float(v)
+        out[k] = v if v is not None and math.isfinite(v) else None
+    return out
 
 
 class Outcome:
@@ -180,7 +219,10 @@ class SweepResult(Outcome):
     in the design's input frame. residual_mm: (n,). stopped: None or {"reason", "travel_mm"
     (or "rack_mm")}. mode: steering mode ("ground" | "thesis") or None. summary: the
     steering run's summary (STEERING_SUMMARY), {} for vertical. travel_at: where the
-    vertical run's travel is measured (setting travel_at), None for steering.
+    vertical run's travel is measured (setting travel_at), None for steering. poses:
+    vertical sweeps' knuckle poses at the solved steps, {"R": (n, 3, 3), "t": (n, 3)
+    (ISO, world = R p + t), "tau": (n, 6) d(w, t)/d travel, "rack_mm"}, for solving
+    nearby travels from them (engine.vertical_near); not part of to_dict().
     """
     analysis: str
     travel: np.ndarray
@@ -193,6 +235,7 @@ class SweepResult(Outcome):
     mode: str | None = None
     summary: dict = field(default_factory=dict)
     travel_at: str | None = None
+    poses: dict | None = field(default=None, repr=False)
 
     @property
     def travel_key(self):
@@ -205,12 +248,15 @@ class SweepResult(Outcome):
             out["steer_mode"] = self.mode
         if self.travel_at:
             out["travel_at"] = self.travel_at
-        out[self.travel_key] = _json(self.travel)
-        out["characteristics"] = {k: _json(v) for k, v in self.characteristics.items()}
+        chars, points = list(self.characteristics), list(self.points)
+        values = _json_all([self.travel, self.residual_mm, *self.characteristics.values(),
+                            *self.points.values()])
+        out[self.travel_key] = values[0]
+        out["characteristics"] = dict(zip(chars, values[2:2 + len(chars)]))
         out["gains"] = json_scalars(self.gains)
         if self.summary:
             out["summary"] = json_scalars(self.summary)
-        out["points"] = {k: _json(v) for k, v in self.points.items()}
-        out["residual_mm"] = _json(self.residual_mm)
+        out["points"] = dict(zip(points, values[2 + len(chars):]))
+        out["residual_mm"] = values[1]
         out.update(self._outcome())
         return out

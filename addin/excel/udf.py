@@ -176,14 +176,16 @@ class Solved:
     characteristics: dict[str, np.ndarray]
     gains: dict[str, float | None]
     stopped: dict | None
+    sweep: engine.SweepResult | None = None
     between: dict[float, engine.SweepResult] = field(default_factory=dict)
     racks: np.ndarray | None = None
     mode: str = "ground"
 
     def at(self, travel: float) -> engine.SweepResult:
-        """The vertical solution at a wheel travel between the sweep's steps (solved once)."""
+        """The vertical solution at a wheel travel between the sweep's steps, solved once
+        from the nearest solved step's pose (engine.vertical_near: no second sweep)."""
         if travel not in self.between:
-            self.between[travel] = engine.vertical(self.design, travel_mm=[travel])
+            self.between[travel] = engine.vertical_near(self.design, self.sweep, [travel])
         return self.between[travel]
 
     def between_steps(self, x: float, rack: float | None = None) -> dict[str, float]:
@@ -229,7 +231,7 @@ def _solve(analysis: str, design: engine.Design, mode: str) -> Solved:
     if analysis == "vertical":
         res = engine.vertical(design)
         return Solved(analysis, design, np.asarray(res.travel, dtype=float), _characteristics(analysis, res),
-                      dict(res.gains), res.stopped, mode=mode)
+                      dict(res.gains), res.stopped, sweep=res, mode=mode)
     if analysis == "steering":
         res = engine.steering(design, mode=mode)
         return Solved(analysis, design, np.asarray(res.travel, dtype=float), _characteristics(analysis, res),
