@@ -7,6 +7,7 @@
     res = engine.roll(design)                       # opposite wheel travel, both wheels
     res = engine.bump_steer_map(design)             # wheel travel x rack positions
     res.to_dict()                                   # the JSON of `suskin solve --json`
+    engine.vertical_near(design, res, [12.5])       # more travels, solved from res's poses
     engine.sensitivity(design)                      # d(characteristic, gain)/d(hardpoint coordinate)
     engine.solve_targets(design, targets, free)     # move free coordinates to meet targets
 
@@ -31,11 +32,11 @@ from .results import (CHARACTERISTICS, GAIN_UNITS, MAP_KEYS, ROLL_GAIN_UNITS, RO
 from .roll import RollResult, roll
 from .sensitivity import SensitivityResult, ToleranceStack, sensitivity
 from .settings import Settings
-from .sweeps import STEER_MODES, batch_vertical, steering, sweep, vertical
+from .sweeps import STEER_MODES, batch_vertical, steering, sweep, vertical, vertical_near
 from .targets import TargetResult, solve_targets
 
 __all__ = ["CHARACTERISTICS", "Characteristic", "Design", "DesignError", "GAIN_UNITS", "MAP_KEYS", "MapResult",
            "ROLL_GAIN_UNITS", "ROLL_GAINS", "ROLL_KEYS", "RUN_CHARTS", "RollResult", "STEERING_KEYS",
            "STEERING_SUMMARY", "STEER_MODES", "SensitivityResult", "Settings", "SweepResult", "TargetResult",
            "ToleranceStack", "VERTICAL_KEYS", "batch_vertical", "bump_steer_map", "load_design", "roll",
-           "sensitivity", "solve_targets", "steering", "sweep", "vertical", "vertical_keys"]
+           "sensitivity", "solve_targets", "steering", "sweep", "vertical", "vertical_keys", "vertical_near"]

@@ -15,10 +15,12 @@ import numpy as np
 
 from . import characteristics as ch
 from . import steering_package as sp
-from .continuation import LaneLimits, solve_targets, tangent
+from .continuation import LaneLimits, distinct, solve_targets, tangent
 from .errors import DesignError
-from .mechanisms.base import arm_point
+from .inputs import shown
+from .mechanisms.base import HOLDS, arm_point
 from .results import ANTI_KEYS, GAIN_KEYS, GAIN_TRAVEL_MM, SweepResult, vertical_keys
+from .settings import MAX_RACK_TRAVEL_MM, MAX_TARGETS, MAX_TRAVEL_MM
 
 STEER_MODES = {"ground": "ground", "thesis": "ball_joint"}
 #: the driver (engine.mechanisms.base.HOLDS) for each value of the setting travel_at
@@ -43,70 +45,117 @@ def _limits(design):
     return LaneLimits(s.tolerance, s.max_iterations, s.max_time_s)
 
 
+class _Lanes:
+    """How one design's values of the swept parameter map onto its two lanes.
+
+    up / down: the lanes' targets (unique, outward from 0); side (k,): 0 up, 1 down,
+    -1 at the start (value 0); index (k,): the value's position in its lane.
+    """
+
+    def __init__(self, v):
+        self.up = distinct(v[v > 0])
+        below = distinct(v[v < 0])
+        self.down = below[::-1]
+        self.side = np.where(v > 0, 0, np.where(v < 0, 1, -1))
+        self.index = np.where(v > 0, np.searchsorted(self.up, v),
+                              np.where(v < 0, len(below) - 1 - np.searchsorted(below, v), 0))
+
+
+def _plan(values):
+    """_Lanes per design; designs with the same values share one (a batch's common grid)."""
+    seen = {}
+    return [seen.setdefault(v.tobytes(), _Lanes(v)) if v.size < 100000 else _Lanes(v) for v in values]
+
+
 class Solved:
     """Poses of designs at their values of the swept parameter, stacked design after design.
 
     R (m, 3, 3), t (m, 3), s (m,), ok (m,) solved mask, lane (m,) mechanism lane,
-    counts (per design), stops: per design (upper lane stop, lower lane stop).
+    tau (m, 6) tangents d(w, t)/ds, residual (m,) mm (NaN where not solved), start_tau
+    (designs, 6) the tangents at the start poses, counts (per design), stops: per design
+    (upper lane stop, lower lane stop).
     """
 
-    def __init__(self, mech, values, paths, starts):
+    def __init__(self, mech, values, paths, starts, plan=None):
         self.mech = mech
+        plan = plan or _plan(values)
+        n = len(values)
         self.counts = [len(v) for v in values]
+        self.offsets = np.concatenate(([0], np.cumsum(self.counts)))
         self.s = np.concatenate(values)
-        m = len(self.s)
-        self.R = np.full((m, 3, 3), np.nan)
-        self.t = np.full((m, 3), np.nan)
-        self.lane = np.repeat(2 * np.arange(len(values)), self.counts)
-        offset = 0
-        for i, v in enumerate(values):
-            rows = slice(offset, offset + len(v))
-            R, t = self.R[rows], self.t[rows]
-            at_start = v == 0
-            R[at_start] = np.eye(3) if starts is None else starts[i][0]
-            t[at_start] = 0.0 if starts is None else starts[i][1]
-            for path in paths[2 * i:2 * i + 2]:
-                if len(path.s):
-                    order = np.argsort(path.s)
-                    k = np.clip(np.searchsorted(path.s, v, sorter=order), 0, len(path.s) - 1)
-                    hit = path.s[order[k]] == v
-                    R[hit], t[hit] = path.R[order[k[hit]]], path.t[order[k[hit]]]
-            offset += len(v)
-        self.ok = np.isfinite(self.t[:, 0])
-        self.stops = [(paths[2 * i].stopped, paths[2 * i + 1].stopped) for i in range(len(values))]
+        design = np.repeat(np.arange(n), self.counts)
+        side = np.concatenate([p.side for p in plan])
+        index = np.concatenate([p.index for p in plan])
+        solved = np.array([len(p.s) for p in paths])
+        lane_start = np.concatenate(([0], np.cumsum(solved)))
+        lane = 2 * design + np.maximum(side, 0)
+        at_start = side < 0
+        # rows of the solved paths, then one start row per design
+        row = np.where(at_start, lane_start[-1] + design, lane_start[lane] + index)
+        self.ok = at_start | (index < solved[lane])
+        R0 = np.repeat(np.eye(3)[None], n, 0) if starts is None else np.array([st[0] for st in starts])
+        t0 = np.zeros((n, 3)) if starts is None else np.array([st[1] for st in starts])
+        self.start_tau = np.array([p.start_tau for p in paths[::2]])
+        parts = (([p.R for p in paths], R0), ([p.t for p in paths], t0), ([p.tau for p in paths], self.start_tau),
+                 ([p.residual for p in paths], np.array([p.start_residual for p in paths[::2]])))
+        R, t, tau, residual = (np.concatenate(rows + [first]) for rows, first in parts)
+        take = np.where(self.ok, row, 0)
+        unsolved = ~self.ok
+        self.R, self.t, self.tau, self.residual = R[take], t[take], tau[take], residual[take]
+        if unsolved.any():
+            for x in (self.R, self.t, self.tau, self.residual):
+                x[unsolved] = np.nan
+        self.lane = 2 * design
+        self._design = design
+        self.stops = [(paths[2 * i].stopped, paths[2 * i + 1].stopped) for i in range(n)]
 
     def filled(self):
         """(R, t) with unsolved rows replaced by the design pose (for vectorised maths)."""
+        if self.ok.all():
+            return self.R, self.t
         return (np.where(self.ok[:, None, None], self.R, np.eye(3)),
                 np.where(self.ok[:, None], self.t, 0.0))
 
+    def filled_tau(self):
+        """tau with unsolved rows replaced by their design's start tangent."""
+        if self.ok.all():
+            return self.tau
+        return np.where(self.ok[:, None], self.tau, self.start_tau[self._design])
+
+    def rows(self, i):
+        """The stacked rows of design i (a slice)."""
+        return slice(self.offsets[i], self.offsets[i + 1])
+
     def split(self, x):
         """Per-design pieces of a stacked array."""
-        ends = np.cumsum(self.counts)
-        return [x[e - c:e] for c, e in zip(self.counts, ends)]
+        return [x[self.offsets[i]:self.offsets[i + 1]] for i in range(len(self.counts))]
 
 
-def solve_poses(designs, hold, swept, values, fixed=None, starts=None):
+def solve_poses(designs, hold, swept, values, fixed=None, starts=None, exact_tangents=True):
     """Solve each design at each of its values of the swept parameter (outward from 0).
 
     values: list of 1-D arrays (per design). fixed: per design (hold_mm, rack_mm).
     starts: per design (R0, t0), the solved pose at s = 0 (default: design position).
+    exact_tangents: False when the results need no tangents beyond a branch check.
     """
     n = len(designs)
     fixed = fixed or [(0.0, 0.0)] * n
+    plan = _plan(values)
     lanes, targets = [], []
-    for d, v, f in zip(designs, values, fixed):
+    for d, p, v, f in zip(designs, plan, values, fixed):
         check_steered(d, v if swept == "rack" else f[1])
         lanes += [d, d]
-        targets += [np.unique(v[v > 0]), np.unique(v[v < 0])[::-1]]
+        targets += [p.up, p.down]
     mech = mechanism_type(designs).Mechanism(lanes, hold, swept, np.repeat([f[0] for f in fixed], 2),
                                              np.repeat([f[1] for f in fixed], 2))
     start = None
     if starts is not None:
         start = (np.repeat(np.array([s[0] for s in starts]), 2, axis=0),
                  np.repeat(np.array([s[1] for s in starts]), 2, axis=0), np.zeros(2 * n))
-    paths = solve_targets(mech, targets, [_limits(d) for d in lanes], start)
-    return Solved(mech, values, paths, starts)
+    limits = [_limits(d) for d in designs]
+    paths = solve_targets(mech, targets, [lim for lim in limits for _ in (0, 1)], start,
+                          exact_tangents=exact_tangents)
+    return Solved(mech, values, paths, starts, plan)
 
 
 def mechanism_type(designs):
@@ -137,27 +186,38 @@ def mechanism_points(designs, counts, R, t, rack):
     points stay; the type's carried points (e.g. a damper's lower end) move with the
     body each design puts them on (the knuckle, or an arm turning about its pivot axis);
     hp21 is the tyre contact centre: the lowest point of the wheel disc.
+    Returns (code -> points, outboard spin axes (m, 3), characteristics.Wheels).
     """
+    codes, block, axis, wheels = _mechanism_block(designs, counts, R, t, rack)
+    return {c: block[:, j] for j, c in enumerate(codes)}, axis, wheels
+
+
+def _mechanism_block(designs, counts, R, t, rack):
+    """mechanism_points as one array: (codes, points (m, len(codes), 3), axis, wheels)."""
     mech = mechanism_type(designs)
-    rows = lambda c: np.repeat(np.array([d.points_iso[c] for d in designs]), counts, 0)  # noqa: E731
-    out = {}
-    for code in mech.KNUCKLE_CODES:
-        out[code] = np.einsum("nij,nj->ni", R, rows(code)) + t
-    for code in mech.CHASSIS_CODES:
-        out[code] = rows(code)
-    out[mech.RACK_CODE] = rows(mech.RACK_CODE) + np.outer(rack, [0.0, 1.0, 0.0])
-    for code in mech.CARRIED_CODES:
-        body = np.repeat([d.bodies[code] for d in designs], counts)
-        out[code] = np.einsum("nij,nj->ni", R, rows(code)) + t
-        for arm, (front, rear, ball) in mech.ARMS.items():
-            on = body == arm
-            if on.any():
-                out[code][on] = arm_point(rows(front)[on], rows(rear)[on], rows(ball)[on], out[ball][on],
-                                          rows(code)[on])
+    turned = (*mech.KNUCKLE_CODES, *mech.CARRIED_CODES)
+    codes = (*turned, *mech.CHASSIS_CODES, mech.RACK_CODE)
+    design = np.array([[d.points_iso[c] for c in codes] for d in designs])  # (designs, k, 3)
+    rows = design if len(designs) == 1 else np.repeat(design, counts, axis=0)
+    m, nk = len(t), len(turned)
+    block = np.empty((m, len(codes) + 1, 3), np.result_type(rows, R, t))  # complex under a complex step
+    block[:, :nk] = rows[:, :nk] @ R.transpose(0, 2, 1) + t[:, None, :]
+    block[:, nk:-1] = rows[:, nk:]
+    block[:, -2, 1] += rack
+    if mech.CARRIED_CODES:   # those on an arm turn with it instead
+        full = np.broadcast_to(rows, (m,) + rows.shape[1:])
+        at = {c: j for j, c in enumerate(codes)}
+        for code in mech.CARRIED_CODES:
+            body = np.repeat([d.bodies[code] for d in designs], counts)
+            for arm, (front, rear, ball) in mech.ARMS.items():
+                on = body == arm
+                if on.any():
+                    block[on, at[code]] = arm_point(full[on, at[front]], full[on, at[rear]], full[on, at[ball]],
+                                                    block[on, at[ball]], full[on, at[code]])
     wheels = ch.Wheels.of(designs, counts)
     axis = np.einsum("nij,nj->ni", R, wheels.spin0)
-    out["hp21"] = ch.contact_point(wheels.radius, out["hp9"], axis)
-    return out, axis, wheels
+    block[:, -1] = ch.contact_point(wheels.radius, block[:, codes.index("hp9")], axis)
+    return (*codes, "hp21"), block, axis, wheels
 
 
 def other_points(design, R, t, rack):
@@ -184,9 +244,21 @@ def other_points(design, R, t, rack):
 
 
 def points_in_input_frame(design, core, R, t, rack, keep):
+    """code -> (k, 3) points in the design's input frame at the kept rows: the mechanism's
+    (core: code -> (m, 3), ISO) and the design's other points."""
     pts = dict(core)
     pts.update(other_points(design, R, t, rack))
     return {c: design.to_input_frame(p[keep]) for c, p in pts.items()}
+
+
+def _block_in_input_frame(design, codes, block, R, t, rack, keep):
+    """points_in_input_frame from the mechanism's points as one block (_mechanism_block)."""
+    kept = design.to_input_frame(block[keep])
+    pts = {c: kept[:, j] for j, c in enumerate(codes)}
+    if len(design.points_iso) > len(codes):
+        extra = other_points(design, R[keep], t[keep], rack[keep])
+        pts.update({c: design.to_input_frame(p) for c, p in extra.items()})
+    return pts
 
 
 def stop_info(key, upper, lower):
@@ -211,6 +283,38 @@ def _grid(lo, hi, steps):
     if not np.any(grid == 0.0):
         grid = np.insert(grid, np.searchsorted(grid, 0.0), 0.0)
     return grid
+
+
+def _finite(name, value, limit):
+    """A finite number given as ``name`` (mm) within +-limit, else DesignError."""
+    if isinstance(value, (bool, str)):
+        raise DesignError(f"{name}: {shown(value)} is not a number")
+    try:
+        x = float(value)
+    except (TypeError, ValueError, OverflowError):
+        raise DesignError(f"{name}: {shown(value)} is not a number") from None
+    if not np.isfinite(x) or abs(x) > limit:
+        raise DesignError(f"{name}: {shown(value)} is not a finite number within +-{limit:g} mm")
+    return x
+
+
+def _travels(name, values):
+    """Travels given as ``name``: a non-empty 1-D list of finite numbers (mm), else DesignError."""
+    if isinstance(values, (str, bytes, dict, bool)):
+        raise DesignError(f"{name}: expected a list of numbers (mm), got {shown(values)}")
+    try:
+        x = np.atleast_1d(np.asarray(values, dtype=float))
+    except (TypeError, ValueError, OverflowError):
+        raise DesignError(f"{name}: expected a list of numbers (mm), got {shown(values)}") from None
+    if x.ndim != 1 or not x.size:
+        raise DesignError(f"{name}: expected a non-empty list of numbers (mm)")
+    if x.size > MAX_TARGETS:
+        raise DesignError(f"{name}: {x.size} values, at most {MAX_TARGETS} are solved in one call")
+    bad = np.flatnonzero(~np.isfinite(x) | (np.abs(x) > MAX_TRAVEL_MM))
+    if bad.size:
+        raise DesignError(f"{name}[{bad[0]}] = {x[bad[0]]:g} is not a finite number within "
+                          f"+-{MAX_TRAVEL_MM:g} mm")
+    return x
 
 
 def _anti_pct(tan, fraction, s):
@@ -249,6 +353,7 @@ def batch_vertical(designs, rack_mm=0.0, travel_mm=None):
     designs = list(designs)
     if not designs:
         return []
+    rack_mm = _finite("rack_mm", rack_mm, MAX_RACK_TRAVEL_MM)
     hold = travel_hold(designs)
     starts = None
     if rack_mm:
@@ -256,40 +361,54 @@ def batch_vertical(designs, rack_mm=0.0, travel_mm=None):
         if not first.ok.all():
             raise DesignError(f"the rack cannot reach {rack_mm:g} mm at design height")
         starts = list(zip(first.R, first.t))
-    grids = [travel_grid(d.settings) if travel_mm is None
-             else np.atleast_1d(np.asarray(travel_mm, float)) for d in designs]
+    if travel_mm is None:
+        grids = [travel_grid(d.settings) for d in designs]
+    else:
+        grids = [_travels("travel_mm", travel_mm)] * len(designs)
     extra = np.array([-GAIN_TRAVEL_MM, 0.0, GAIN_TRAVEL_MM])
-    values = [np.r_[g, extra] for g in grids]
+    values = [np.concatenate((g, extra)) for g in grids]
     sol = solve_poses(designs, hold, "travel", values, fixed=[(0.0, rack_mm)] * len(designs),
                       starts=starts)
-    # every step of every design in one vectorised pass
+    return _vertical_results(designs, grids, sol, rack_mm, gains=True)
+
+
+def _vertical_results(designs, grids, sol, rack_mm, gains):
+    """SweepResults of vertical solves (sol: Solved, rows design after design; with
+    gains, each design's rows end with its solves at -10, 0 and +10 mm)."""
     R, t = sol.filled()
-    tau = tangent(sol.mech, R, t, sol.s, sol.lane)
-    residual = sol.mech.residual_mm(R, t, sol.s, sol.lane)
     rack = np.full(len(sol.s), float(rack_mm))
-    core, axis, wheels = mechanism_points(designs, sol.counts, R, t, rack)
-    chars = ch.vertical_characteristics(wheels, core, axis, t, tau)
-    parts = {"R": sol.split(R), "t": sol.split(t), "res": sol.split(residual), "ok": sol.split(sol.ok),
-             "rack": sol.split(rack)}
-    core_parts = {c: sol.split(p) for c, p in core.items()}
-    char_parts = {k: sol.split(v) for k, v in chars.items()}
+    codes, block, axis, wheels = _mechanism_block(designs, sol.counts, R, t, rack)
+    core = {c: block[:, j] for j, c in enumerate(codes)}
+    chars = ch.vertical_characteristics(wheels, core, axis, t, sol.filled_tau())
+    names = list(chars)
+    table = np.stack([chars[k] for k in names])          # (keys, m)
     results = []
     for i, (d, g) in enumerate(zip(designs, grids)):
+        rows = sol.rows(i)
         m = len(g)
-        ok = parts["ok"][i]
-        keep = np.flatnonzero(ok[:m])
+        ok = sol.ok[rows]
+        c = table[:, rows]
+        keep = np.flatnonzero(ok[:m]) if not ok.all() else np.arange(m)
         keys = vertical_keys(d)  # a front design batched with rear ones has no anti-squat
-        c = {k: v[i] for k, v in char_parts.items() if k in keys}
-        lo, mid, hi = m, m + 1, m + 2
-        gains = {k: (c[k][hi] - c[k][lo]) / (2 * GAIN_TRAVEL_MM) * 1000.0 if ok[lo] and ok[hi] else None
-                 for k in GAIN_KEYS if k in c}
-        gains.update(_anti_gains(d, {k: float(c[k][mid]) for k in ANTI_KEYS if k in c}))
-        points = points_in_input_frame(d, {k: v[i] for k, v in core_parts.items()}, parts["R"][i],
-                                        parts["t"][i], parts["rack"][i], keep)
-        results.append(SweepResult("vertical", g[keep], {k: v[keep] for k, v in c.items()}, gains, points,
-                                   parts["res"][i][keep], stop_info("travel_mm", *sol.stops[i]), d.frame,
-                                   travel_at=d.settings.travel_at))
+        picked = [j for j, k in enumerate(names) if k in keys]
+        c = c[picked]
+        values = _vertical_gains(d, [names[j] for j in picked], c, ok, m) if gains else {}
+        points = _block_in_input_frame(d, codes, block[rows], R[rows], t[rows], rack[rows], keep)
+        poses = {"R": R[rows][keep], "t": t[rows][keep], "tau": sol.tau[rows][keep], "rack_mm": float(rack_mm)}
+        results.append(SweepResult("vertical", g[keep], dict(zip((names[j] for j in picked), c[:, keep])), values, points,
+                                   sol.residual[rows][keep], stop_info("travel_mm", *sol.stops[i]), d.frame,
+                                   travel_at=d.settings.travel_at, poses=poses))
     return results
+
+
+def _vertical_gains(d, names, c, ok, m):
+    """The value table of one design: c (keys ``names``, rows), rows m, m+1, m+2 at -10,
+    0 and +10 mm: the secant gains and the anti values at design (_anti_gains)."""
+    lo, mid, hi = m, m + 1, m + 2
+    secant = (c[:, hi] - c[:, lo]) * (1000.0 / (2 * GAIN_TRAVEL_MM))
+    gains = {k: float(secant[names.index(k)]) if ok[lo] and ok[hi] else None for k in GAIN_KEYS if k in names}
+    gains.update(_anti_gains(d, {k: float(c[names.index(k), mid]) for k in ANTI_KEYS if k in names}))
+    return gains
 
 
 def vertical(design, rack_mm=0.0, travel_mm=None):
@@ -305,6 +424,55 @@ def vertical(design, rack_mm=0.0, travel_mm=None):
     return batch_vertical([design], rack_mm, travel_mm)[0]
 
 
+def vertical_near(design, sweep, travel_mm):
+    """The vertical solution at wheel travels travel_mm (mm, any order), each solved from
+    the nearest solved step of ``sweep`` (a vertical SweepResult of this design): a few
+    Newton iterations from a close pose instead of a whole sweep. Same numbers as
+    vertical(design, rack_mm, travel_mm); no gains. A travel that cannot be reached
+    from its nearest step is left out (stopped says so).
+    """
+    if getattr(sweep, "analysis", None) != "vertical" or sweep.poses is None:
+        raise DesignError("vertical_near needs a vertical sweep result (engine.vertical) to start from")
+    x = _travels("travel_mm", travel_mm)
+    solved = np.asarray(sweep.travel, float)
+    if not solved.size:
+        raise DesignError("the sweep solved no step to start from")
+    near = np.abs(x[:, None] - solved[None, :]).argmin(1)
+    poses = sweep.poses
+    mech = mechanism_type([design]).Mechanism([design] * len(x), travel_hold([design]), "travel", 0.0,
+                                              poses["rack_mm"])
+    paths = solve_targets(mech, [x[i:i + 1] for i in range(len(x))], [_limits(design)] * len(x),
+                          (poses["R"][near], poses["t"][near], solved[near], poses["tau"][near]))
+    out = _vertical_results([design], [x], _OneTargetLanes(mech, x, paths), poses["rack_mm"], gains=False)[0]
+    stop = next((p.stopped for p in paths if p.stopped), None)
+    if stop is not None:
+        out.stopped = {"reason": f"{stop['reason']} (from the step at {stop['s']:g} mm)",
+                       "travel_mm": stop["s"]}
+    return out
+
+
+class _OneTargetLanes(Solved):
+    """Solved for one design whose every lane holds one target (vertical_near)."""
+
+    def __init__(self, mech, x, paths):
+        self.mech = mech
+        self.counts = [len(x)]
+        self.offsets = np.array([0, len(x)])
+        self.s = x
+        self.ok = np.array([len(p.s) == 1 for p in paths])
+        nan = np.full((1, 6), np.nan)
+        pick = lambda attr, blank: np.concatenate([getattr(p, attr) if len(p.s) else blank  # noqa: E731
+                                                   for p in paths])
+        self.R = pick("R", np.full((1, 3, 3), np.nan))
+        self.t = pick("t", nan[:, :3])
+        self.tau = pick("tau", nan)
+        self.residual = pick("residual", nan[:, 0])
+        self.lane = np.arange(len(x))
+        self._design = np.zeros(len(x), int)
+        self.start_tau = np.array([p.start_tau for p in paths[:1]])
+        self.stops = [(None, None)]
+
+
 def steering(design, mode="ground"):
     """Steering sweep over rack travel -T..+T (``steps`` intervals, plus rack 0); mode
     "ground" (contact centre held at ground height) or "thesis" (ball-joint z held, as
@@ -313,34 +481,34 @@ def steering(design, mode="ground"):
     The summary holds the steering package (engine.results.STEERING_SUMMARY): the rack
     gain at centre (exact, from the mechanism's tangent at the design position), the
     overall steering ratio (with rack_travel_per_rev_mm) and the lock values."""
-    if mode not in STEER_MODES:
-        raise DesignError(f"steering mode {mode!r} is not one of {', '.join(STEER_MODES)}")
+    if not isinstance(mode, str) or mode not in STEER_MODES:
+        raise DesignError(f"steering mode {shown(mode)} is not one of {', '.join(STEER_MODES)}")
     check_steered(design)
     s = design.settings
     rack = _grid(-s.rack_travel_mm, s.rack_travel_mm, s.steps)
-    sol = solve_poses([design], STEER_MODES[mode], "rack", [rack])
+    sol = solve_poses([design], STEER_MODES[mode], "rack", [rack], exact_tangents=False)
     ok = sol.ok
     # unsolved rows stay NaN so the mirrored wheel's missing steps show as NaN too
-    core, axis, wheels = mechanism_points([design], [len(rack)], sol.R, sol.t, rack)
-    chars = ch.steering_characteristics(wheels, core, axis)
-    R, t = sol.filled()
-    residual = sol.mech.residual_mm(R, t, rack, sol.lane)
+    codes, block, axis, wheels = _mechanism_block([design], [len(rack)], sol.R, sol.t, rack)
+    chars = ch.steering_characteristics(wheels, {c: block[:, j] for j, c in enumerate(codes)}, axis)
     keep = np.flatnonzero(ok)
     chars = {k: v[keep] for k, v in chars.items()}
-    summary = sp.summary(rack[keep], chars, s.rack_travel_mm, rack_gain_deg_per_mm(sol.mech, wheels),
-                         s.rack_travel_per_rev_mm)
+    summary = sp.summary(rack[keep], chars, s.rack_travel_mm,
+                         rack_gain_deg_per_mm(sol.mech, wheels, sol.start_tau[:1]), s.rack_travel_per_rev_mm)
     return SweepResult("steering", rack[keep], chars, {},
-                       points_in_input_frame(design, core, sol.R, sol.t, rack, keep), residual[keep],
-                       stop_info("rack_mm", *sol.stops[0]), design.frame, mode, summary)
+                       _block_in_input_frame(design, codes, block, sol.R, sol.t, rack, keep),
+                       sol.residual[keep], stop_info("rack_mm", *sol.stops[0]), design.frame, mode, summary)
 
 
-def rack_gain_deg_per_mm(mech, wheels):
+def rack_gain_deg_per_mm(mech, wheels, tau=None):
     """Mean steer per mm of rack at straight ahead (deg/mm, + steers left), exact.
 
     mech: a rack-swept mechanism whose lane 0 is the design; the right wheel at rack r is
     the left one mirrored at -r, so both wheels' steer rates at centre equal lane 0's.
+    tau: lane 0's tangent (1, 6) at the design position, if already known.
     """
-    tau = tangent(mech, np.eye(3)[None], np.zeros((1, 3)), np.zeros(1), np.zeros(1, int))
+    if tau is None:
+        tau = tangent(mech, np.eye(3)[None], np.zeros((1, 3)), np.zeros(1), np.zeros(1, int))
     return float(np.degrees(ch.heading_rate(wheels.spin0[:1], tau[:, :3]))[0])
 
 
@@ -352,8 +520,12 @@ def sweep(design, travel_mm=0.0, rack_mm=0.0, hold="wheel_centre"):
     point's height change. Returns a SweepResult with the solved points and the pose
     characteristics (camber, toe, track, wc_x, kpi, caster).
     """
-    travel = np.atleast_1d(np.asarray(travel_mm, float))
-    rack = np.atleast_1d(np.asarray(rack_mm, float))
+    if hold not in HOLDS:
+        raise DesignError(f"sweep: hold {shown(hold)} is not one of {', '.join(HOLDS)}")
+    travel = _travels("travel_mm", travel_mm)
+    rack = _travels("rack_mm", rack_mm)
+    if np.abs(rack).max() > MAX_RACK_TRAVEL_MM:
+        raise DesignError(f"rack_mm: beyond the limit of +-{MAX_RACK_TRAVEL_MM:g} mm")
     if travel.size > 1 and rack.size > 1:
         raise DesignError("sweep: give an array for only one of travel_mm and rack_mm")
     swept_rack = rack.size > 1 or (travel[0] == 0 and rack[0] != 0)
@@ -369,11 +541,10 @@ def sweep(design, travel_mm=0.0, rack_mm=0.0, hold="wheel_centre"):
         raise DesignError(f"sweep: cannot reach the start (travel {travel[0]:g} mm, rack {rack[0]:g} mm)")
     sol = solve_poses([design], hold, swept, [values], fixed=[fixed], starts=[(first.R[0], first.t[0])])
     R, t = sol.filled()
-    core, axis, wheels = mechanism_points([design], [len(values)], R, t, racks)
-    chars = ch.pose_characteristics(wheels, core, axis)
-    residual = sol.mech.residual_mm(R, t, values, sol.lane)
+    codes, block, axis, wheels = _mechanism_block([design], [len(values)], R, t, racks)
+    chars = ch.pose_characteristics(wheels, {c: block[:, j] for j, c in enumerate(codes)}, axis)
     keep = np.flatnonzero(sol.ok)
     return SweepResult("steering" if swept_rack else "vertical", values[keep],
                        {k: v[keep] for k, v in chars.items()}, {},
-                       points_in_input_frame(design, core, R, t, racks, keep), residual[keep],
+                       _block_in_input_frame(design, codes, block, R, t, racks, keep), sol.residual[keep],
                        stop_info(key, *sol.stops[0]), design.frame)

@@ -29,6 +29,7 @@ from openpyxl.drawing.spreadsheet_drawing import AnchorMarker, TwoCellAnchor
 from openpyxl.drawing.text import CharacterProperties, Paragraph, ParagraphProperties, RegularTextRun
 from openpyxl.formatting.rule import ColorScaleRule
 from openpyxl.styles import Alignment, Border, Font, PatternFill, Side
+from openpyxl.utils.cell import range_boundaries
 from openpyxl.workbook import Workbook
 from openpyxl.worksheet.datavalidation import DataValidation
 from openpyxl.worksheet.worksheet import Worksheet
@@ -73,11 +74,16 @@ def render_sheet(wb: Workbook, spec: SheetSpec) -> Worksheet:
     ws.sheet_properties.codeName = code_name
     ws.sheet_format.defaultRowHeight = 15
     ws.sheet_format.customHeight = True
-    write_blocks(ws, spec.blocks)
+    written = write_blocks(ws, spec.blocks)
     for ref, fmt in spec.number_formats.items():
-        for row in ws[ref] if ":" in ref else ((ws[ref],),):
-            for c in row:
-                c.number_format = fmt
+        # only the cells written: formatting a range's blank cells would create (and save)
+        # thousands of empty cells on a run sheet
+        first_col, first_row, last_col, last_row = range_boundaries(ref)
+        for r in range(first_row, last_row + 1):
+            for col in range(first_col, last_col + 1):
+                c = written.get((r, col))
+                if c is not None:
+                    c.number_format = fmt
     for ref, text in spec.notes.items():
         note = Comment(text, "suskin")
         note.width, note.height = 320, 110
@@ -97,14 +103,23 @@ def render_sheet(wb: Workbook, spec: SheetSpec) -> Worksheet:
     return ws
 
 
-def write_blocks(ws: Worksheet, blocks: list[Block]) -> None:
-    """Write cell values and styles of ``blocks``; strings are always text, never formulas."""
+def write_blocks(ws: Worksheet, blocks: list[Block]) -> dict:
+    """Write cell values and styles of ``blocks``; strings are always text, never formulas.
+
+    A blank of an unstyled block writes no cell (nothing to show; an existing cell there is
+    cleared). Returns (row, column) -> cell of the cells written.
+    """
+    written = {}
     for block in blocks:
         row0, col0 = parse_cell(block.anchor)
         for dr, values in enumerate(block.rows):
             for dc, value in enumerate(values):
-                c = ws.cell(row=row0 + dr, column=col0 + dc)
-                c.value = value
+                at = (row0 + dr, col0 + dc)
+                if value is None and block.style is None:
+                    if ws.max_row >= at[0] and ws.max_column >= at[1]:
+                        ws.cell(*at).value = None
+                    continue
+                c = written[at] = ws.cell(*at, value=value)
                 if isinstance(value, str) and value.startswith("="):
                     c.data_type = "s"
                 if block.style == "input":
@@ -117,6 +132,7 @@ def write_blocks(ws: Worksheet, blocks: list[Block]) -> None:
                     c.alignment = _WRAP
                 elif block.style == "note":
                     c.alignment = _INDENT
+    return written
 
 
 def _validation(rule: Validation) -> DataValidation:

@@ -29,7 +29,6 @@ import zipfile
 from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
-from xml.sax.saxutils import escape
 
 from addin import safe_write
 from addin.errors import WorkbookError
@@ -230,7 +229,7 @@ def _cells_xml(p: str, row: int, cells: list[tuple[int, str | float]]) -> str:
         ref = cell(row, col)
         if isinstance(value, str):
             out.append(f'<{p}c r="{ref}" t="inlineStr"><{p}is><{p}t xml:space="preserve">'
-                       f"{escape(value)}</{p}t></{p}is></{p}c>")
+                       f"{_escape(value)}</{p}t></{p}is></{p}c>")
         else:
             out.append(f'<{p}c r="{ref}"><{p}v>{value!r}</{p}v></{p}c>')
     return "".join(out)
@@ -266,6 +265,12 @@ def _write_zip(source: Path, tmp: Path, replaced: dict[str, bytes], sheet: str) 
 def _attr(tag: str, name: str) -> str:
     match = re.search(rf'\b{name}="([^"]*)"', tag)
     return match.group(1) if match else ""
+
+
+def _escape(text: str) -> str:
+    """XML text: &, < and > as entities (xml.sax.saxutils.escape, whose import pulls in
+    urllib, http and email - too slow for every click that imports this module)."""
+    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
 
 
 def _unescape(text: str) -> str:
