@@ -201,7 +201,8 @@ SETTINGS = (
             "Optional: rack positions of the bump-steer map, mm, e.g. -82.6, -41.3, 0, 41.3, "
             "82.6 (at most 25, each within +-rack travel), in the frame of the hardpoints "
             "(cevt: + = rack to +Y, the vehicle's right; iso: + = to the left). Blank: -T, "
-            "-T/2, 0, T/2, T with T = rack travel.", required=False, racks=True),
+            "-T/2, 0, T/2, T with T = rack travel. A toe-link axle (steered = no) has the one "
+            "rack position 0.", required=False, racks=True),
     Setting("tyre_width_mm", "Tyre width", "mm", None,
             "Optional: tyre width, added to the kerb-to-kerb turning-circle diameter. "
             "Blank: the diameter is that of the tyre's centre plane.", required=False,
