@@ -17,6 +17,14 @@ worked example, zero bump steer by moving hp14 z): the Sensitivity sheet
 workbook holds it (targets.png) and the proposal Solve targets makes (proposal-1.png:
 the changes and tables, proposal-2.png: the curves before and after).
 
+The double wishbone, on the bundled rear example (templates/example_template_rear_dw.xlsx,
+SYNTHETIC): a vertical run as designed and one with the upper wishbone's rear pivot hp54
+15 mm higher, the Vertical figure comparing them, and on the front example (Chrono's generic
+set, BSD-3-Clause) a steering run:
+
+* docs/sheets/dw_figure_vertical.png, dw_input.png, dw_run_vertical-1.png / -2.png,
+  dw_front_run_steering-1.png / -2.png.
+
 Needs LibreOffice (soffice) and poppler-utils (pdftoppm, pdfinfo).
 
     python docs/make_figure_vertical.py
@@ -28,7 +36,7 @@ from pathlib import Path
 
 import openpyxl
 
-from addin.commands import (EXAMPLE_TEMPLATE, map_command, plot_command, read_command, roll_command,
+from addin.commands import (EXAMPLE_TEMPLATE, TEMPLATES, map_command, plot_command, read_command, roll_command,
                             sensitivity_command, steering_command, targets_command, vertical_command)
 from addin.sheets.libreoffice import render_sheet_png, render_sheet_pngs
 
@@ -58,6 +66,24 @@ def example_tool(folder: Path) -> tuple[Path, dict[str, str]]:
     runs = {"v1": first, "v2": second, "s1": steer, "r1": roll, "r2": roll2, "m1": bump_steer, "m2": bump_steer2}
     plot_command(tool, [run.name for run in runs.values()])
     return tool, {role: run.name for role, run in runs.items()}
+
+
+def double_wishbone_tools(folder: Path) -> tuple[Path, list[str], Path, str]:
+    """(rear tool, its vertical runs, front tool, its steering run): the DW scenario."""
+    rear = folder / "rear.xlsx"
+    read_command(TEMPLATES / "example_template_rear_dw.xlsx", rear)
+    first = vertical_command(rear, "as designed")
+    wb = openpyxl.load_workbook(rear)
+    ws = wb["Input"]
+    row = next(r for r in range(7, ws.max_row + 1) if ws.cell(row=r, column=7).value == "hp54")
+    ws.cell(row=row, column=11).value += 15.0          # hp54 Z (column K), mm
+    wb.save(rear)
+    second = vertical_command(rear)                    # comment: what changed
+    plot_command(rear, [first.name, second.name])
+    front = folder / "front.xlsx"
+    read_command(TEMPLATES / "example_template_front_dw.xlsx", front)
+    steer = steering_command(front, "Chrono generic, as designed")
+    return rear, [first.name, second.name], front, steer.name
 
 
 def design_tool(folder: Path) -> tuple[Path, str]:
@@ -91,6 +117,10 @@ def main() -> list[Path]:
         design, proposal = design_tool(Path(tmp))
         for sheet, stem in (("Sensitivity", "sensitivity"), ("Targets", "targets"), (proposal, "proposal")):
             made += sheet_pngs(design, sheet, stem)
+        rear, (_, dw2), front, steer = double_wishbone_tools(Path(tmp))
+        for sheet, stem in (("Input", "dw_input"), (dw2, "dw_run_vertical"), ("Vertical figure", "dw_figure_vertical")):
+            made += sheet_pngs(rear, sheet, stem)
+        made += sheet_pngs(front, steer, "dw_front_run_steering")
     return made
 
 

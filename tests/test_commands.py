@@ -158,7 +158,8 @@ def test_run_is_the_main_job(tmp_path, capsys):
     assert counts[m] == MAP_SERIES
     assert counts["Map figure"] == [1] * 10       # one chart per rack position (toe, camber), a line per run
     err = capsys.readouterr().err.splitlines()
-    assert err[:7] == ["[1/7] read 21 hardpoints from example_template.xlsx", "[2/7] vertical run",
+    assert err[:7] == ["[1/7] read 21 hardpoints from example_template.xlsx, sheet 'HP list Front MacP "
+                       "Current' (MacPherson strut, front axle)", "[2/7] vertical run",
                        "[3/7] steering run", "[4/7] roll run", "[5/7] map run", "[6/7] figures",
                        "[7/7] saving results.xlsx"]
     assert err[-1].startswith(f"done: 4 runs, figures plotted, {out} written in ")

@@ -447,7 +447,7 @@ def test_read_adds_the_design_sheets_to_an_older_tool_workbook(tmp_path):
     names = openpyxl.load_workbook(path, read_only=True).sheetnames
     assert names[-2:] == [SENSITIVITY, TARGETS]
     assert [s.name for s in actions.read_specs(read_template(TEMPLATE), commands.snapshot(wb), "t.xlsx")] == \
-        [INPUT, SENSITIVITY, TARGETS]
+        ["Cover", INPUT, SENSITIVITY, TARGETS]          # the Cover says what was read
 
 
 def test_only_solve_targets_imports_scipy_optimize(tmp_path):

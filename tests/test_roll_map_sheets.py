@@ -77,7 +77,7 @@ def at_design(table, key):
 
 def test_roll_sheet_name_result_and_table(tool):
     ws = tool["09 00 00 r"]
-    assert ws["A1"].value == "Roll run 09 00 00 r"
+    assert ws["A1"].value == "Roll run 09 00 00 r - MacPherson strut, front axle"
     assert ws["A3"].value.startswith("Complete: 21 steps over roll angle -3 .. 3 deg (0 = design).")
     table = table_of(tool, "09 00 00 r")
     assert table.kind == "roll" and table.keys[0] == "roll_deg" and table.x_range == (-3.0, 3.0)

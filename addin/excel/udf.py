@@ -8,11 +8,16 @@ Input sheet lays them out:
   column is read too) or bare rows of four cells ``code, x, y, z``. Codes are ``hp<n>``;
   rows without a code are skipped.
 * ``settings``: rows holding a setting key (``bump_mm``, ``frame``, ...) and its value
-  in the second column of the range: ``Input!A6:D28`` (label, value, unit, key) or
+  in the second column of the range: ``Input!A6:D34`` (label, value, unit, key) or
   two-column ``key, value`` rows. The hardpoint frame is the ``frame`` setting
   (default ``cevt``, as in the CEVT template); ``map_rack_mm`` is read in that frame
   and the settings added after the first release (``travel_at``, ``roll_deg``, ...)
-  may be left out of the range (their defaults apply).
+  may be left out of the range (their defaults apply). The suspension type and its
+  options are settings of the range too - ``suspension`` (default ``macpherson``),
+  ``axle``, ``steered``, ``damper_on``, ``spring_on``, as on Input - so a double wishbone
+  needs a range that holds at least its ``suspension`` row (Input's whole settings table,
+  ``Input!A6:D34``, holds them all); a double wishbone's hardpoints with a MacPherson's
+  settings are refused with that advice.
 * ``analysis``: ``vertical`` (blank), ``steering``, ``roll`` or ``map``; the x of
   SK_CHAR is the wheel travel (vertical, map: mm, + bump), the rack travel (steering,
   mm) or the roll angle (roll, deg, + the body's left side up); the map also takes the
@@ -43,8 +48,12 @@ import xlwings as xw
 
 import engine
 from engine.errors import finite_number, quoted
+from engine.mechanisms import MECHANISMS
+from addin.errors import WorkbookError
 from addin.sheets.kinds import X_KEYS, quantity
-from addin.sheets.toolbook import ADDED_LATER, FRAMES, SETTINGS, STEER_MODES, rack_positions_iso
+from addin.sheets.toolbook import (ADDED_LATER, FRAMES, SETTINGS, SETTINGS_ROW, STEER_MODES, design_keys,
+                                   rack_positions_iso)
+from addin.templateio.template import DESIGN_KEYS
 
 CACHE_SIZE = 64
 ANALYSES = ("vertical", "steering", "roll", "map")
@@ -53,8 +62,11 @@ _CODE = re.compile(r"^\s*(hp\d+)\s*$", re.IGNORECASE)
 _AXIS = re.compile(r"^\s*([xyz])(\s*\[.*\])?\s*$", re.IGNORECASE)
 _SETTINGS = {s.key: s for s in SETTINGS}
 _SETTING_KEYS = set(_SETTINGS)
+_NOT_ENGINE = {s.key for s in SETTINGS if not s.engine}
 #: settings a range must hold (those added later may be left out: their defaults apply)
 _REQUIRED_SETTINGS = [s.key for s in SETTINGS if s.required and s.engine and s.key not in ADDED_LATER]
+#: Input's whole settings table, as the advice for a range without the type's rows names it
+_INPUT_SETTINGS = f"Input!A{SETTINGS_ROW}:D{SETTINGS_ROW + len(SETTINGS)}"
 
 
 class UdfInputError(ValueError):
@@ -118,8 +130,9 @@ def parse_hardpoints(values) -> tuple[dict[str, list[float]], dict[str, str]]:
     return points, bodies
 
 
-def parse_settings(values) -> tuple[str, dict[str, float | int], str]:
-    """(frame, settings for the engine, steering mode) from a settings range."""
+def parse_settings(values) -> tuple[str, dict[str, float | int], str, dict]:
+    """(frame, settings for the engine, steering mode, the design's type keys: suspension,
+    axle, steered and the type's options) from a settings range."""
     raw: dict[str, object] = {}
     for row in _rows(values):
         key = next((v.strip() for v in row if isinstance(v, str) and v.strip() in _SETTING_KEYS), None)
@@ -131,12 +144,18 @@ def parse_settings(values) -> tuple[str, dict[str, float | int], str]:
     mode = str(raw.pop("steer_mode", None) or "ground").strip().lower()
     if mode not in STEER_MODES:
         raise UdfInputError(f"steer_mode: {quoted(mode)} is not one of {', '.join(STEER_MODES)}")
+    try:
+        design = design_keys({key: (raw[key], f"setting {key}") for key in DESIGN_KEYS if key in raw})
+    except WorkbookError as error:
+        raise UdfInputError(str(error)) from None
     missing = [key for key in _REQUIRED_SETTINGS if key not in raw]
     if missing:
         raise UdfInputError(f"settings: {', '.join(missing)} not in the range")
     settings: dict[str, float | int | str | tuple] = {}
     racks = {}
     for key, value in raw.items():
+        if key in _NOT_ENGINE:
+            continue
         if value is None or isinstance(value, str) and not value.strip():
             if key in _REQUIRED_SETTINGS:
                 raise UdfInputError(f"setting {key} is empty")
@@ -154,7 +173,17 @@ def parse_settings(values) -> tuple[str, dict[str, float | int], str]:
             settings[key] = int(number) if setting.whole and number == int(number) else number
     for key, value in racks.items():    # typed in the frame of the hardpoints, as on Input
         settings[key] = rack_positions_iso(value, frame, settings.get("rack_travel_mm"), f"setting {key}")
-    return frame, settings, mode
+    return frame, settings, mode, design
+
+
+def _check_type(points: dict, design: dict) -> None:
+    """Refuse hardpoints of another suspension type than the settings give, with advice."""
+    own = set(MECHANISMS[design["suspension"]].REQUIRED_CODES)
+    for name, mech in MECHANISMS.items():
+        if name != design["suspension"] and set(mech.REQUIRED_CODES) <= set(points) and not own <= set(points):
+            raise UdfInputError(f"the hardpoints are a {name}'s but the settings give suspension "
+                                f"{design['suspension']}: include Input's suspension rows in the settings "
+                                f"range ({_INPUT_SETTINGS})")
 
 
 # --- solving, with the cache ----------------------------------------------------------
@@ -256,8 +285,9 @@ def _frozen(values) -> tuple:
 def design_of(hardpoints, settings) -> tuple[engine.Design, str]:
     """(the engine's design, the steering mode) of a hardpoint range and a settings range."""
     points, bodies = parse_hardpoints(hardpoints)
-    frame, values, mode = parse_settings(settings)
-    design = {"frame": frame, "hardpoints": points, "settings": values}
+    frame, values, mode, kind = parse_settings(settings)
+    _check_type(points, kind)
+    design = {"frame": frame, **kind, "hardpoints": points, "settings": values}
     if bodies:
         design["bodies"] = bodies
     return engine.load_design(design), mode

@@ -158,7 +158,8 @@ def chart_specs(sheet: str, kind: str, tables: list[tuple[DataTable, int, int]],
     """Charts of ``kind`` for ``tables`` (each with its marker row/col) on ``sheet``.
 
     One chart per graph of the kind (or of ``graphs``: a figure sheet's) that has a
-    line; each table adds one line per key of the graph (no tables: no charts).
+    line, placed in the grid one after the other (a graph none of the tables has leaves
+    no gap); each table adds one line per key of the graph (no tables: no charts).
     ``gains`` (a run sheet's): the title's second line gives the value at design and the
     gain. ``always_legend``: show the legend even for a single line (figure sheets, so a
     single plotted run is still named); else only when a chart has several lines.
@@ -167,7 +168,7 @@ def chart_specs(sheet: str, kind: str, tables: list[tuple[DataTable, int, int]],
     frame = tables[0][0].frame if tables else "iso"
     specs = []
     drawn = split_graphs(run_kind.graphs if graphs is None else graphs, [t for t, _, _ in tables])
-    for index, graph in enumerate(drawn):
+    for graph in drawn:
         series = []
         for table, row, col in tables:
             first, last = row + 3, row + 2 + max(len(table.rows), 1)
@@ -196,7 +197,7 @@ def chart_specs(sheet: str, kind: str, tables: list[tuple[DataTable, int, int]],
         if gains is not None and len(data) == 1:
             line = design_line(graph, data[0], gains, run_kind.gain_per)
             title = f"{title}\n{line}" if line else title
-        anchor, end = grid.anchor(*heading, index)
+        anchor, end = grid.anchor(*heading, len(specs))
         specs.append(ChartSpec(title, x_axis, y_axis, anchor, end, series,
                                show_legend=len(series) > 1 or (always_legend and bool(series)),
                                design_x=design_x))
