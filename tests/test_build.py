@@ -145,9 +145,10 @@ def test_every_module_extracted_by_olevba_equals_its_source(built, kind, ours):
     sheets = sheets_of(built[kind])
     documents = ["ThisWorkbook"] + [f"Sheet{i + 1}" for i in range(len(sheets))]
     assert set(extracted) == set(documents) | {"xlwings", "Dictionary"} | set(ours)
-    # our modules: the .bas files, byte for byte apart from line endings
+    # our modules: the .bas files (the add-in's UDF wrappers for an add-in, see
+    # test_excel_wiring), byte for byte apart from line endings
     for name in ours:
-        assert lf(extracted[name]) == lf((VBA_DIR / f"{name}.bas").read_text(encoding="cp1252")), name
+        assert lf(extracted[name]) == lf(build.our_module(name, kind).source), name
     # xlwings's standalone module, as installed
     assert lf(extracted["xlwings"]) == lf((XLWINGS_DIR / "xlwings.bas").read_text(encoding="cp1252"))
     # the class: every line of the exported .cls after its VERSION/BEGIN/END header

@@ -77,9 +77,16 @@ def xlwings_modules() -> list[vbaproject.Module]:
             vbaproject.class_module((package / "addin" / "Dictionary.cls").read_text(encoding="cp1252"))]
 
 
-def our_module(name: str) -> vbaproject.Module:
-    """The module ``addin/vba/<name>.bas``."""
-    return vbaproject.standard_module((VBA_DIR / f"{name}.bas").read_text(encoding="cp1252"))
+def our_module(name: str, kind: str = "xlsm") -> vbaproject.Module:
+    """The module ``addin/build/vba/<name>.bas`` for a workbook of ``kind`` ("xlsm"/"xlam").
+
+    The UDF wrappers are written for the tool workbook (``ThisWorkbook``); in the add-in
+    they pass ``ActiveWorkbook`` instead, as xlwings's generator writes them for an .xlam.
+    """
+    source = (VBA_DIR / f"{name}.bas").read_text(encoding="cp1252")
+    if name == "xlwings_udfs" and kind == "xlam":
+        source = source.replace(", ThisWorkbook, Application.Caller)", ", ActiveWorkbook, Application.Caller)")
+    return vbaproject.standard_module(source)
 
 
 def ribbon_xml() -> str:
@@ -117,11 +124,11 @@ def _with_config_sheet(wb: Workbook) -> bytes:
     return out.getvalue()
 
 
-def _vba_project(xlsx: bytes, names: tuple[str, ...]) -> tuple[bytes, list[vbaproject.Module]]:
+def _vba_project(xlsx: bytes, names: tuple[str, ...], kind: str) -> tuple[bytes, list[vbaproject.Module]]:
     modules = [vbaproject.document_module(xlsm.WORKBOOK_CODE_NAME, vbaproject.WORKBOOK_BASE)]
     modules += [vbaproject.document_module(xlsm.sheet_code_name(i), vbaproject.WORKSHEET_BASE)
                 for i, _ in enumerate(xlsm.sheet_names(xlsx))]
-    modules += xlwings_modules() + [our_module(name) for name in names]
+    modules += xlwings_modules() + [our_module(name, kind) for name in names]
     return vbaproject.build_vba_project(PROJECT_NAME, modules), modules
 
 
@@ -135,7 +142,7 @@ def tool_buttons() -> list[xlsm.FormButton]:
 def build_xlsm() -> bytes:
     """The tool workbook with buttons, VBA and UDF wrappers."""
     xlsx = _with_config_sheet(commands.new_tool_workbook())
-    project, modules = _vba_project(xlsx, XLSM_MODULES)
+    project, modules = _vba_project(xlsx, XLSM_MODULES, "xlsm")
     buttons = tool_buttons()
     _check_macros([b.macro for b in buttons], modules, "button")
     return xlsm.package(xlsx, project, "xlsm", buttons)
@@ -146,7 +153,7 @@ def build_xlam() -> bytes:
     wb = Workbook()
     wb.remove(wb.active)
     xlsx = _with_config_sheet(wb)
-    project, modules = _vba_project(xlsx, XLAM_MODULES)
+    project, modules = _vba_project(xlsx, XLAM_MODULES, "xlam")
     ribbon = ribbon_xml()
     _check_macros([macro for macro, _ in ribbon_actions(ribbon)], modules, "ribbon control")
     return xlsm.package(xlsx, project, "xlam", ribbon_xml=ribbon)
