@@ -144,22 +144,17 @@ def settings_from_dict(raw):
     return s
 
 
-def _at_most(name, value, limit, unit):
+def _at_most(name, value, limit, unit, prefix="setting "):
     if value > limit:
-        raise DesignError(f"setting {name}: {value:g} is more than the limit of {limit:g}{unit}")
+        raise DesignError(f"{prefix}{name}: {value:g} is more than the limit of {limit:g}{unit}")
 
 
 def _check(s):
-    if s.steps < 1:
-        raise DesignError(f"setting steps: {s.steps} must be at least 1")
-    _at_most("steps", s.steps, MAX_STEPS, "")
+    check_steering(s.rack_travel_mm, s.steps, "setting ")
     if s.bump_mm <= s.rebound_mm:
         raise DesignError(f"setting bump_mm ({s.bump_mm:g}) must be greater than rebound_mm ({s.rebound_mm:g})")
     _at_most("bump_mm", abs(s.bump_mm), MAX_TRAVEL_MM, " mm (either way)")
     _at_most("rebound_mm", abs(s.rebound_mm), MAX_TRAVEL_MM, " mm (either way)")
-    if s.rack_travel_mm < 0:
-        raise DesignError(f"setting rack_travel_mm: {s.rack_travel_mm:g} must not be negative")
-    _at_most("rack_travel_mm", s.rack_travel_mm, MAX_RACK_TRAVEL_MM, " mm")
     if s.tyre_loaded_radius_mm <= 0:
         raise DesignError(f"setting tyre_loaded_radius_mm: {s.tyre_loaded_radius_mm:g} must be greater than 0")
     _at_most("tyre_loaded_radius_mm", s.tyre_loaded_radius_mm, MAX_TYRE_RADIUS_MM, " mm")
@@ -194,6 +189,23 @@ def _check(s):
             raise DesignError(f"setting {name}: {v:g} must be greater than 0")
     if s.map_rack_mm is not None:
         check_racks(s.map_rack_mm, s.rack_travel_mm, "setting map_rack_mm")
+
+
+def check_steering(rack_travel_mm, steps, prefix=""):
+    """(rack_travel_mm, steps) as float and int, or DesignError naming ``prefix`` + the
+    name (1 <= steps <= MAX_STEPS, a whole number; 0 <= rack_travel_mm <=
+    MAX_RACK_TRAVEL_MM): the sweep range of the steering run (and the vertical run's steps)."""
+    n = finite_number(steps, f"{prefix}steps:")
+    if n != int(n):
+        raise DesignError(f"{prefix}steps: {quoted(steps)} is not a whole number")
+    if n < 1:
+        raise DesignError(f"{prefix}steps: {n:g} must be at least 1")
+    _at_most("steps", n, MAX_STEPS, "", prefix)
+    travel = finite_number(rack_travel_mm, f"{prefix}rack_travel_mm:")
+    if travel < 0:
+        raise DesignError(f"{prefix}rack_travel_mm: {travel:g} must not be negative")
+    _at_most("rack_travel_mm", travel, MAX_RACK_TRAVEL_MM, " mm", prefix)
+    return travel, int(n)
 
 
 def check_roll(roll_deg, roll_steps, prefix=""):

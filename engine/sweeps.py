@@ -20,7 +20,7 @@ from .errors import DesignError
 from .inputs import shown
 from .mechanisms.base import HOLDS, arm_point
 from .results import ANTI_KEYS, GAIN_KEYS, GAIN_TRAVEL_MM, SweepResult, vertical_keys
-from .settings import MAX_RACK_TRAVEL_MM, MAX_TARGETS, MAX_TRAVEL_MM
+from .settings import MAX_RACK_TRAVEL_MM, MAX_TARGETS, MAX_TRAVEL_MM, check_steering
 
 STEER_MODES = {"ground": "ground", "thesis": "ball_joint"}
 #: the driver (engine.mechanisms.base.HOLDS) for each value of the setting travel_at
@@ -473,11 +473,14 @@ class _OneTargetLanes(Solved):
         self.stops = [(None, None)]
 
 
-def steering(design, mode="ground"):
+def steering(design, mode="ground", rack_travel_mm=None, steps=None):
     """Steering sweep over rack travel -T..+T (``steps`` intervals, plus rack 0); mode
     "ground" (contact centre held at ground height) or "thesis" (ball-joint z held, as
     the thesis did).
 
+    rack_travel_mm, steps: the range T (mm) and its intervals instead of the settings
+    rack_travel_mm / steps (DesignError when out of range, as for the settings); the
+    lock values are then those at +-T.
     The summary holds the steering package (engine.results.STEERING_SUMMARY): the rack
     gain at centre (exact, from the mechanism's tangent at the design position), the
     overall steering ratio (with rack_travel_per_rev_mm) and the lock values."""
@@ -485,7 +488,9 @@ def steering(design, mode="ground"):
         raise DesignError(f"steering mode {shown(mode)} is not one of {', '.join(STEER_MODES)}")
     check_steered(design)
     s = design.settings
-    rack = _grid(-s.rack_travel_mm, s.rack_travel_mm, s.steps)
+    travel, n = check_steering(s.rack_travel_mm if rack_travel_mm is None else rack_travel_mm,
+                               s.steps if steps is None else steps)
+    rack = _grid(-travel, travel, n)
     sol = solve_poses([design], STEER_MODES[mode], "rack", [rack], exact_tangents=False)
     ok = sol.ok
     # unsolved rows stay NaN so the mirrored wheel's missing steps show as NaN too
@@ -493,7 +498,7 @@ def steering(design, mode="ground"):
     chars = ch.steering_characteristics(wheels, {c: block[:, j] for j, c in enumerate(codes)}, axis)
     keep = np.flatnonzero(ok)
     chars = {k: v[keep] for k, v in chars.items()}
-    summary = sp.summary(rack[keep], chars, s.rack_travel_mm,
+    summary = sp.summary(rack[keep], chars, travel,
                          rack_gain_deg_per_mm(sol.mech, wheels, sol.start_tau[:1]), s.rack_travel_per_rev_mm)
     return SweepResult("steering", rack[keep], chars, {},
                        _block_in_input_frame(design, codes, block, sol.R, sol.t, rack, keep),

@@ -165,3 +165,27 @@ def test_vertical_run_has_the_new_static_characteristics(standin_raw):
     assert np.all(c["trail_mm"] > 0) and np.all(c["mechanical_trail_mm"] > 0)
     assert np.all(c["kingpin_offset_wc_mm"] > 0)
     assert engine.CHARACTERISTICS["trail_mm"].label == "Caster offset at ground"
+
+
+def test_steering_range_arguments_override_the_settings(standin_raw):
+    """engine.steering(rack_travel_mm=, steps=) sweeps -T..+T in `steps` intervals without
+    rebuilding the design, so the settings' map racks (beyond T) are no obstacle; the
+    poses are those of the general sweep, the locks those at +-T; bad ranges are refused
+    as the settings are (review item 1)."""
+    standin_raw["settings"]["map_rack_mm"] = [-40.0, 0.0, 40.0]
+    design = engine.load_design(standin_raw)
+    res = engine.steering(design, rack_travel_mm=12.345, steps=1)
+    assert res.travel.tolist() == [-12.345, 0.0, 12.345]
+    held = engine.sweep(design, rack_mm=np.array([12.345]), hold="ground")
+    for key in ("camber_deg", "toe_deg", "kpi_deg"):
+        assert res.characteristics[key][2] == pytest.approx(held.characteristics[key][0], abs=1e-9)
+    assert {res.summary["left_lock_rack_mm"], res.summary["right_lock_rack_mm"]} == {-12.345, 12.345}
+    full = engine.steering(design)
+    assert res.summary["rack_gain_deg_per_mm"] == pytest.approx(full.summary["rack_gain_deg_per_mm"], rel=1e-12)
+    for kwargs, message in (({"rack_travel_mm": -1.0}, "rack_travel_mm: -1 must not be negative"),
+                            ({"rack_travel_mm": 600.0}, "rack_travel_mm: 600 is more than the limit of 500 mm"),
+                            ({"steps": 0}, "steps: 0 must be at least 1"),
+                            ({"steps": 2.5}, "steps: 2.5 is not a whole number"),
+                            ({"rack_travel_mm": "abc"}, "rack_travel_mm: 'abc' is not a number")):
+        with pytest.raises(engine.DesignError, match=message):
+            engine.steering(design, **kwargs)

@@ -234,6 +234,21 @@ def test_steering_values_at_and_between_steps(ranges, design):
         assert char(key, 10.0) == pytest.approx(float(held.characteristics[key][0]), abs=1e-9)
 
 
+def test_steering_between_steps_with_map_rack_positions_set(ranges, design):
+    """Between steps of a steering run whose settings set map_rack_mm beyond the point's
+    rack travel: solved over that rack travel without rebuilding the design (review item 1:
+    it gave "#VALUE! setting map_rack_mm: 40 mm is beyond the rack travel")."""
+    hardpoints, settings = ranges
+    racks = _with(settings, "map_rack_mm", 1, "-40, 0, 40")
+    value = udf.SK_CHAR(hardpoints, racks, "toe_deg", 12.345, "steering")
+    held = engine.sweep(design, rack_mm=np.array([-12.345]), hold="ground")     # CEVT +12.345 = ISO -12.345
+    assert value == pytest.approx(float(held.characteristics["toe_deg"][0]), abs=1e-9)
+    thesis = _with(racks, "steer_mode", 1, "thesis")
+    held = engine.sweep(design, rack_mm=np.array([-12.345]), hold="ball_joint")
+    assert udf.SK_CHAR(hardpoints, thesis, "toe_deg", 12.345, "steering") == \
+        pytest.approx(float(held.characteristics["toe_deg"][0]), abs=1e-9)
+
+
 def test_map_values_at_and_between_grid_points(ranges, design):
     hardpoints, settings = ranges
     res = engine.bump_steer_map(design)

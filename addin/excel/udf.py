@@ -236,10 +236,8 @@ def _solve_at(sweep: Solved, x: float, rack: float | None) -> dict[str, float]:
     if sweep.analysis == "roll":
         res = engine.roll(sweep.design, roll_deg=abs(x), steps=1)
         xs = np.asarray(res.roll_deg)
-    else:   # steering: the same design with the rack travel |x|, one step each way
-        design = sweep.design.to_dict()
-        narrow = {**design, "settings": {**design["settings"], "rack_travel_mm": abs(x), "steps": 1}}
-        res = engine.steering(engine.load_design(narrow), mode=sweep.mode)
+    else:   # steering: over the rack travel |x|, one step each way
+        res = engine.steering(sweep.design, mode=sweep.mode, rack_travel_mm=abs(x), steps=1)
         xs = np.asarray(res.travel)
     row = np.flatnonzero(np.isclose(xs, x, rtol=0, atol=1e-9))
     chars = _characteristics(sweep.analysis, res)
