@@ -208,7 +208,7 @@ def read_command(template: Path, tool: Path, sheet: str | None = None) -> Hardpo
 def vertical_command(tool: Path, comment: str = "",
                      clock: Callable[[], datetime] = datetime.now) -> RunResult:
     """``suskin vertical``: a vertical run of Input's design onto a new run sheet."""
-    return _add_run_command(tool, "vertical", comment, "ground", clock)
+    return _add_run_command(tool, "vertical", comment, None, clock)
 
 
 def steering_command(tool: Path, comment: str = "", mode: str | None = None,
@@ -221,19 +221,20 @@ def steering_command(tool: Path, comment: str = "", mode: str | None = None,
 def roll_command(tool: Path, comment: str = "",
                  clock: Callable[[], datetime] = datetime.now) -> RunResult:
     """``suskin roll``: a roll run (both wheels, opposite travel) onto a new run sheet."""
-    return _add_run_command(tool, "roll", comment, "ground", clock)
+    return _add_run_command(tool, "roll", comment, None, clock)
 
 
 def map_command(tool: Path, comment: str = "",
                 clock: Callable[[], datetime] = datetime.now) -> RunResult:
     """``suskin map``: a bump-steer map (wheel travel x rack positions) onto a new run sheet."""
-    return _add_run_command(tool, "map", comment, "ground", clock)
+    return _add_run_command(tool, "map", comment, None, clock)
 
 
-def _add_run_command(tool: Path, kind: str, comment: str, mode: str,
+def _add_run_command(tool: Path, kind: str, comment: str, mode: str | None,
                      clock: Callable[[], datetime]) -> RunResult:
     """Load, solve, add the run sheet, save - holding the tool's lock throughout, so a
-    concurrent command's run is read back in and both runs are kept."""
+    concurrent command's run is read back in and both runs are kept. ``mode``: the
+    steering mode (None: Input's steer_mode, as the buttons take it and record it)."""
     with safe_write.locked(tool):
         wb = load_tool_workbook(tool)
         result = add_run(wb, kind, comment, mode=mode, clock=clock)

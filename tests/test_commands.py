@@ -439,3 +439,22 @@ def test_rack_positions_are_typed_in_the_frame_of_input(tool):
     assert next(r[r.index("map_rack_mm") + 2] for r in grid if "map_rack_mm" in r) == "-50, 10"
     data = read_input(sheet_grid(openpyxl.load_workbook(tool)[INPUT]))
     assert data.settings["map_rack_mm"] == (50.0, -10.0) and data.typed["map_rack_mm"] == "-50, 10"
+
+
+def test_headless_runs_record_inputs_steer_mode_as_the_buttons_do(tool):
+    """suskin vertical / roll / map write Input's steer_mode on the run sheet, as the Excel
+    buttons (mode None: Input's) do, so alternating them adds no false change to the
+    default comment (review item 2: they wrote "ground" whatever Input said)."""
+    from addin.sheets.runsheet import read_run_inputs
+    wb = openpyxl.load_workbook(tool)
+    row = next(r for r in range(7, 40) if wb[INPUT].cell(row=r, column=4).value == "steer_mode")
+    wb[INPUT].cell(row=row, column=2).value = "thesis"
+    commands.add_run(wb, "vertical")                       # the button's path: mode None
+    wb.save(tool)
+    for command in ("vertical", "roll", "map"):
+        assert main([command, str(tool)]) == 0
+    wb = openpyxl.load_workbook(tool)
+    sheets = run_sheets(tool)
+    assert len(sheets) == 4
+    assert [read_run_inputs(sheet_grid(wb[s]))[0]["steer_mode"] for s in sheets] == ["thesis"] * 4
+    assert wb[sheets[1]]["A2"].value.endswith("Comment: no change")      # vertical after the button's vertical
