@@ -16,12 +16,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import characteristics as ch
-from .errors import DesignError, finite_number
+from .inputs import travels
 from .results import MAP_KEYS, Outcome, _json
 from .settings import check_racks, rack_positions
 from .sweeps import mechanism_points, points_in_input_frame, solve_poses, stop_info, travel_grid, travel_hold
-
-MAX_TRAVELS = 1001
 
 
 @dataclass
@@ -55,13 +53,6 @@ class MapResult(Outcome):
         return out
 
 
-def _travels(values):
-    items = np.atleast_1d(np.asarray(values, dtype=object)).ravel()
-    if not 1 <= items.size <= MAX_TRAVELS:
-        raise DesignError(f"travel_mm: give from 1 to {MAX_TRAVELS} wheel travels (got {items.size})")
-    return np.array([finite_number(v, "travel_mm:") for v in items])
-
-
 def _stop(stops):
     """One stop for the map from (rack, stop dict) pairs."""
     stops = [(r, st) for r, st in stops if st]
@@ -79,7 +70,7 @@ def bump_steer_map(design, travel_mm=None, rack_mm=None):
     design that is not steered (toe link) has the one rack position 0 by default.
     """
     s = design.settings
-    travel = travel_grid(s) if travel_mm is None else _travels(travel_mm)
+    travel = travel_grid(s) if travel_mm is None else travels("travel_mm", travel_mm)
     default = s.map_racks if design.steered else (0.0,)
     racks = np.array(default if rack_mm is None else rack_positions(rack_mm, "rack_mm"))
     check_racks(racks, s.rack_travel_mm, "rack_mm" if rack_mm is not None else "setting map_rack_mm")

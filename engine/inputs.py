@@ -10,6 +10,10 @@ of every number (no integer or float too large to be a length, no derived point 
 Value rules (a setting's range, a coordinate's text) stay with the fields' own parsers
 (engine.settings, engine.errors.finite_number). Every refusal is a DesignError naming
 the file, key, hardpoint or setting.
+
+The engine functions' own number arguments (a sweep's ``travel_mm`` and ``rack_mm``, the
+map's travels, a curve target's travels) go through ``within`` and ``travels`` here: each
+value by the Numbers rule (engine.errors.finite_number), within a limit, at most so many.
 """
 import codecs
 import json
@@ -17,7 +21,10 @@ import math
 import reprlib
 from pathlib import Path
 
-from .errors import DesignError
+import numpy as np
+
+from .errors import DesignError, finite_number
+from .settings import MAX_TRAVEL_MM, MAX_TRAVELS
 
 MAX_FILE_BYTES = 1_000_000          # a design JSON is a few kB
 MAX_HARDPOINTS = 200
@@ -172,3 +179,43 @@ def _size(value, where, limit, unit, floats=True):
             raise DesignError(f"{where} {shown(value)} is a text of {len(value)} characters, not a number")
     else:
         raise DesignError(f"{where} {shown(value)} is not a number")
+
+
+def within(value, where, limit, unit="mm"):
+    """float(value) by the Numbers rule (engine.errors.finite_number), within +-limit;
+    else DesignError "<where> ...". ``where`` names the argument ("rack_mm")."""
+    x = finite_number(value, f"{where}:")
+    if abs(x) > limit:
+        raise DesignError(f"{where}: {x:g} is beyond +-{limit:g} {unit}")
+    return x
+
+
+def travels(name, values, limit=MAX_TRAVEL_MM, count=MAX_TRAVELS, unit="mm"):
+    """The travels (or rack positions) given as argument ``name``: a non-empty 1-D list
+    (or array, or one number) of at most ``count`` values, each a number by the Numbers
+    rule (engine.errors.finite_number: a plain decimal text is one, "1_0" or "nan" is not)
+    within +-limit; a (k,) float array, else DesignError naming ``name`` and the index
+    ("travel_mm[1] = nan is not a finite number")."""
+    if values is None or isinstance(values, (str, bytes, bytearray, dict, bool)):
+        raise DesignError(f"{name}: expected a list of numbers ({unit}), got {shown(values)}")
+    fast = isinstance(values, np.ndarray) and values.dtype.kind in "iuf"
+    items = np.atleast_1d(values if fast else np.asarray(values, dtype=object))
+    if items.ndim != 1 or not items.size:
+        raise DesignError(f"{name}: expected a non-empty list of numbers ({unit})")
+    if items.size > count:
+        raise DesignError(f"{name}: {items.size} values, at most {count}")
+    x = items.astype(float) if fast else np.array([_number(v, f"{name}[{i}] =")
+                                                   for i, v in enumerate(items.tolist())])
+    bad = np.flatnonzero(~np.isfinite(x) | (np.abs(x) > limit))
+    if bad.size:
+        i = int(bad[0])
+        finite_number(x[i], f"{name}[{i}] =")          # NaN or infinity: named as such
+        raise DesignError(f"{name}[{i}] = {x[i]:g} is beyond +-{limit:g} {unit}")
+    return x
+
+
+def _number(value, where):
+    """finite_number, with a list or table (perhaps nested deeply) named shortly."""
+    if isinstance(value, (list, tuple, dict, set)):
+        raise DesignError(f"{where} {shown(value)} is not a number")
+    return finite_number(value, where)

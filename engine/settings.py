@@ -67,7 +67,7 @@ class Settings:
 
 #: limits on what a design may ask for (README "Bad input"); beyond them the input is refused
 MAX_STEPS = 10_000                 # intervals of one sweep
-MAX_TARGETS = MAX_STEPS + 1        # travels of one engine.vertical(travel_mm=...) call
+MAX_TRAVELS = MAX_STEPS + 1        # travels of one engine function's travel_mm argument
 MAX_TRAVEL_MM = 1000.0             # |bump_mm|, |rebound_mm|, |travel_mm| values
 MAX_RACK_TRAVEL_MM = 500.0
 MAX_TYRE_RADIUS_MM = 2000.0

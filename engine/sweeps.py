@@ -17,10 +17,10 @@ from . import characteristics as ch
 from . import steering_package as sp
 from .continuation import LaneLimits, distinct, solve_targets, tangent
 from .errors import DesignError
-from .inputs import shown
+from .inputs import shown, travels, within
 from .mechanisms.base import HOLDS, arm_point
 from .results import ANTI_KEYS, GAIN_KEYS, GAIN_TRAVEL_MM, SweepResult, vertical_keys
-from .settings import MAX_RACK_TRAVEL_MM, MAX_TARGETS, MAX_TRAVEL_MM, check_steering
+from .settings import MAX_RACK_TRAVEL_MM, check_steering
 
 STEER_MODES = {"ground": "ground", "thesis": "ball_joint"}
 #: the driver (engine.mechanisms.base.HOLDS) for each value of the setting travel_at
@@ -285,38 +285,6 @@ def _grid(lo, hi, steps):
     return grid
 
 
-def _finite(name, value, limit):
-    """A finite number given as ``name`` (mm) within +-limit, else DesignError."""
-    if isinstance(value, (bool, str)):
-        raise DesignError(f"{name}: {shown(value)} is not a number")
-    try:
-        x = float(value)
-    except (TypeError, ValueError, OverflowError):
-        raise DesignError(f"{name}: {shown(value)} is not a number") from None
-    if not np.isfinite(x) or abs(x) > limit:
-        raise DesignError(f"{name}: {shown(value)} is not a finite number within +-{limit:g} mm")
-    return x
-
-
-def _travels(name, values):
-    """Travels given as ``name``: a non-empty 1-D list of finite numbers (mm), else DesignError."""
-    if isinstance(values, (str, bytes, dict, bool)):
-        raise DesignError(f"{name}: expected a list of numbers (mm), got {shown(values)}")
-    try:
-        x = np.atleast_1d(np.asarray(values, dtype=float))
-    except (TypeError, ValueError, OverflowError):
-        raise DesignError(f"{name}: expected a list of numbers (mm), got {shown(values)}") from None
-    if x.ndim != 1 or not x.size:
-        raise DesignError(f"{name}: expected a non-empty list of numbers (mm)")
-    if x.size > MAX_TARGETS:
-        raise DesignError(f"{name}: {x.size} values, at most {MAX_TARGETS} are solved in one call")
-    bad = np.flatnonzero(~np.isfinite(x) | (np.abs(x) > MAX_TRAVEL_MM))
-    if bad.size:
-        raise DesignError(f"{name}[{bad[0]}] = {x[bad[0]]:g} is not a finite number within "
-                          f"+-{MAX_TRAVEL_MM:g} mm")
-    return x
-
-
 def _anti_pct(tan, fraction, s):
     """% anti = tan * the axle's share of the force * wheelbase / CoG height; None if not set."""
     if fraction is None or s.cog_height_mm is None:
@@ -353,7 +321,7 @@ def batch_vertical(designs, rack_mm=0.0, travel_mm=None):
     designs = list(designs)
     if not designs:
         return []
-    rack_mm = _finite("rack_mm", rack_mm, MAX_RACK_TRAVEL_MM)
+    rack_mm = within(rack_mm, "rack_mm", MAX_RACK_TRAVEL_MM)
     hold = travel_hold(designs)
     starts = None
     if rack_mm:
@@ -364,7 +332,7 @@ def batch_vertical(designs, rack_mm=0.0, travel_mm=None):
     if travel_mm is None:
         grids = [travel_grid(d.settings) for d in designs]
     else:
-        grids = [_travels("travel_mm", travel_mm)] * len(designs)
+        grids = [travels("travel_mm", travel_mm)] * len(designs)
     extra = np.array([-GAIN_TRAVEL_MM, 0.0, GAIN_TRAVEL_MM])
     values = [np.concatenate((g, extra)) for g in grids]
     sol = solve_poses(designs, hold, "travel", values, fixed=[(0.0, rack_mm)] * len(designs),
@@ -433,7 +401,7 @@ def vertical_near(design, sweep, travel_mm):
     """
     if getattr(sweep, "analysis", None) != "vertical" or sweep.poses is None:
         raise DesignError("vertical_near needs a vertical sweep result (engine.vertical) to start from")
-    x = _travels("travel_mm", travel_mm)
+    x = travels("travel_mm", travel_mm)
     solved = np.asarray(sweep.travel, float)
     if not solved.size:
         raise DesignError("the sweep solved no step to start from")
@@ -527,10 +495,8 @@ def sweep(design, travel_mm=0.0, rack_mm=0.0, hold="wheel_centre"):
     """
     if hold not in HOLDS:
         raise DesignError(f"sweep: hold {shown(hold)} is not one of {', '.join(HOLDS)}")
-    travel = _travels("travel_mm", travel_mm)
-    rack = _travels("rack_mm", rack_mm)
-    if np.abs(rack).max() > MAX_RACK_TRAVEL_MM:
-        raise DesignError(f"rack_mm: beyond the limit of +-{MAX_RACK_TRAVEL_MM:g} mm")
+    travel = travels("travel_mm", travel_mm)
+    rack = travels("rack_mm", rack_mm, MAX_RACK_TRAVEL_MM)
     if travel.size > 1 and rack.size > 1:
         raise DesignError("sweep: give an array for only one of travel_mm and rack_mm")
     swept_rack = rack.size > 1 or (travel[0] == 0 and rack[0] != 0)

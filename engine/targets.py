@@ -36,6 +36,7 @@ import numpy as np
 
 from .design import read_json
 from .errors import DesignError, finite_number
+from .inputs import travels
 from .sensitivity import (ANTI_PCT, GAIN_TRAVELS_MM, STEERING_TABLE_KEYS, UNITS_AND_LABELS, TravelMotion,
                           anti_pct_factor, check_coordinate, complex_step_design, gain_rows, moved_design,
                           steering_derivatives, table_keys)
@@ -46,9 +47,9 @@ _TABLE = {"design": "design", "curve": "design", "gain": "gains", "roll": "roll"
 TARGET_FIELDS = ("key", "of", "value", "weight", "tolerance", "travel_mm")
 OPTIONS = {"starts": 3, "max_evaluations": 100, "seed": 0}
 DEFAULT_TOLERANCE = 1e-3
-MAX_TARGETS = 100
-MAX_CURVE_POINTS = 101
-MAX_TRAVEL_MM = 500.0
+MAX_TARGET_COUNT = 100           # targets of one problem
+MAX_CURVE_POINTS = 101           # travels of one curve target
+MAX_CURVE_TRAVEL_MM = 500.0      # |travel| of a curve target's point
 _NO_LEVER = 1e-10           # |d value / d coordinate| below this: no lever at all
 
 
@@ -111,14 +112,10 @@ def _parse_target(design, i, raw):
         raise DesignError(f"{where}: tolerance {tolerance:g} must be greater than 0")
     travel = None
     if of == "curve":
-        travel = _number_list(raw.get("travel_mm"), f"{where}: travel_mm")
+        travel = travels(f"{where}: travel_mm", raw.get("travel_mm"), MAX_CURVE_TRAVEL_MM, MAX_CURVE_POINTS)
         value = _number_list(raw["value"], f"{where}: value")
         if len(travel) != len(value):
             raise DesignError(f"{where}: travel_mm has {len(travel)} points but value has {len(value)}")
-        if len(travel) > MAX_CURVE_POINTS:
-            raise DesignError(f"{where}: {len(travel)} curve points, at most {MAX_CURVE_POINTS}")
-        if np.abs(travel).max() > MAX_TRAVEL_MM:
-            raise DesignError(f"{where}: travel_mm beyond +-{MAX_TRAVEL_MM:g} mm")
         if len(np.unique(travel)) != len(travel):
             raise DesignError(f"{where}: travel_mm repeats a travel")
     else:
@@ -132,8 +129,8 @@ def parse_targets(design, targets):
     """Checked Target list; DesignError naming the target and field at fault."""
     if not isinstance(targets, (list, tuple)) or not targets:
         raise DesignError("targets must be a non-empty list of tables")
-    if len(targets) > MAX_TARGETS:
-        raise DesignError(f"{len(targets)} targets, at most {MAX_TARGETS}")
+    if len(targets) > MAX_TARGET_COUNT:
+        raise DesignError(f"{len(targets)} targets, at most {MAX_TARGET_COUNT}")
     return [_parse_target(design, i, t) for i, t in enumerate(targets)]
 
 

@@ -126,6 +126,45 @@ def test_targets_that_are_not_finite_numbers_are_refused(standin_raw):
         engine.steering(d, mode=["ground"])
 
 
+def test_every_travel_argument_follows_one_rule(standin_raw):
+    """vertical, sweep, vertical_near, bump_steer_map and curve targets read their travels
+    by one rule (engine.inputs.travels, review item 3): each value a number by the Numbers
+    rule, within +-1000 mm (curve targets +-500 mm), at most 10 001 per call (curves: 101),
+    the same message everywhere, naming the index."""
+    d = engine.load_design(standin_raw)
+    sweep = engine.vertical(d)
+    calls = {"vertical": lambda t: engine.vertical(d, travel_mm=t),
+             "sweep": lambda t: engine.sweep(d, travel_mm=t),
+             "vertical_near": lambda t: engine.vertical_near(d, sweep, t),
+             "bump_steer_map": lambda t: engine.bump_steer_map(d, travel_mm=t, rack_mm=[0.0])}
+    for bad, message in ((["1_0"], "travel_mm[0] = '1_0' is not a plain decimal number"),
+                         ([0.0, "\uff11"], "travel_mm[1] = '\uff11' is not a plain decimal number"),
+                         ([1e5], "travel_mm[0] = 100000 is beyond +-1000 mm"),
+                         ([0.0, float("nan")], "travel_mm[1] = nan is not a finite number"),
+                         ([0.0, None], "travel_mm[1] = None is not a number"),
+                         ([0.0] * 10_002, "travel_mm: 10002 values, at most 10001")):
+        for name, call in calls.items():
+            with pytest.raises(engine.DesignError) as error:
+                call(bad)
+            assert str(error.value).startswith(message), (name, str(error.value))
+    # a plain decimal text is a number, as everywhere else
+    assert engine.bump_steer_map(d, travel_mm=["10", 20.0], rack_mm=[0.0]).travel_mm.tolist() == [10.0, 20.0]
+    assert engine.vertical(d, travel_mm=["10"]).characteristics["toe_deg"][0] == \
+        engine.vertical(d, travel_mm=[10.0]).characteristics["toe_deg"][0]
+    assert engine.vertical(d, rack_mm="5", travel_mm=[0.0]).characteristics["toe_deg"][0] == \
+        engine.vertical(d, rack_mm=5.0, travel_mm=[0.0]).characteristics["toe_deg"][0]
+    with pytest.raises(engine.DesignError, match="^rack_mm: 600 is beyond"):
+        engine.vertical(d, rack_mm=600.0)
+    with pytest.raises(engine.DesignError, match=r"^rack_mm\[0\] = 600 is beyond \+-500 mm"):
+        engine.sweep(d, rack_mm=[600.0])
+    for travel, message in (([0, 600], r"target 1: travel_mm\[1\] = 600 is beyond \+-500 mm"),
+                            ([0, "1_0"], r"target 1: travel_mm\[1\] = '1_0' is not a plain decimal"),
+                            (list(range(102)), "target 1: travel_mm: 102 values, at most 101")):
+        target = {"key": "toe_deg", "of": "curve", "travel_mm": travel, "value": [0.0] * len(travel)}
+        with pytest.raises(engine.DesignError, match=message):
+            engine.solve_targets(d, [target], {"hp14.z": [-5, 5]})
+
+
 def test_reachable_targets_are_solved_beside_unreachable_ones(standin_raw):
     d = engine.load_design(standin_raw)
     res = engine.vertical(d, travel_mm=[10, 900])
