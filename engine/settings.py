@@ -74,6 +74,7 @@ MAX_TYRE_RADIUS_MM = 2000.0
 MAX_LENGTH_MM = 20_000.0           # wheelbase, CoG height
 MAX_ITERATIONS = 1000
 MAX_TIME_S = 3600.0
+MAX_STATIC_ANGLE_DEG = 45.0        # |static camber|, |static toe| (excluded)
 #: the smallest tolerance: double precision resolves the constraints of a design within
 #: +-10 m of its origin to about 1e-11 mm, so a tighter tolerance could never be met
 MIN_TOLERANCE_MM = 1e-10
@@ -83,9 +84,92 @@ TRAVEL_AT = ("wheel_centre", "contact_patch")
 MAX_ROLL_DEG = 15.0
 MAX_ROLL_STEPS = 1000
 MAX_MAP_RACKS = 25
-_INTEGERS = ("steps", "max_iterations", "roll_steps")
 _OPTIONAL_NONE = ("cog_height_mm", "brake_front_fraction", "drive_front_fraction", "map_rack_mm",
                   "tyre_width_mm", "rack_travel_per_rev_mm")
+
+
+@dataclass(frozen=True)
+class Range:
+    """The values a number setting may take: from ``lo`` to ``hi`` (None: no bound that
+    side), an end excluded where ``lo_open`` / ``hi_open``; ``whole``: a whole number;
+    ``unit`` and ``note`` for the message that refuses a value outside it, which names
+    the bound crossed ("must be at least 1", "is more than the limit of 500 mm") or, with
+    ``say_range``, the whole range ("must be greater than 0 and at most 15 deg")."""
+    lo: float | None = None
+    hi: float | None = None
+    lo_open: bool = False
+    hi_open: bool = False
+    whole: bool = False
+    unit: str = ""
+    note: str = ""
+    say_range: bool = False
+
+    def __contains__(self, x):
+        return ((self.lo is None or (x > self.lo if self.lo_open else x >= self.lo))
+                and (self.hi is None or (x < self.hi if self.hi_open else x <= self.hi))
+                and (not self.whole or x == int(x)))
+
+    @property
+    def words(self):
+        """The range in words: "from 1 to 10000", "greater than 0 and at most 15 deg"."""
+        if self.lo is not None and self.hi is not None and not (self.lo_open or self.hi_open):
+            text = f"from {self.lo:g} to {self.hi:g}"
+        else:
+            ends = ((self.lo, "greater than" if self.lo_open else "at least"),
+                    (self.hi, "less than" if self.hi_open else "at most"))
+            text = " and ".join(f"{words} {end:g}" for end, words in ends if end is not None)
+        return text + (f" {self.unit}" if self.unit else "")
+
+    def refusal(self, x):
+        """Why ``x`` (outside the range) is refused: "must be at least 1", ..."""
+        unit = f" {self.unit}" if self.unit else ""
+        if self.say_range:
+            why = f"must be {'a whole number ' if self.whole else ''}{self.words}"
+        elif self.lo is not None and (x <= self.lo if self.lo_open else x < self.lo):
+            why = (f"must be greater than {self.lo:g}" if self.lo_open else
+                   "must not be negative" if self.lo == 0 else f"must be at least {self.lo:g}")
+        elif self.hi is not None and (x >= self.hi if self.hi_open else x > self.hi):
+            why = f"must be less than {self.hi:g}{unit}" if self.hi_open else f"is more than the limit of {self.hi:g}{unit}"
+        else:
+            why = "is not a whole number"
+        return why + (f" ({self.note})" if self.note else "")
+
+
+#: The range of every number setting (README "Limits"); the one rule the engine checks
+#: and the Input sheet's data validation is built from (addin.sheets.toolbook).
+RANGES = {
+    "bump_mm": Range(-MAX_TRAVEL_MM, MAX_TRAVEL_MM, unit="mm"),
+    "rebound_mm": Range(-MAX_TRAVEL_MM, MAX_TRAVEL_MM, unit="mm"),
+    "steps": Range(1, MAX_STEPS, whole=True),
+    "rack_travel_mm": Range(0.0, MAX_RACK_TRAVEL_MM, unit="mm"),
+    "tyre_loaded_radius_mm": Range(0.0, MAX_TYRE_RADIUS_MM, lo_open=True, unit="mm"),
+    "wheelbase_mm": Range(0.0, MAX_LENGTH_MM, lo_open=True, unit="mm"),
+    "static_camber_deg": Range(-MAX_STATIC_ANGLE_DEG, MAX_STATIC_ANGLE_DEG, True, True, unit="deg"),
+    "static_toe_deg": Range(-MAX_STATIC_ANGLE_DEG, MAX_STATIC_ANGLE_DEG, True, True, unit="deg"),
+    "tolerance": Range(MIN_TOLERANCE_MM, 1.0, hi_open=True, unit="mm",
+                       note=f"{MIN_TOLERANCE_MM:g} mm is the smallest residual double precision reaches "
+                            "reliably: no step could converge to less"),
+    "max_iterations": Range(1, MAX_ITERATIONS, whole=True),
+    "max_time_s": Range(0.0, MAX_TIME_S, lo_open=True, unit="s"),
+    "cog_height_mm": Range(0.0, MAX_LENGTH_MM, lo_open=True, unit="mm"),
+    "brake_front_fraction": Range(0.0, 1.0),
+    "drive_front_fraction": Range(0.0, 1.0),
+    "roll_deg": Range(0.0, MAX_ROLL_DEG, lo_open=True, unit="deg", say_range=True),
+    "roll_steps": Range(1, MAX_ROLL_STEPS, whole=True, say_range=True),
+    "tyre_width_mm": Range(0.0, lo_open=True, unit="mm"),
+    "rack_travel_per_rev_mm": Range(0.0, lo_open=True, unit="mm"),
+}
+
+
+def check_setting(name, value, prefix="setting "):
+    """The number ``value`` of the setting ``name`` as float, or int for a whole one, or
+    DesignError "<prefix><name>: <value> <why>" outside its range (RANGES); the Numbers
+    rule of engine.errors.finite_number first."""
+    r = RANGES[name]
+    x = finite_number(value, f"{prefix}{name}:")
+    if x not in r:
+        raise DesignError(f"{prefix}{name}: {x:g} {r.refusal(x)}")
+    return int(x) if r.whole else x
 
 
 def _travel_at(value):
@@ -129,96 +213,28 @@ def settings_from_dict(raw):
     for name, value in raw.items():
         if name in _OPTIONAL_NONE and value is None:
             values[name] = None
-            continue
-        if name in _PARSERS:
+        elif name in _PARSERS:
             values[name] = _PARSERS[name](value)
-            continue
-        x = finite_number(value, f"setting {name}:")
-        if name in _INTEGERS:
-            if x != int(x):
-                raise DesignError(f"setting {name}: {value!r} is not a whole number")
-            x = int(x)
-        values[name] = x
+        else:
+            values[name] = check_setting(name, value)
     s = Settings(**values)
-    _check(s)
+    if s.bump_mm <= s.rebound_mm:
+        raise DesignError(f"setting bump_mm ({s.bump_mm:g}) must be greater than rebound_mm ({s.rebound_mm:g})")
+    if s.map_rack_mm is not None:
+        check_racks(s.map_rack_mm, s.rack_travel_mm, "setting map_rack_mm")
     return s
 
 
-def _at_most(name, value, limit, unit, prefix="setting "):
-    if value > limit:
-        raise DesignError(f"{prefix}{name}: {value:g} is more than the limit of {limit:g}{unit}")
-
-
-def _check(s):
-    check_steering(s.rack_travel_mm, s.steps, "setting ")
-    if s.bump_mm <= s.rebound_mm:
-        raise DesignError(f"setting bump_mm ({s.bump_mm:g}) must be greater than rebound_mm ({s.rebound_mm:g})")
-    _at_most("bump_mm", abs(s.bump_mm), MAX_TRAVEL_MM, " mm (either way)")
-    _at_most("rebound_mm", abs(s.rebound_mm), MAX_TRAVEL_MM, " mm (either way)")
-    if s.tyre_loaded_radius_mm <= 0:
-        raise DesignError(f"setting tyre_loaded_radius_mm: {s.tyre_loaded_radius_mm:g} must be greater than 0")
-    _at_most("tyre_loaded_radius_mm", s.tyre_loaded_radius_mm, MAX_TYRE_RADIUS_MM, " mm")
-    if s.wheelbase_mm <= 0:
-        raise DesignError(f"setting wheelbase_mm: {s.wheelbase_mm:g} must be greater than 0")
-    _at_most("wheelbase_mm", s.wheelbase_mm, MAX_LENGTH_MM, " mm")
-    if not 0 < s.tolerance < 1:
-        raise DesignError(f"setting tolerance: {s.tolerance:g} must be between 0 and 1 mm")
-    if s.tolerance < MIN_TOLERANCE_MM:
-        raise DesignError(f"setting tolerance: {s.tolerance:g} mm is below {MIN_TOLERANCE_MM:g} mm, the "
-                          "smallest residual double precision reaches reliably: no step could converge")
-    if s.max_iterations < 1:
-        raise DesignError(f"setting max_iterations: {s.max_iterations} must be at least 1")
-    _at_most("max_iterations", s.max_iterations, MAX_ITERATIONS, "")
-    if s.max_time_s <= 0:
-        raise DesignError(f"setting max_time_s: {s.max_time_s:g} must be greater than 0")
-    _at_most("max_time_s", s.max_time_s, MAX_TIME_S, " s")
-    if abs(s.static_camber_deg) >= 45 or abs(s.static_toe_deg) >= 45:
-        raise DesignError("settings static_camber_deg and static_toe_deg must be within +-45 deg")
-    if s.cog_height_mm is not None and s.cog_height_mm <= 0:
-        raise DesignError(f"setting cog_height_mm: {s.cog_height_mm:g} must be greater than 0")
-    if s.cog_height_mm is not None:
-        _at_most("cog_height_mm", s.cog_height_mm, MAX_LENGTH_MM, " mm")
-    for name in ("brake_front_fraction", "drive_front_fraction"):
-        v = getattr(s, name)
-        if v is not None and not 0 <= v <= 1:
-            raise DesignError(f"setting {name}: {v:g} must be between 0 and 1")
-    check_roll(s.roll_deg, s.roll_steps, "setting ")
-    for name in ("tyre_width_mm", "rack_travel_per_rev_mm"):
-        v = getattr(s, name)
-        if v is not None and v <= 0:
-            raise DesignError(f"setting {name}: {v:g} must be greater than 0")
-    if s.map_rack_mm is not None:
-        check_racks(s.map_rack_mm, s.rack_travel_mm, "setting map_rack_mm")
-
-
 def check_steering(rack_travel_mm, steps, prefix=""):
-    """(rack_travel_mm, steps) as float and int, or DesignError naming ``prefix`` + the
-    name (1 <= steps <= MAX_STEPS, a whole number; 0 <= rack_travel_mm <=
-    MAX_RACK_TRAVEL_MM): the sweep range of the steering run (and the vertical run's steps)."""
-    n = finite_number(steps, f"{prefix}steps:")
-    if n != int(n):
-        raise DesignError(f"{prefix}steps: {quoted(steps)} is not a whole number")
-    if n < 1:
-        raise DesignError(f"{prefix}steps: {n:g} must be at least 1")
-    _at_most("steps", n, MAX_STEPS, "", prefix)
-    travel = finite_number(rack_travel_mm, f"{prefix}rack_travel_mm:")
-    if travel < 0:
-        raise DesignError(f"{prefix}rack_travel_mm: {travel:g} must not be negative")
-    _at_most("rack_travel_mm", travel, MAX_RACK_TRAVEL_MM, " mm", prefix)
-    return travel, int(n)
+    """(rack_travel_mm, steps) as float and int - the steering run's range -T..+T and its
+    intervals - or DesignError naming ``prefix`` + the name (RANGES)."""
+    return check_setting("rack_travel_mm", rack_travel_mm, prefix), check_setting("steps", steps, prefix)
 
 
 def check_roll(roll_deg, roll_steps, prefix=""):
     """(roll_deg, roll_steps) as float and int, or DesignError naming ``prefix`` + the name
-    (0 < roll_deg <= MAX_ROLL_DEG, 1 <= roll_steps <= MAX_ROLL_STEPS, a whole number)."""
-    phi = finite_number(roll_deg, f"{prefix}roll_deg:")
-    if not 0 < phi <= MAX_ROLL_DEG:
-        raise DesignError(f"{prefix}roll_deg: {phi:g} must be greater than 0 and at most {MAX_ROLL_DEG:g} deg")
-    n = finite_number(roll_steps, f"{prefix}roll_steps:")
-    if n != int(n) or not 1 <= n <= MAX_ROLL_STEPS:
-        raise DesignError(f"{prefix}roll_steps: {quoted(roll_steps)} must be a whole number from 1 to "
-                          f"{MAX_ROLL_STEPS}")
-    return phi, int(n)
+    (RANGES: 0 < roll_deg <= MAX_ROLL_DEG, roll_steps a whole number 1..MAX_ROLL_STEPS)."""
+    return check_setting("roll_deg", roll_deg, prefix), check_setting("roll_steps", roll_steps, prefix)
 
 
 def check_racks(racks, rack_travel_mm, where):

@@ -259,12 +259,13 @@ def test_input_cells_carry_validation_and_the_input_style(built):
     assert rules[by_key["frame"]].type == "list" and rules[by_key["frame"]].formula1 == '"cevt,iso"'
     assert rules[by_key["steer_mode"]].formula1 == '"ground,thesis"'
     steps = rules[by_key["steps"]]
-    assert (steps.type, steps.operator, steps.formula1, steps.formula2) == ("whole", "between", "1", "1000")
+    assert (steps.type, steps.operator, steps.formula1, steps.formula2) == ("whole", "between", "1", "10000")
     assert rules[by_key["brake_front_fraction"]].formula2 == "1" and rules[by_key["steps"]].allow_blank
     assert ws[by_key["steps"]].style == "Input" and ws["A7"].style != "Input"
     assert rules[by_key["travel_at"]].formula1 == '"wheel_centre,contact_patch"'     # a drop-down
     roll = rules[by_key["roll_deg"]]
-    assert (roll.type, roll.formula1, roll.formula2) == ("decimal", "0", "15")
+    at = by_key["roll_deg"]                     # 0 < roll_deg <= 15, as the engine: a formula
+    assert (roll.type, roll.formula1, roll.formula2) == ("custom", f"AND(ISNUMBER({at}),{at}>0,{at}<=15)", None)
     assert rules[by_key["roll_steps"]].type == "whole" and rules[by_key["tyre_width_mm"]].allow_blank
     assert by_key["map_rack_mm"] not in rules and ws[by_key["map_rack_mm"]].style == "Input"   # a list: free text
     for key in ("travel_at", "roll_deg", "map_rack_mm", "rack_travel_per_rev_mm"):

@@ -247,3 +247,63 @@ def test_worksheet_functions_and_workbooks_refuse_the_same(standin_raw, tmp_path
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "steps" in err[0] and "limit" in err[0], err
     assert tool.read_bytes() == before
+
+
+def _allows(rule, x):
+    """What Excel's data validation ``rule`` (addin.sheets.spec.Validation) lets into its cell."""
+    if rule.kind == "whole" and x != int(x):
+        return False
+    lo, hi = rule.minimum, rule.maximum
+    return ((lo is None or (x > lo if rule.minimum_open else x >= lo))
+            and (hi is None or (x < hi if rule.maximum_open else x <= hi)))
+
+
+def _engine_takes(raw_settings, key, x):
+    """Whether engine.load_design takes the setting ``key`` = x (the bump > rebound relation
+    aside: it is no limit of either)."""
+    from engine.settings import settings_from_dict
+    try:
+        settings_from_dict({**raw_settings, key: x})
+    except engine.DesignError as exc:
+        assert key in str(exc), str(exc)
+        return "must be greater than rebound_mm" in str(exc)
+    return True
+
+
+def test_every_input_limit_is_the_engines(standin_raw):
+    """The Input sheet's data validation of every number setting lets in exactly what the
+    engine takes: each end where the engine's is, open or closed as the engine's, no end
+    where the engine has none (review item 4: Input allowed max_iterations 10000, tolerance
+    1e-15, steps 1000 only, roll_deg 0, ...)."""
+    from addin.sheets.toolbook import SETTINGS
+    raw = dict(standin_raw["settings"])
+    checked = 0
+    for s in SETTINGS:
+        if not s.engine or s.choices or s.text or s.racks:
+            continue
+        rule = s.validation("B7")
+        assert rule is not None and rule.kind == ("whole" if s.whole else "decimal"), s.key
+        for end in (rule.minimum, rule.maximum):
+            if end is None:
+                continue
+            step = 1.0 if s.whole else max(abs(end), 1e-3) * 1e-6
+            for x in (end - step, end, end + step):
+                assert _allows(rule, x) == _engine_takes(raw, s.key, x), (s.key, x, rule)
+            checked += 1
+        for far in (-1e9, 1e9):      # no end on Input: none in the engine either
+            if (rule.minimum is None and far < 0) or (rule.maximum is None and far > 0):
+                assert _allows(rule, far) and _engine_takes(raw, s.key, far), (s.key, far)
+    assert checked == 2 * 16 + 2       # every number setting has its two ends, the optional two their lower
+
+
+def test_an_open_end_is_an_excel_formula():
+    """An end the engine excludes (roll_deg > 0, |static camber| < 45, tolerance < 1) is
+    stated as an Excel custom formula on the cell; closed ends keep "between"."""
+    from addin.sheets.toolbook import SETTINGS
+    rules = {s.key: s.validation("B24") for s in SETTINGS}
+    assert rules["roll_deg"].custom_formula == "AND(ISNUMBER(B24),B24>0,B24<=15)"
+    assert rules["static_camber_deg"].custom_formula == "AND(ISNUMBER(B24),B24>-45,B24<45)"
+    assert rules["tolerance"].custom_formula == "AND(ISNUMBER(B24),B24>=1e-10,B24<1)"
+    assert rules["tyre_width_mm"].custom_formula == "AND(ISNUMBER(B24),B24>0)"
+    assert rules["steps"].custom_formula is None and (rules["steps"].minimum, rules["steps"].maximum) == (1, 10000)
+    assert rules["roll_deg"].prompt == "A number greater than 0 and at most 15 deg"

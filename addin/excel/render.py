@@ -31,7 +31,7 @@ _XL_LEGEND_BOTTOM = -4107
 _XL_LANDSCAPE = 2
 _MSO_LINE_DASH = 4
 _AXIS_LINE_RGB = 0x404040
-_XL_VALIDATE = {"whole": 1, "decimal": 2, "list": 3}
+_XL_VALIDATE = {"whole": 1, "decimal": 2, "list": 3, "custom": 7}
 _XL_BETWEEN, _XL_GREATER_EQUAL, _XL_LESS_EQUAL = 1, 7, 8
 _XL_VALID_ALERT_STOP = 1
 _XL_CONDITION_NUMBER = 0          # XlConditionValueTypes.xlConditionValueNumber
@@ -134,6 +134,8 @@ def _validate(sheet: xw.Sheet, rule: Validation) -> None:
         validation.Add(_XL_VALIDATE["list"], _XL_VALID_ALERT_STOP, _XL_BETWEEN, "=" + rule.source_formula)
     elif rule.kind == "list":
         validation.Add(_XL_VALIDATE["list"], _XL_VALID_ALERT_STOP, _XL_BETWEEN, ",".join(rule.choices))
+    elif rule.custom_formula:
+        validation.Add(_XL_VALIDATE["custom"], _XL_VALID_ALERT_STOP, _XL_BETWEEN, "=" + rule.custom_formula)
     elif rule.minimum is not None and rule.maximum is not None:
         validation.Add(_XL_VALIDATE[rule.kind], _XL_VALID_ALERT_STOP, _XL_BETWEEN,
                        f"{rule.minimum:.15g}", f"{rule.maximum:.15g}")

@@ -140,6 +140,8 @@ def _validation(rule: Validation) -> DataValidation:
         dv = DataValidation(type="list", formula1=rule.source_formula)
     elif rule.kind == "list":
         dv = DataValidation(type="list", formula1='"' + ",".join(rule.choices) + '"')
+    elif rule.custom_formula:
+        dv = DataValidation(type="custom", formula1=rule.custom_formula)
     else:
         lo, hi = rule.minimum, rule.maximum
         if lo is not None and hi is not None:

@@ -161,8 +161,9 @@ class ButtonSpec:
 class Validation:
     """Data validation of the cells ``ref``: ``kind`` "list" (one of ``choices``, or of
     the values in the cells ``source``, an A1 range on the same sheet), "decimal" or
-    "whole" (between ``minimum`` and ``maximum``, either may be None); ``prompt`` is
-    shown when the cell is selected, ``error`` when a value is refused."""
+    "whole" (between ``minimum`` and ``maximum``, either may be None; an end excluded
+    where ``minimum_open`` / ``maximum_open``); ``prompt`` is shown when the cell is
+    selected, ``error`` when a value is refused."""
 
     ref: str
     kind: str
@@ -173,12 +174,28 @@ class Validation:
     prompt: str = ""
     error: str = ""
     source: str = ""
+    minimum_open: bool = False
+    maximum_open: bool = False
 
     def __post_init__(self) -> None:
         if self.kind not in ("list", "decimal", "whole"):
             raise ValueError(f"unknown validation kind {self.kind!r}")
         if self.kind == "list" and not (self.choices or self.source):
             raise ValueError("a list validation needs choices or a source range")
+
+    @property
+    def custom_formula(self) -> str | None:
+        """The rule as an Excel formula on the first cell of ``ref`` when an excluded end
+        makes it one the decimal / whole operators cannot state
+        (``AND(ISNUMBER(B24),B24>0,B24<=15)``), else None."""
+        if not (self.minimum_open and self.minimum is not None or self.maximum_open and self.maximum is not None):
+            return None
+        at = self.ref.split(":")[0].replace("$", "")
+        terms = [f"ISNUMBER({at})"] + ([f"INT({at})={at}"] if self.kind == "whole" else [])
+        for end, low, open_ in ((self.minimum, True, self.minimum_open), (self.maximum, False, self.maximum_open)):
+            if end is not None:
+                terms.append(f"{at}{'>' if low else '<'}{'' if open_ else '='}{end:.15g}")
+        return f"AND({','.join(terms)})"
 
     @property
     def source_formula(self) -> str:

@@ -33,7 +33,7 @@ from engine.design import AXLES
 from engine.errors import DesignError, quoted
 from engine.mechanisms import DEFAULT, MECHANISMS
 from engine.mechanisms.double_wishbone import ON
-from engine.settings import MAX_ROLL_DEG, TRAVEL_AT, check_racks, rack_positions
+from engine.settings import RANGES, TRAVEL_AT, Range, check_racks, rack_positions
 
 from addin.errors import WorkbookError
 from addin.sheets import suspension as types
@@ -63,8 +63,8 @@ class Setting:
     """One row of the settings table: engine key, label, unit, default and explanation.
 
     ``choices``: the words a text setting may take (``blank_default``: a blank cell is
-    the default); ``limits``: (min, max) of a number (either may be None), ``whole``: a
-    whole number; ``text``: free text (no validation); ``engine``: an engine setting
+    the default); a number's range is the engine's (:attr:`range`,
+    ``engine.settings.RANGES``); ``text``: free text (no validation); ``engine``: an engine setting
     (False for the frame, the steering mode and the design's type and options, which
     choose how Input is read, go into the design JSON beside the settings or choose the
     analysis); ``racks``: a list of rack positions ("-40, 0, 40"), given in the frame of
@@ -77,12 +77,19 @@ class Setting:
     note: str
     required: bool = True
     choices: tuple[str, ...] = ()
-    limits: tuple[float | None, float | None] = (None, None)
-    whole: bool = False
     engine: bool = True
     racks: bool = False
     text: bool = False
     blank_default: bool = True
+
+    @property
+    def range(self) -> Range | None:
+        """The engine's range of this number setting (None for a word, text or rack list)."""
+        return RANGES.get(self.key)
+
+    @property
+    def whole(self) -> bool:
+        return self.range is not None and self.range.whole
 
     def parse(self, value: Value, where: str) -> Value:
         """The value of a cell of this setting, checked (``where`` names the cell in the
@@ -113,22 +120,21 @@ class Setting:
         return int(x) if self.whole and x == int(x) else x
 
     def validation(self, ref: str) -> Validation | None:
-        """The data validation of this setting's value cell ``ref`` (None for free text
-        and a list of rack positions)."""
+        """The data validation of this setting's value cell ``ref``: a list of the words,
+        or the engine's range of the number (None for free text and a list of rack
+        positions)."""
         if self.text or self.racks:
             return None
         if self.choices:
             return Validation(ref, "list", self.choices, title=self.label,
                               prompt=f"One of: {', '.join(self.choices)}",
                               error=f"{self.label}: type one of {', '.join(self.choices)}")
-        lo, hi = self.limits
-        unit = "" if self.unit == "-" else f" {self.unit}"
-        span = (f"between {lo:g} and {hi:g}{unit}" if lo is not None and hi is not None else
-                f"at least {lo:g}{unit}" if lo is not None else f"at most {hi:g}{unit}")
-        kind = "a whole number" if self.whole else "a number"
-        return Validation(ref, "whole" if self.whole else "decimal", minimum=lo, maximum=hi,
-                          title=self.label, prompt=f"{kind.capitalize()} {span}",
-                          error=f"{self.label}: {kind} {span}")
+        r = self.range
+        kind = "a whole number" if r.whole else "a number"
+        return Validation(ref, "whole" if r.whole else "decimal", minimum=r.lo, maximum=r.hi,
+                          minimum_open=r.lo_open, maximum_open=r.hi_open,
+                          title=self.label, prompt=f"{kind.capitalize()} {r.words}",
+                          error=f"{self.label}: {kind} {r.words}")
 
 
 SETTINGS = (
@@ -137,47 +143,40 @@ SETTINGS = (
             "Z up), as in the CEVT template; iso = ISO 8855 (X forward, Y left, Z up).",
             choices=FRAMES, engine=False, blank_default=False),
     Setting("bump_mm", "Bump travel", "mm", 80,
-            "Wheel-centre travel upward from the design position to full bump (positive).",
-            limits=(0, 1000)),
+            "Wheel-centre travel upward from the design position to full bump (positive)."),
     Setting("rebound_mm", "Rebound travel", "mm", -110,
-            "Wheel-centre travel from the design position to full rebound (negative).",
-            limits=(-1000, 0)),
+            "Wheel-centre travel from the design position to full rebound (negative)."),
     Setting("steps", "Steps", "-", 50,
             "Number of intervals from rebound to bump (and from full rack travel one way to "
             "the other); the design position 0 is always added. More steps give smoother "
-            "curves and take longer.", limits=(1, 1000), whole=True),
+            "curves and take longer."),
     Setting("rack_travel_mm", "Rack travel", "mm", 82.6,
-            "Steering rack travel from the centre position to one end.", limits=(0, 500)),
+            "Steering rack travel from the centre position to one end."),
     Setting("tyre_loaded_radius_mm", "Tyre loaded radius", "mm", 331.8,
-            "Radius of the tyre under the design load: wheel centre to contact point.",
-            limits=(50, 1500)),
+            "Radius of the tyre under the design load: wheel centre to contact point."),
     Setting("wheelbase_mm", "Wheelbase", "mm", 2730,
-            "Wheelbase of the vehicle, used for the ideal Ackermann angle.", limits=(500, 10000)),
+            "Wheelbase of the vehicle, used for the ideal Ackermann angle."),
     Setting("static_camber_deg", "Static camber angle", "deg", -0.9,
             "Camber at the design position; positive when the top of the wheel leans "
-            "outward (ISO 8855). Sets the spin axis of the wheel.", limits=(-45, 45)),
+            "outward (ISO 8855). Sets the spin axis of the wheel."),
     Setting("static_toe_deg", "Static toe angle", "deg", 0.04,
-            "Toe at the design position; positive = toe-in. Sets the spin axis of the wheel.",
-            limits=(-45, 45)),
+            "Toe at the design position; positive = toe-in. Sets the spin axis of the wheel."),
     Setting("tolerance", "Tolerance", "mm", 1e-6,
-            "Largest constraint residual a solved step may keep, mm (between 0 and 1).",
-            limits=(1e-15, 0.999)),
+            "Largest constraint residual a solved step may keep, mm (at least 1e-10: double "
+            "precision cannot converge a step to less; less than 1)."),
     Setting("max_iterations", "Max iterations", "-", 100,
-            "Newton iterations allowed for one step before it is retried in smaller pieces.",
-            limits=(1, 10000), whole=True),
+            "Newton iterations allowed for one step before it is retried in smaller pieces."),
     Setting("max_time_s", "Max time", "s", 60,
-            "Wall time allowed for one run; the run stops there and keeps what converged.",
-            limits=(0.01, 3600)),
+            "Wall time allowed for one run; the run stops there and keeps what converged."),
     Setting("cog_height_mm", "CoG height", "mm", None,
             "Optional: height of the centre of gravity above ground, for % anti-dive and "
-            "% anti-lift. Leave blank if unknown.", required=False, limits=(1, 5000)),
+            "% anti-lift. Leave blank if unknown.", required=False),
     Setting("brake_front_fraction", "Brake force on front axle", "-", None,
             "Optional: fraction (0..1) of the braking force on the front axle, for % "
-            "anti-dive. Leave blank if unknown.", required=False, limits=(0, 1)),
+            "anti-dive. Leave blank if unknown.", required=False),
     Setting("drive_front_fraction", "Drive force on front axle", "-", None,
             "Optional: fraction (0..1) of the driving force on the front axle, for % "
-            "anti-lift (0 for rear-wheel drive). Leave blank if unknown.", required=False,
-            limits=(0, 1)),
+            "anti-lift (0 for rear-wheel drive). Leave blank if unknown.", required=False),
     Setting("steer_mode", "Steering mode", "-", "ground",
             "Constraint of the steering run: ground = the tyre contact centre stays at ground "
             "height (default); thesis = the ball joint keeps its height, as the thesis did.",
@@ -192,11 +191,9 @@ SETTINGS = (
             "Roll run: the body rolls from -this to +this angle (more than 0, at most 15 deg), "
             "both wheels solved. + roll = the body's left side up relative to the ground "
             "(ISO 8855, the roll of a left turn): the left wheel travels -(T/2) tan(roll) "
-            "relative to the body, the right one +(T/2) tan(roll), T = contact-centre track.",
-            limits=(0, MAX_ROLL_DEG)),
+            "relative to the body, the right one +(T/2) tan(roll), T = contact-centre track."),
     Setting("roll_steps", "Roll steps", "-", 20,
-            "Roll run: number of intervals from -roll to +roll; roll 0 is always a step.",
-            limits=(1, 1000), whole=True),
+            "Roll run: number of intervals from -roll to +roll; roll 0 is always a step."),
     Setting("map_rack_mm", "Map rack positions", "mm", None,
             "Optional: rack positions of the bump-steer map, mm, e.g. -82.6, -41.3, 0, 41.3, "
             "82.6 (at most 25, each within +-rack travel), in the frame of the hardpoints "
@@ -205,12 +202,10 @@ SETTINGS = (
             "rack position 0.", required=False, racks=True),
     Setting("tyre_width_mm", "Tyre width", "mm", None,
             "Optional: tyre width, added to the kerb-to-kerb turning-circle diameter. "
-            "Blank: the diameter is that of the tyre's centre plane.", required=False,
-            limits=(1, 1000)),
+            "Blank: the diameter is that of the tyre's centre plane.", required=False),
     Setting("rack_travel_per_rev_mm", "Rack travel per steering-wheel turn", "mm", None,
             "Optional c-factor: rack travel per turn of the steering wheel, mm/rev, for the "
-            "overall steering ratio 360 / (c x rack gain). Blank: no ratio.", required=False,
-            limits=(1, 1000)),
+            "overall steering ratio 360 / (c x rack gain). Blank: no ratio.", required=False),
     # the design's type and options (design JSON keys); Read sets them from the template
     Setting("suspension", "Suspension type", "-", DEFAULT,
             "Suspension type: macpherson (strut: hp7 top mount, hp44 damper bottom) or "
