@@ -130,7 +130,7 @@ def _cmd_solve(args) -> None:
     analysis = args.analysis or "targets"
     analyses = {"vertical": engine.vertical, "roll": engine.roll, "map": engine.bump_steer_map,
                 "steering": lambda d: engine.steering(d, mode=args.steer_mode or "ground"),
-                "sensitivity": engine.sensitivity}
+                "sensitivity": lambda d: engine.sensitivity(d, steer_mode=args.steer_mode or "ground")}
     try:
         design = engine.load_design(args.design)
         if analysis == "targets":

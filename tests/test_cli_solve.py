@@ -89,3 +89,19 @@ def test_bad_roll_and_map_settings_exit_2_with_one_line(tmp_path, capsys, settin
     assert out.out == ""
     lines = out.err.strip().splitlines()
     assert len(lines) == 1 and f"setting {setting}" in lines[0] and "Traceback" not in out.err
+
+
+def test_solve_sensitivity_takes_the_steer_mode(capsys):
+    """`suskin solve --analysis sensitivity --steer-mode thesis` makes the steering table in
+    the thesis's mode, as engine.sensitivity(design, "thesis") (review item 5: it was ground)."""
+    design = engine.load_design(STANDIN_PATH)
+    tables = {}
+    for mode in ("ground", "thesis"):
+        assert main(["solve", str(STANDIN_PATH), "--analysis", "sensitivity", "--steer-mode", mode, "--json"]) == 0
+        tables[mode] = json.loads(capsys.readouterr().out)
+        want = engine.sensitivity(design, mode)
+        assert tables[mode]["values"]["steering"] == want.to_dict()["values"]["steering"]
+        assert tables[mode]["steering"]["rack_gain_deg_per_mm"] == \
+            pytest.approx(list(want.steering["rack_gain_deg_per_mm"]), abs=1e-15)
+    ground, thesis = (tables[m]["values"]["steering"]["rack_gain_deg_per_mm"] for m in ("ground", "thesis"))
+    assert thesis == pytest.approx(ground, rel=0.05) and thesis != ground      # another constraint set
