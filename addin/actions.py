@@ -19,11 +19,8 @@ import time
 from dataclasses import dataclass
 from datetime import datetime
 
-import numpy as np
-
 import engine
 from engine.frames import from_iso, to_iso
-from engine.results import GAIN_TRAVEL_MM
 from engine.sensitivity import SETTING_PARAMETERS
 from addin.errors import WorkbookError
 from addin.sheets import suspension as types
@@ -47,35 +44,12 @@ from addin.templateio.template import HardpointTable, cell_text, hardpoints_from
 from addin.sheets.toolbook import (INPUT, SETTINGS, InputData, cover_design, cover_spec, input_spec, raw_settings,
                                    read_input, template_settings)
 
-@dataclass(frozen=True)
-class MapRun:
-    """A bump-steer map with its gains: per characteristic and rack position the secant
-    between -GAIN_TRAVEL_MM and +GAIN_TRAVEL_MM of wheel travel, per m (as the vertical
-    run's gains), from a second exact solve at those two travels."""
-
-    map: engine.MapResult
-    ends: engine.MapResult
-
-    def to_dict(self) -> dict:
-        chars = self.ends.characteristics
-        span = 2 * GAIN_TRAVEL_MM / 1000.0
-        gains = {key: [None if not np.isfinite(g) else float(g) for g in (chars[key][:, 1] - chars[key][:, 0]) / span]
-                 for key in chars}
-        return {**self.map.to_dict(), "gains": gains}
-
-
-def bump_steer_map(design: engine.Design) -> MapRun:
-    """The bump-steer map of ``design`` and its gains at the same rack positions."""
-    res = engine.bump_steer_map(design)
-    g = GAIN_TRAVEL_MM
-    return MapRun(res, engine.bump_steer_map(design, travel_mm=[-g, g], rack_mm=res.rack_mm))
-
 
 #: How each run kind is solved: kind -> f(design, steering mode) -> engine result.
 SOLVERS = {"vertical": lambda design, mode: engine.vertical(design),
            "steering": lambda design, mode: engine.steering(design, mode=mode),
            "roll": lambda design, mode: engine.roll(design),
-           "map": lambda design, mode: bump_steer_map(design)}
+           "map": lambda design, mode: engine.bump_steer_map(design)}
 
 
 @dataclass

@@ -9,7 +9,9 @@ centre). Every rack position is one pair of lanes of one vectorised solve.
 
 Per grid point (engine.results.MAP_KEYS): toe, camber, caster, KPI, the wheel-centre and
 contact-centre tracks and the wheel centre's x; arrays are [rack][travel], NaN (JSON
-null) where a point did not solve.
+null) where a point did not solve. Per rack position the gains of those keys: the
+secant between -10 and +10 mm of wheel travel per m (engine.gains, as the vertical
+run's), from two more targets of the same solve.
 """
 from dataclasses import dataclass
 
@@ -17,7 +19,8 @@ import numpy as np
 
 from . import characteristics as ch
 from .inputs import travels
-from .results import MAP_KEYS, Outcome, _json
+from .gains import secant_per_m
+from .results import GAIN_TRAVEL_MM, MAP_KEYS, Outcome, _json_all
 from .settings import check_racks, rack_positions
 from .sweeps import mechanism_points, points_in_input_frame, solve_poses, stop_info, travel_grid, travel_hold
 
@@ -27,14 +30,17 @@ class MapResult(Outcome):
     """A solved bump-steer map.
 
     travel_mm: (nt,) wheel travels (+ bump, at the travel_at point); rack_mm: (nr,) rack
-    positions. characteristics: MAP_KEYS -> (nr, nt); points: code -> (nr, nt, 3) in the
-    input frame; residual_mm: (nr, nt); NaN where a point did not solve. stopped: None or
+    positions. characteristics: MAP_KEYS -> (nr, nt); gains: MAP_KEYS -> (nr,), the
+    secant between -10 and +10 mm per m at each rack position (unit: the key's per m);
+    points: code -> (nr, nt, 3) in the input frame; residual_mm: (nr, nt); NaN where a
+    point (or a gain's travel) did not solve. stopped: None or
     {"reason" (every rack position that stopped, and why), "rack_mm" (the first of them),
     "travel_mm" (its last solved travel, None when the rack was not reached)}.
     """
     travel_mm: np.ndarray
     rack_mm: np.ndarray
     characteristics: dict
+    gains: dict
     points: dict
     residual_mm: np.ndarray
     stopped: dict | None
@@ -44,11 +50,14 @@ class MapResult(Outcome):
 
     def to_dict(self):
         """The JSON object of `suskin solve --analysis map --json` (2-D lists [rack][travel])."""
+        chars, gains, points = list(self.characteristics), list(self.gains), list(self.points)
+        values = iter(_json_all([self.travel_mm, self.rack_mm, self.residual_mm, *self.characteristics.values(),
+                                 *self.gains.values(), *self.points.values()]))
         out = {"analysis": self.analysis, "frame": self.frame, "travel_at": self.travel_at,
-               "travel_mm": _json(self.travel_mm), "rack_mm": _json(self.rack_mm),
-               "characteristics": {k: _json(v) for k, v in self.characteristics.items()},
-               "points": {k: _json(v) for k, v in self.points.items()},
-               "residual_mm": _json(self.residual_mm)}
+               "travel_mm": next(values), "rack_mm": next(values)}
+        residual = next(values)
+        out.update(characteristics=dict(zip(chars, values)), gains=dict(zip(gains, values)),
+                   points=dict(zip(points, values)), residual_mm=residual)
         out.update(self._outcome())
         return out
 
@@ -84,27 +93,32 @@ def bump_steer_map(design, travel_mm=None, rack_mm=None):
         stops[i] = {"reason": "the rack does not reach it at design height" + (f": {why['reason']}" if why else ""),
                     "travel_mm": None}
     chars = {k: np.full((nr, nt), np.nan) for k in MAP_KEYS}
+    gains = {k: np.full(nr, np.nan) for k in MAP_KEYS}
     residual = np.full((nr, nt), np.nan)
     points = {}
     if reached.size:
-        k = reached.size
-        sol = solve_poses([design] * k, hold, "travel", [travel] * k, fixed=[(0.0, racks[i]) for i in reached],
-                          starts=[(first.R[i], first.t[i]) for i in reached])
+        k, n = reached.size, nt + 2          # each rack's travels, then -10 and +10 mm for the gains
+        sol = solve_poses([design] * k, hold, "travel", [np.r_[travel, -GAIN_TRAVEL_MM, GAIN_TRAVEL_MM]] * k,
+                          fixed=[(0.0, racks[i]) for i in reached], starts=[(first.R[i], first.t[i]) for i in reached])
         R, t = sol.filled()
-        rack_rows = np.repeat(racks[reached], nt)
+        rack_rows = np.repeat(racks[reached], n)
         core, axis, wheels = mechanism_points([design] * k, sol.counts, R, t, rack_rows)
         pose = ch.pose_characteristics(wheels, core, axis)
-        res = np.where(sol.ok, sol.mech.residual_mm(R, t, sol.s, sol.lane), np.nan)
-        residual[reached] = res.reshape(k, nt)
+        ok = sol.ok.reshape(k, n)
+        residual[reached] = np.where(sol.ok, sol.residual, np.nan).reshape(k, n)[:, :nt]
         for key in MAP_KEYS:
-            chars[key][reached] = np.where(sol.ok, pose[key], np.nan).reshape(k, nt)
-        solved = points_in_input_frame(design, core, R, t, rack_rows, np.arange(k * nt))
+            value = np.where(sol.ok, pose[key], np.nan).reshape(k, n)
+            chars[key][reached] = value[:, :nt]
+            gains[key][reached] = np.where(ok[:, nt] & ok[:, nt + 1], secant_per_m(value[:, nt], value[:, nt + 1]),
+                                           np.nan)
+        grid = np.flatnonzero(np.tile(np.arange(n) < nt, k))
+        solved = points_in_input_frame(design, core, R, t, rack_rows, grid)
         for code, p in solved.items():
             points[code] = np.full((nr, nt, 3), np.nan)
-            points[code][reached] = np.where(sol.ok[:, None], p, np.nan).reshape(k, nt, 3)
+            points[code][reached] = np.where(sol.ok[grid, None], p, np.nan).reshape(k, nt, 3)
         for j, i in enumerate(reached):
             st = stop_info("travel_mm", *sol.stops[j])
             if st:
                 stops[i] = st
-    return MapResult(travel, racks, chars, points, residual,
+    return MapResult(travel, racks, chars, gains, points, residual,
                      _stop([(racks[i], stops.get(i)) for i in range(nr)]), design.frame, s.travel_at)

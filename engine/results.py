@@ -77,17 +77,19 @@ ROLL_KEYS = ("rch_mm", "rc_y_mm", "camber_left_deg", "camber_right_deg", "camber
              "track_ground_mm", "wc_x_left_mm", "wc_x_right_mm")
 MAP_KEYS = ("toe_deg", "camber_deg", "caster_deg", "kpi_deg", "track_mm", "track_ground_mm", "wc_x_mm")
 #: vertical keys of some designs only: a spring off the damper's axis (double wishbone),
-#: a rear axle
+#: a front axle (anti-dive / anti-lift: braking and driving on a front axle), a rear axle
 SPRING_KEYS = ("ir_spring",)
+FRONT_AXLE_KEYS = ("anti_dive_tan", "anti_lift_tan")
 REAR_AXLE_KEYS = ("anti_squat_tan",)
 
 
 def vertical_keys(design):
-    """The vertical characteristic keys of ``design`` (engine.Design): VERTICAL_KEYS, plus
-    SPRING_KEYS where its type has spring points of its own, plus REAR_AXLE_KEYS for a rear
-    axle."""
-    return (VERTICAL_KEYS + (SPRING_KEYS if "spring_lower" in design.mechanism.ROLES else ())
-            + (REAR_AXLE_KEYS if design.axle == "rear" else ()))
+    """The vertical characteristic keys of ``design`` (engine.Design): VERTICAL_KEYS
+    (FRONT_AXLE_KEYS only for a front axle), plus SPRING_KEYS where its type has spring
+    points of its own, plus REAR_AXLE_KEYS for a rear axle."""
+    rear = design.axle == "rear"
+    return (tuple(k for k in VERTICAL_KEYS if not (rear and k in FRONT_AXLE_KEYS))
+            + (SPRING_KEYS if "spring_lower" in design.mechanism.ROLES else ()) + (REAR_AXLE_KEYS if rear else ()))
 
 
 GAIN_KEYS = ("camber_deg", "toe_deg", "track_mm", "wc_x_mm", "rch_mm", "kpi_deg", "caster_deg",

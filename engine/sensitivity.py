@@ -43,7 +43,8 @@ from . import characteristics as ch
 from .design import derive_points, load_design
 from .errors import DesignError, finite_number
 from .frames import to_iso
-from .results import (ANTI_KEYS, CHARACTERISTICS, GAIN_KEYS, GAIN_TRAVEL_MM, GAIN_UNITS, REAR_AXLE_KEYS,
+from .gains import GAIN_TRAVELS_MM, anti_pct_keys, vertical_gains
+from .results import (ANTI_KEYS, CHARACTERISTICS, GAIN_KEYS, GAIN_UNITS, REAR_AXLE_KEYS,
                       ROLL_GAIN_DEG, ROLL_GAINS, SPRING_KEYS, STEERING_SUMMARY, VERTICAL_KEYS, vertical_keys)
 from .roll import axle, axle_characteristics, roll_coefficients
 from .rotation import degrees
@@ -56,7 +57,6 @@ AXES = "xyz"
 DEFAULT_TOLERANCE_MM = 1.0
 DEFAULT_TOLERANCE_DEG = 0.0   # static camber/toe are alignment settings, not jig tolerances
 TOP_COUNT = 5
-GAIN_TRAVELS_MM = (-GAIN_TRAVEL_MM, 0.0, GAIN_TRAVEL_MM)
 ROLL_ANGLES_DEG = (-ROLL_GAIN_DEG, 0.0, ROLL_GAIN_DEG)
 #: the tables of a SensitivityResult: what each holds the derivatives of
 TABLES = ("design", "gains", "roll", "steering")
@@ -277,26 +277,6 @@ def steering_derivatives(design, names, mode="ground", moved=None):
     return {k: float(v[0].real) for k, v in out.items()}, {k: v.imag / STEP for k, v in out.items()}
 
 
-def anti_pct_factor(settings, fraction_name, rear=False):
-    """% anti per unit tan (the axle's share x wheelbase / CoG height x 100), or None if not
-    set; the share is the front fraction setting, or 1 - it for a rear axle's anti-squat."""
-    fraction = getattr(settings, fraction_name)
-    if fraction is None or settings.cog_height_mm is None:
-        return None
-    return ((1.0 - fraction) if rear else fraction) * settings.wheelbase_mm / settings.cog_height_mm * 100.0
-
-
-#: % anti gains: key -> (its tan, the fraction setting, the rear share 1 - it)
-ANTI_PCT = {"anti_dive_pct": ("anti_dive_tan", "brake_front_fraction", False),
-            "anti_lift_pct": ("anti_lift_tan", "drive_front_fraction", False),
-            "anti_squat_pct": ("anti_squat_tan", "drive_front_fraction", True)}
-
-
-def _anti_pct_keys(design):
-    """The % anti gains of the design's axle: front anti-dive / anti-lift, rear anti-squat."""
-    return ("anti_squat_pct",) if design.axle == "rear" else ("anti_dive_pct", "anti_lift_pct")
-
-
 def table_keys(design, table):
     """The keys the "design" or "gains" table has for ``design``: its vertical keys
     (engine.vertical_keys) and gains (the % ones whether or not their settings are given)."""
@@ -304,26 +284,7 @@ def table_keys(design, table):
     if table == "design":
         return keys
     return ([k for k in GAIN_KEYS if k in keys] + [k for k in ANTI_KEYS if k in keys]
-            + list(_anti_pct_keys(design)))
-
-
-def gain_rows(design, rows_at):
-    """The vertical gains from per-travel rows: rows_at(key, travel) -> array (value or
-    derivative). Secants between -10 and +10 mm per metre; anti tangents at design and
-    as % where the settings give the CoG height and the axle's share (front: anti-dive,
-    anti-lift; rear: anti-squat)."""
-    keys = vertical_keys(design)
-    out = {k: (rows_at(k, GAIN_TRAVEL_MM) - rows_at(k, -GAIN_TRAVEL_MM)) / (2 * GAIN_TRAVEL_MM) * 1000.0
-           for k in GAIN_KEYS if k in keys}
-    pct = _anti_pct_keys(design)
-    for key in ANTI_KEYS:
-        if key in keys:
-            out[key] = rows_at(key, 0.0)
-        pct_key = key.replace("_tan", "_pct")
-        factor = anti_pct_factor(design.settings, *ANTI_PCT[pct_key][1:]) if pct_key in pct else None
-        if factor is not None:
-            out[pct_key] = out[key] * factor
-    return out
+            + list(anti_pct_keys(design)))
 
 
 def design_and_gains(design, motion):
@@ -334,10 +295,18 @@ def design_and_gains(design, motion):
     at = {x: i for i, x in enumerate(GAIN_TRAVELS_MM)}
     keys = vertical_keys(design)
     out_values = {"design": {k: values[k][at[0.0]] for k in keys},
-                  "gains": gain_rows(design, lambda k, x: values[k][at[x]])}
+                  "gains": gains_of(design, values, at)}
     out_slopes = {"design": {k: slopes[k][at[0.0]] for k in keys},
-                  "gains": gain_rows(design, lambda k, x: slopes[k][at[x]])}
+                  "gains": gains_of(design, slopes, at)}
     return out_values, out_slopes
+
+
+def gains_of(design, rows, at):
+    """The vertical gains (engine.gains.vertical_gains) of per-travel rows {key: (k, ...)}
+    (values or derivatives) at the row indices ``at`` {travel: row}; the % anti gains the
+    settings do not give are left out."""
+    gains = vertical_gains(design, lambda k, x: rows[k][at[x]])
+    return {k: v for k, v in gains.items() if v is not None}
 
 
 def _float(v):

@@ -19,7 +19,8 @@ from .continuation import LaneLimits, distinct, solve_targets, tangent
 from .errors import DesignError
 from .inputs import shown, travels, within
 from .mechanisms.base import HOLDS, arm_point
-from .results import ANTI_KEYS, GAIN_KEYS, GAIN_TRAVEL_MM, SweepResult, vertical_keys
+from .gains import vertical_gains
+from .results import GAIN_TRAVEL_MM, SweepResult, vertical_keys
 from .settings import MAX_RACK_TRAVEL_MM, check_steering
 
 STEER_MODES = {"ground": "ground", "thesis": "ball_joint"}
@@ -285,33 +286,6 @@ def _grid(lo, hi, steps):
     return grid
 
 
-def _anti_pct(tan, fraction, s):
-    """% anti = tan * the axle's share of the force * wheelbase / CoG height; None if not set."""
-    if fraction is None or s.cog_height_mm is None:
-        return None
-    return tan * fraction * s.wheelbase_mm / s.cog_height_mm * 100.0
-
-
-def _anti_gains(design, tan):
-    """Anti-dive / anti-lift (front axle) and anti-squat (rear axle) at design: tan (the
-    characteristics at design: anti_dive_tan, anti_lift_tan, anti_squat_tan) and %.
-
-    Front: % anti-dive on the front braking share, % anti-lift on the front driving share.
-    Rear: % anti-squat on the rear driving share 1 - drive_front_fraction; the front-axle
-    percentages are None there.
-    """
-    s = design.settings
-    out = {"anti_dive_tan": tan["anti_dive_tan"], "anti_lift_tan": tan["anti_lift_tan"]}
-    if design.axle == "rear":
-        rear = None if s.drive_front_fraction is None else 1.0 - s.drive_front_fraction
-        out.update(anti_dive_pct=None, anti_lift_pct=None, anti_squat_tan=tan["anti_squat_tan"],
-                   anti_squat_pct=_anti_pct(tan["anti_squat_tan"], rear, s))
-    else:
-        out["anti_dive_pct"] = _anti_pct(tan["anti_dive_tan"], s.brake_front_fraction, s)
-        out["anti_lift_pct"] = _anti_pct(tan["anti_lift_tan"], s.drive_front_fraction, s)
-    return out
-
-
 def batch_vertical(designs, rack_mm=0.0, travel_mm=None):
     """Vertical sweeps of many designs solved together (vectorised); list of SweepResult.
 
@@ -370,13 +344,11 @@ def _vertical_results(designs, grids, sol, rack_mm, gains):
 
 
 def _vertical_gains(d, names, c, ok, m):
-    """The value table of one design: c (keys ``names``, rows), rows m, m+1, m+2 at -10,
-    0 and +10 mm: the secant gains and the anti values at design (_anti_gains)."""
-    lo, mid, hi = m, m + 1, m + 2
-    secant = (c[:, hi] - c[:, lo]) * (1000.0 / (2 * GAIN_TRAVEL_MM))
-    gains = {k: float(secant[names.index(k)]) if ok[lo] and ok[hi] else None for k in GAIN_KEYS if k in names}
-    gains.update(_anti_gains(d, {k: float(c[names.index(k), mid]) for k in ANTI_KEYS if k in names}))
-    return gains
+    """The value table of one design (engine.gains.vertical_gains): c (keys ``names``,
+    rows), rows m, m+1, m+2 at -10, 0 and +10 mm."""
+    row = {-GAIN_TRAVEL_MM: m, 0.0: m + 1, GAIN_TRAVEL_MM: m + 2}
+    at = {k: i for i, k in enumerate(names)}
+    return vertical_gains(d, lambda k, x: float(c[at[k], row[x]]), secants=bool(ok[m] and ok[m + 2]))
 
 
 def vertical(design, rack_mm=0.0, travel_mm=None):

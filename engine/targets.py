@@ -37,9 +37,9 @@ import numpy as np
 from .design import read_json
 from .errors import DesignError, finite_number
 from .inputs import travels
-from .sensitivity import (ANTI_PCT, GAIN_TRAVELS_MM, STEERING_TABLE_KEYS, UNITS_AND_LABELS, TravelMotion,
-                          anti_pct_factor, check_coordinate, complex_step_design, gain_rows, moved_design,
-                          steering_derivatives, table_keys)
+from .gains import ANTI_PCT, GAIN_TRAVELS_MM, anti_pct_factor
+from .sensitivity import (STEERING_TABLE_KEYS, UNITS_AND_LABELS, TravelMotion, check_coordinate,
+                          complex_step_design, gains_of, moved_design, steering_derivatives, table_keys)
 
 KINDS = ("design", "gain", "curve", "roll", "steering")
 #: the SensitivityResult table of each kind of target
@@ -96,7 +96,7 @@ def _parse_target(design, i, raw):
     if of in ("design", "curve", "gain") and key not in table_keys(design, _TABLE[of]):
         raise DesignError(f"{where}: a {design.axle} {design.suspension} design has no {of} {key!r} "
                           f"(it has: {', '.join(table_keys(design, _TABLE[of]))})")
-    if of == "gain" and key in ANTI_PCT and anti_pct_factor(design.settings, *ANTI_PCT[key][1:]) is None:
+    if of == "gain" and key in ANTI_PCT and anti_pct_factor(design.settings, key) is None:
         raise DesignError(f"{where}: gain {key} needs the settings cog_height_mm and {ANTI_PCT[key][1]}")
     if key == "steering_ratio" and design.settings.rack_travel_per_rev_mm is None:
         raise DesignError(f"{where}: steering_ratio needs the setting rack_travel_per_rev_mm")
@@ -205,8 +205,7 @@ def achieved(design, targets, names, travels):
             values, slopes = motion.vertical()
             at = {float(x): i for i, x in enumerate(travels)}
         if "gain" in kinds:
-            tables["gain"] = (gain_rows(design, lambda k, x: values[k][at[x]]),
-                              gain_rows(design, lambda k, x: slopes[k][at[x]]))
+            tables["gain"] = (gains_of(design, values, at), gains_of(design, slopes, at))
         if "roll" in kinds:
             tables["roll"] = motion.roll()
     if "steering" in kinds:

@@ -72,6 +72,7 @@ def test_solve_roll_and_map_print_json(analysis):
         assert set(engine.ROLL_KEYS) == set(obj["characteristics"])
     else:
         assert len(obj["rack_mm"]) == 5 and len(obj["characteristics"]["toe_deg"][0]) == 52   # + travel 0
+        assert set(obj["gains"]) == set(engine.MAP_KEYS) and len(obj["gains"]["toe_deg"]) == 5   # per rack, per m
 
 
 @pytest.mark.parametrize("setting,value,analysis", [

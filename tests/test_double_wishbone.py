@@ -223,7 +223,8 @@ def test_rear_axle_anti_squat():
     s = d.settings
     assert g["anti_squat_pct"] == pytest.approx(
         g["anti_squat_tan"] * (1 - s.drive_front_fraction) * s.wheelbase_mm / s.cog_height_mm * 100)
-    assert g["anti_dive_pct"] is None and g["anti_lift_pct"] is None  # front-axle quantities
+    front_axle = {"anti_dive_tan", "anti_lift_tan", "anti_dive_pct", "anti_lift_pct"}
+    assert not front_axle & (set(g) | set(res.characteristics))  # front-axle quantities: not a rear axle's
     raw["settings"]["drive_front_fraction"] = 0.4  # all-wheel drive: 60 % on the rear
     assert engine.vertical(engine.load_design(raw)).gains["anti_squat_pct"] == pytest.approx(0.6 * g["anti_squat_pct"])
     front = engine.vertical(engine.load_design(example("front"))).gains

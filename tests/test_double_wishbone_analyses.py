@@ -143,9 +143,26 @@ def test_target_solve_recovers_a_rear_double_wishbones_upper_pivots():
 @pytest.mark.parametrize("which,target,words", [
     ("standin", {"key": "ir_spring", "of": "design", "value": 1.0}, "front macpherson design has no design 'ir_spring'"),
     ("rear", {"key": "anti_dive_pct", "of": "gain", "value": 10.0}, "rear double_wishbone design has no gain"),
+    ("rear", {"key": "anti_dive_tan", "of": "design", "value": 0.1}, "rear double_wishbone design has no design"),
+    ("rear", {"key": "anti_lift_tan", "of": "gain", "value": 0.1}, "rear double_wishbone design has no gain"),
     ("front", {"key": "anti_squat_tan", "of": "gain", "value": 0.1}, "front double_wishbone design has no gain"),
 ])
 def test_a_target_the_design_does_not_have_is_named(standin_raw, which, target, words):
     design = engine.load_design(standin_raw if which == "standin" else example(which))
     with pytest.raises(engine.DesignError, match=words):
         engine.solve_targets(design, [target], {"hp12.z": [-5, 5]})
+
+
+def test_a_rear_axle_has_no_front_axle_anti_keys():
+    """A rear axle's results, sensitivity tables and JSON hold anti-squat and none of the
+    front axle's anti-dive / anti-lift (review item 15: the engine gave the slopes of a
+    front axle's definition for a rear axle, the sheets hid them)."""
+    rear = engine.load_design(example("rear"))
+    front_axle = {"anti_dive_tan", "anti_lift_tan", "anti_dive_pct", "anti_lift_pct"}
+    res = engine.vertical(rear)
+    obj = res.to_dict()
+    assert not front_axle & (set(obj["characteristics"]) | set(obj["gains"]))
+    assert {"anti_squat_tan"} <= set(obj["characteristics"]) and "anti_squat_pct" in obj["gains"]
+    sens = engine.sensitivity(rear)
+    assert not front_axle & (set(sens.design) | set(sens.gains)) and "anti_squat_tan" in sens.design
+    assert set(engine.vertical_keys(rear)) == set(res.characteristics)

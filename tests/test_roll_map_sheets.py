@@ -273,3 +273,29 @@ def test_input_notes_explain_each_new_setting_with_unit_and_sign():
     assert "cevt: + = rack to +Y, the vehicle's right" in notes["map_rack_mm"]
     assert "contact_patch" in notes["travel_at"] and "bump + = up" in notes["travel_at"]
     assert "mm/rev" in notes["rack_travel_per_rev_mm"] and "kerb-to-kerb" in notes["tyre_width_mm"]
+
+
+def test_map_gains_come_from_the_engines_one_solve(monkeypatch):
+    """engine.bump_steer_map carries the gains (the secant between -10 and +10 mm per m at
+    each rack position) from its one solve, so `suskin solve --analysis map --json` has
+    them, and the Map button's sheet shows those numbers without solving the map again
+    (review item 6: addin.actions solved the map a second time for them)."""
+    wb = tool_in("cevt")
+    _, design = actions.input_design(actions.Cells({"Input": sheet_grid(wb["Input"])}))
+    res = engine.bump_steer_map(design)
+    for i, rack in enumerate(res.rack_mm):
+        ends = engine.sweep(design, travel_mm=np.array([-10.0, 10.0]), rack_mm=float(rack))
+        for key in engine.MAP_KEYS:
+            want = (ends.characteristics[key][1] - ends.characteristics[key][0]) / 0.020
+            assert res.gains[key][i] == pytest.approx(want, rel=1e-9, abs=1e-9), (key, rack)
+    assert res.to_dict()["gains"]["toe_deg"] == [float(g) for g in res.gains["toe_deg"]]
+    calls = []
+    real = engine.bump_steer_map
+    monkeypatch.setattr(engine, "bump_steer_map", lambda *a, **k: calls.append(k) or real(*a, **k))
+    name = add_run(wb, "map", "", clock=clock_at(10, 0, 0)).name
+    assert calls == [{}]                                           # one solve, the settings' map
+    gains = read_keyed_table(sheet_grid(wb[name]), DESIGN_MARKER).values["gain"]
+    for i, rack in enumerate(res.rack_mm):
+        shown = -rack + 0.0                                        # CEVT: rack + to the right
+        assert gains[f"toe_deg@{shown:g}"] == pytest.approx(res.gains["toe_deg"][i], rel=1e-12)
+        assert gains[f"wc_x_mm@{shown:g}"] == pytest.approx(-res.gains["wc_x_mm"][i], rel=1e-12)   # CEVT X rearward

@@ -31,7 +31,7 @@ from addin.errors import WorkbookError
 from addin.sheets import suspension as types
 from addin.sheets.charts import FIGURE_GRID, chart_specs
 from addin.sheets.kinds import (FIGURE_SHEETS, FRAME_NAMES, MISSING, ONE_PER_RUN, RUN_KINDS, WHOLE_RUN,
-                                for_axles, gain_format, key_in_frame, matching, quantity)
+                                gain_format, key_in_frame, matching, quantity)
 from addin.sheets.layout import fit
 from addin.sheets.spec import Block, ButtonSpec, SheetSpec, Value, cell, column_letter
 from addin.sheets.tables import (CHARTS_MARKER, COMPARISON_MARKER, DESIGN_MARKER, RUNS_MARKER,
@@ -124,13 +124,12 @@ def comparison(figure: Figure, frame: str) -> tuple[KeyedTable, dict[tuple[str, 
     entries = {r.name: r for r in figure.runs}
     runs = [t.run for t in figure.tables]
     frames = {t.run: t.frame for t in figure.tables}
-    axles = {t.run: t.axle for t in figure.tables}
     values = {run: _summary_in_frame(figure.kind, figure.summaries.get(run, {}), frame, frames[run])
               for run in runs}
-    rows = [r for r in comparison_rows(figure.kind, [k.rpartition("@")[0] for run in runs for k in values[run]])
-            if for_axles(r[3], axles.values())]
+    rows = comparison_rows(figure.kind, [k.rpartition("@")[0] for run in runs for k in values[run]])
+    # a row some run lists (its design has that key): with a value, or a reason it has none
     present = [r for r in rows if any(values[run].get(r[0]) not in (None, "") for run in runs)
-               or r[3] in MISSING]
+               or r[3] in MISSING and any(r[0] in values[run] for run in runs)]
     columns = [(run, _header(entries.get(run), run)) for run in runs]
     columns += [(DIFF + run, f"{run}\nminus {runs[0]}") for run in runs[1:]]
     table_values: dict[str, dict[str, Value]] = {run: dict(values[run]) for run in runs}
@@ -140,7 +139,7 @@ def comparison(figure: Figure, frame: str) -> tuple[KeyedTable, dict[tuple[str, 
         fmt = quantity(key).fmt
         for run in runs:
             v = values[run].get(row_key)
-            if v is None and key in MISSING and not gain and for_axles(key, [axles[run]]):
+            if v is None and key in MISSING and not gain and row_key in values[run]:
                 table_values[run][row_key] = MISSING[key]
             formats[(row_key, run)] = gain_format(v) if gain and isinstance(v, (int, float)) else fmt
         base = values[runs[0]].get(row_key) if runs else None

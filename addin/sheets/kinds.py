@@ -178,18 +178,6 @@ MISSING = {"anti_dive_pct": "needs CoG, brake",
            "kerb_diameter_mm": "straight ahead",
            "steering_ratio": "needs rack per rev"}
 
-#: Quantities of one axle only: key -> axle. The anti-dive / anti-lift definitions (signs)
-#: are a front axle's; a rear axle shows anti-squat instead (the engine also reports the
-#: front-axle slopes for a rear axle: the sheets leave them out there).
-AXLE_ONLY = {**dict.fromkeys(("anti_dive_tan", "anti_lift_tan", "anti_dive_pct", "anti_lift_pct"), "front"),
-             **dict.fromkeys(("anti_squat_tan", "anti_squat_pct"), "rear")}
-
-
-def for_axles(key: str, axles) -> bool:
-    """Whether ``key`` is shown for runs of ``axles`` (an iterable of "front" / "rear")."""
-    return key not in AXLE_ONLY or AXLE_ONLY[key] in set(axles)
-
-
 def quantity(key: str) -> Quantity:
     """The quantity of ``key``; a solved hardpoint coordinate ``hp9_x`` is one too, a key
     of the engine's with no entry here takes the engine's label and unit, and a

@@ -24,9 +24,9 @@ Layout (rows 1-6 stay in view; the markers of ``addin.sheets.tables`` find it ag
 
 Every number on the sheet is in the frame of the hardpoints (``Run.frame``): a
 characteristic that is a component along X or Y (wheel-centre X, rack travel) is turned
-from the engine's ISO value into that frame (``addin.sheets.kinds``). Quantities of one
-axle only (``kinds.AXLE_ONLY``: anti-dive / anti-lift front, anti-squat rear) are left out
-of the other axle's tables. Printing: the title
+from the engine's ISO value into that frame (``addin.sheets.kinds``). The tables hold
+the keys the engine gives the run's design (engine.vertical_keys: anti-dive / anti-lift
+for a front axle, anti-squat for a rear one). Printing: the title
 and charts on one landscape page; the design values, the settings and the per-step
 table's charted characteristics and residual on a second.
 """
@@ -39,7 +39,7 @@ from datetime import datetime
 
 from addin.sheets import suspension as types
 from addin.sheets.charts import RUN_GRID, chart_specs
-from addin.sheets.kinds import (FRAME_NAMES, MISSING, RUN_KINDS, WHOLE_RUN, RunKind, for_axles, gain_format,
+from addin.sheets.kinds import (FRAME_NAMES, MISSING, RUN_KINDS, WHOLE_RUN, RunKind, gain_format,
                                 key_in_frame, matching, quantity)
 from addin.sheets.layout import fit
 from addin.sheets.spec import Block, SheetSpec, Value, cell, column_letter
@@ -133,8 +133,7 @@ def results_table(run: Run) -> DataTable:
     (the part that is printed), the other charted ones, the other characteristics, every
     solved point; rows in increasing x."""
     res, kind = run.steps, RUN_KINDS[run.kind]
-    chars = _in_rack_order({key_in_frame(k, run.frame): v for k, v in res["characteristics"].items()
-                            if for_axles(k, [run.axle])})
+    chars = _in_rack_order({key_in_frame(k, run.frame): v for k, v in res["characteristics"].items()})
     printed = kind.printed_keys(list(chars))
     charted = [k for k in kind.graph_keys(list(chars)) if k not in printed]
     columns = [(kind.x_key, res[kind.x_key])]         # ISO signs: turned into the frame
@@ -182,7 +181,7 @@ def design_table(run: Run, table: DataTable) -> tuple[KeyedTable, dict, dict[str
     keys = [k for pattern in kind.summary_keys
             for k in (matching(pattern, table.keys + list(gains)) if pattern.endswith("*") else [pattern])]
     for key in dict.fromkeys(keys):
-        if key not in table.keys and key not in gains and key not in once or not for_axles(key, [run.axle]):
+        if key not in table.keys and key not in gains and key not in once:
             continue
         q = quantity(key)
         if key in once:                       # one value of the whole run

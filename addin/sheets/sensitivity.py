@@ -42,7 +42,7 @@ from engine.sensitivity import (DEFAULT_TOLERANCE_DEG, DEFAULT_TOLERANCE_MM, SET
                                 UNITS_AND_LABELS, coordinate_unit)
 
 from addin.errors import WorkbookError
-from addin.sheets.kinds import FRAME_NAMES, for_axles, gain_format, quantity
+from addin.sheets.kinds import FRAME_NAMES, gain_format, quantity
 from addin.sheets.layout import PADDING, fit, text_width
 from addin.sheets.spec import Block, ButtonSpec, ColourScale, SheetSpec, Validation, Value, cell, column_letter
 from addin.sheets.tables import Grid, find_marker
@@ -140,17 +140,16 @@ def sign_text(key: str, frame: str) -> str:
 
 
 def columns(sens: Sensitivity) -> tuple[list[Column], list[str]]:
-    """The shown columns in the sheet's frame, and the labels of those no hardpoint moves.
-    Quantities of the other axle (``kinds.AXLE_ONLY``: a rear axle - the one with
-    anti-squat - has no anti-dive / anti-lift columns) are left out, as on the run sheets."""
+    """The shown columns in the sheet's frame, and the labels of those no hardpoint moves
+    (the engine's tables hold the keys of the design's axle: a rear axle has anti-squat,
+    no anti-dive / anti-lift columns)."""
     res, frame = sens.result, sens.frame
     stack = res.tolerance_stack(sens.tolerances)
     hardpoints = [i for i, c in enumerate(res.coordinates) if coordinate_unit(c) == "mm"]
-    axle = "rear" if "anti_squat_tan" in res.tables["design"] else "front"
     shown, left_out = [], []
     for of in GROUPS:
         for key, col in res.tables[of].items():
-            if of == "gains" and key in _AT_DESIGN_GAINS or not for_axles(key, [axle]):
+            if of == "gains" and key in _AT_DESIGN_GAINS:
                 continue
             unit, label = UNITS_AND_LABELS[of][key]
             d = np.asarray(col, float)
