@@ -28,11 +28,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import characteristics as ch
-from .continuation import tangent
 from .results import ROLL_EVEN_KEYS, ROLL_GAIN_DEG, ROLL_KEYS, Outcome, _json, json_scalars
 from .rotation import degrees
 from .settings import check_roll
-from .sweeps import mechanism_points, points_in_input_frame, solve_poses, travel_hold
+from .sweeps import mechanism_points, points_in_input_frame, solve_poses, sweep_grid, travel_hold
 
 SIDES = ("left", "right")
 
@@ -72,10 +71,11 @@ class RollResult(Outcome):
         return out
 
 
-def roll_grid(roll_deg, steps):
-    """Roll angles -roll_deg..+roll_deg in ``steps`` intervals, with 0 exactly (deg)."""
-    g = np.linspace(-roll_deg, roll_deg, steps + 1)
-    return np.union1d(np.where(np.abs(g) < 1e-9 * roll_deg, 0.0, g), [0.0])
+def roll_travel(design, roll_deg):
+    """The right wheel's travel relative to the body (mm, + bump) at roll angles ``roll_deg``
+    (deg): (T/2) tan(phi), T/2 the design contact centre's distance from the centre
+    plane; the left wheel travels minus that. Complex-step safe (T moves with the design)."""
+    return design.side * design.points_iso["hp21"][1] * np.tan(np.radians(roll_deg))
 
 
 def axle(design):
@@ -143,19 +143,17 @@ def roll(design, roll_deg=None, steps=None):
     s = design.settings
     phi_max, n = check_roll(s.roll_deg if roll_deg is None else roll_deg,
                             s.roll_steps if steps is None else steps)
-    grid = roll_grid(phi_max, n)
+    grid = sweep_grid(-phi_max, phi_max, n)
     m = len(grid)
     phis = np.r_[grid, -ROLL_GAIN_DEG, ROLL_GAIN_DEG]
-    half_track = abs(float(design.points_iso["hp21"][1]))
-    z = half_track * np.tan(np.radians(phis))
+    z = roll_travel(design, phis)
     pair = axle(design)
     sol = solve_poses(list(pair), travel_hold([design]), "travel", [-z, z])
     R, t = sol.filled()
     count = len(phis)
     core, axis, wheels = mechanism_points(list(pair), sol.counts, R, t, np.zeros(2 * count))
-    tau = tangent(sol.mech, R, t, sol.s, sol.lane)
-    chars = axle_characteristics(wheels, core, axis, t, tau, count)
-    residual = sol.mech.residual_mm(R, t, sol.s, sol.lane)
+    chars = axle_characteristics(wheels, core, axis, t, sol.filled_tau(), count)
+    residual = sol.residual
     ok = sol.ok[:count] & sol.ok[count:]
     gains = roll_coefficients(chars, ok, m, int(np.flatnonzero(grid == 0)[0]), m + 1)
     keep = np.flatnonzero(ok[:m])

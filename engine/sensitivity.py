@@ -46,7 +46,7 @@ from .frames import to_iso
 from .gains import GAIN_TRAVELS_MM, anti_pct_keys, vertical_gains
 from .results import (ANTI_KEYS, CHARACTERISTICS, GAIN_KEYS, GAIN_UNITS, REAR_AXLE_KEYS,
                       ROLL_GAIN_DEG, ROLL_GAINS, SPRING_KEYS, STEERING_SUMMARY, VERTICAL_KEYS, vertical_keys)
-from .roll import axle, axle_characteristics, roll_coefficients
+from .roll import axle, axle_characteristics, roll_coefficients, roll_travel
 from .rotation import degrees
 from .steering_package import kerb_diameter_mm, steering_ratio, turning_radius_mm
 from .sweeps import STEER_MODES, check_steered, mechanism_points, solve_poses, travel_hold
@@ -185,8 +185,8 @@ class TravelMotion:
         self.n = n = len(names)
         moved = moved or [complex_step_design(design, name) for name in names]
         hold = travel_hold([design])
-        tan = np.tan(np.radians(ROLL_ANGLES_DEG)) if roll else np.zeros(0)
-        z = design.side * design.points_iso["hp21"][1] * tan             # roll travel of the right wheel
+        angles = np.array(ROLL_ANGLES_DEG if roll else ())
+        z = roll_travel(design, angles)                                   # the right wheel's
         wanted = np.union1d(self.travels, np.r_[z, -z])
         R, t = _poses([design], hold, "travel", [wanted], "wheel travel")
         at = lambda x: int(np.searchsorted(wanted, x))  # noqa: E731
@@ -196,13 +196,12 @@ class TravelMotion:
         rows = [at(x) for x in self.travels for _ in range(n)]
         s, Rl, tl = list(np.repeat(self.travels, n)), [R[i] for i in rows], [t[i] for i in rows]
         if roll:
-            half = np.array([d.side * d.points_iso["hp21"][1] for d in moved])   # complex: T/2 moves
             for wheel in (-1.0, 1.0):                                     # left wheel (-z), right (+z)
                 mine = wheel * design.side < 0                            # the design's own side
-                for x, tn in zip(wheel * z, tan):
+                for x, phi in zip(wheel * z, angles):
                     i = at(x)
                     lane.append(own if mine else other)
-                    s += list(wheel * half * tn)
+                    s += [wheel * roll_travel(d, phi) for d in moved]     # complex: T/2 moves
                     Rl += [R[i] if mine else _MIRROR[:, None] * R[i] * _MIRROR] * n
                     tl += [t[i] if mine else _MIRROR * t[i]] * n
         self.lanes = [designs[j] for j in np.concatenate(lane)]

@@ -8,7 +8,7 @@ the ball-joint z held (mode "thesis", as the thesis did), and the steering packa
 (engine.steering_package) in its characteristics and summary. Each sweep is solved
 outward from the design position in both directions (engine.continuation); the gains
 come from extra solves at exactly -10 and +10 mm. The helpers here (solve_poses,
-mechanism_points, points_in_input_frame, travel_hold, travel_grid) serve the other
+mechanism_points, points_in_input_frame, travel_hold, travel_grid, sweep_grid) serve the other
 analyses too (engine.roll, engine.bump_steer).
 """
 import numpy as np
@@ -38,7 +38,7 @@ def travel_hold(designs):
 
 def travel_grid(settings):
     """The vertical run's wheel travels: rebound..bump in `steps` intervals (mm)."""
-    return _grid(settings.rebound_mm, settings.bump_mm, settings.steps)
+    return sweep_grid(settings.rebound_mm, settings.bump_mm, settings.steps)
 
 
 def _limits(design):
@@ -272,7 +272,7 @@ def stop_info(key, upper, lower):
     return {"reason": text, key: reasons[0][1]["s"]}
 
 
-def _grid(lo, hi, steps):
+def sweep_grid(lo, hi, steps):
     """The sweep grid: ``steps`` equal intervals from lo to hi, plus the design position 0.
 
     0 is always a row, so every sweep gives its values at design: it is inserted when it
@@ -430,7 +430,7 @@ def steering(design, mode="ground", rack_travel_mm=None, steps=None):
     s = design.settings
     travel, n = check_steering(s.rack_travel_mm if rack_travel_mm is None else rack_travel_mm,
                                s.steps if steps is None else steps)
-    rack = _grid(-travel, travel, n)
+    rack = sweep_grid(-travel, travel, n)
     sol = solve_poses([design], STEER_MODES[mode], "rack", [rack], exact_tangents=False)
     ok = sol.ok
     # unsolved rows stay NaN so the mirrored wheel's missing steps show as NaN too
