@@ -42,6 +42,7 @@ from __future__ import annotations
 import re
 from collections import OrderedDict
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 import xlwings as xw
@@ -188,38 +189,55 @@ def _check_type(points: dict, design: dict) -> None:
 
 # --- solving, with the cache ----------------------------------------------------------
 
+#: The result attribute holding each analysis's x values.
+_X_OF = {"vertical": "travel", "steering": "travel", "roll": "roll_deg", "map": "travel_mm"}
+
+
 @dataclass
 class Solved:
-    """One solved run, its design, and what the functions need from it (ISO signs, as the
-    engine gives them).
-
-    ``travel``: the x values (wheel travel, rack travel or roll angle); ``characteristics``:
-    key -> values per x (the map: [rack][travel], at ``racks``); ``gains``: the run's
-    single values (the vertical gains, the roll coefficients, the steering package);
-    ``mode``: the steering mode (steering points between steps are solved in it).
-    """
+    """One solved run: the engine's ``result`` of ``analysis`` for ``design`` (ISO signs,
+    as the engine gives them), what the functions read from it, and the points between
+    its steps solved so far (``between``: (x, rack) -> characteristics). ``mode``: the
+    steering mode (steering points between steps are solved in it)."""
 
     analysis: str
     design: engine.Design
-    travel: np.ndarray
-    characteristics: dict[str, np.ndarray]
-    gains: dict[str, float | None]
-    stopped: dict | None
-    sweep: engine.SweepResult | None = None
-    between: dict[float, engine.SweepResult] = field(default_factory=dict)
-    racks: np.ndarray | None = None
+    result: object
     mode: str = "ground"
+    between: dict[tuple, dict[str, float]] = field(default_factory=dict)
 
-    def at(self, travel: float) -> engine.SweepResult:
-        """The vertical solution at a wheel travel between the sweep's steps, solved once
-        from the nearest solved step's pose (engine.vertical_near: no second sweep)."""
-        if travel not in self.between:
-            self.between[travel] = engine.vertical_near(self.design, self.sweep, [travel])
-        return self.between[travel]
+    @cached_property
+    def travel(self) -> np.ndarray:
+        """The x values: wheel travel (vertical, map), rack travel (steering) or roll angle."""
+        return np.asarray(getattr(self.result, _X_OF[self.analysis]), dtype=float)
+
+    @cached_property
+    def characteristics(self) -> dict[str, np.ndarray]:
+        """key -> values per x (the map: [rack][travel], at ``racks``; roll: the wheel travels too)."""
+        return _characteristics(self.analysis, self.result)
+
+    @property
+    def gains(self) -> dict[str, float | None]:
+        """The run's single values: the vertical gains, the roll coefficients, the steering
+        package; the map has none here (its gains are per rack position)."""
+        if self.analysis == "map":
+            return {}
+        return self.result.summary if self.analysis == "steering" else self.result.gains
+
+    @property
+    def stopped(self) -> dict | None:
+        return self.result.stopped
+
+    @cached_property
+    def racks(self) -> np.ndarray | None:
+        """The map's rack positions (ISO), None for the other runs."""
+        return np.asarray(self.result.rack_mm, dtype=float) if self.analysis == "map" else None
 
     def between_steps(self, x: float, rack: float | None = None) -> dict[str, float]:
         """Every characteristic at ``x`` (ISO) between the run's steps, solved exactly once:
-        a steering or roll run over -|x|..+|x| in one step, the map at that one grid point."""
+        the vertical run from its nearest solved step (engine.vertical_near: no second
+        sweep), a steering or roll run over -|x|..+|x| in one step, the map at that one
+        grid point."""
         key = (x, rack)
         if key not in self.between:
             self.between[key] = _solve_at(self, x, rack)
@@ -228,7 +246,7 @@ class Solved:
 
 def _solve_at(sweep: Solved, x: float, rack: float | None) -> dict[str, float]:
     if sweep.analysis == "vertical":
-        res = sweep.at(x)
+        res = engine.vertical_near(sweep.design, sweep.result, [x])
         return {k: v[0] for k, v in res.characteristics.items()} if len(res.travel) else {}
     if sweep.analysis == "map":
         res = engine.bump_steer_map(sweep.design, travel_mm=[x], rack_mm=[rack])
@@ -253,27 +271,30 @@ def _characteristics(analysis: str, res) -> dict[str, np.ndarray]:
     return chars
 
 
-def _solve(analysis: str, design: engine.Design, mode: str) -> Solved:
-    """Solve ``analysis`` of ``design`` and keep what the functions read."""
-    if analysis == "vertical":
-        res = engine.vertical(design)
-        return Solved(analysis, design, np.asarray(res.travel, dtype=float), _characteristics(analysis, res),
-                      dict(res.gains), res.stopped, sweep=res, mode=mode)
-    if analysis == "steering":
-        res = engine.steering(design, mode=mode)
-        return Solved(analysis, design, np.asarray(res.travel, dtype=float), _characteristics(analysis, res),
-                      dict(res.summary), res.stopped, mode=mode)
-    if analysis == "roll":
-        res = engine.roll(design)
-        return Solved(analysis, design, np.asarray(res.roll_deg, dtype=float), _characteristics(analysis, res),
-                      dict(res.gains), res.stopped, mode=mode)
-    res = engine.bump_steer_map(design)
-    return Solved(analysis, design, np.asarray(res.travel_mm, dtype=float), _characteristics(analysis, res),
-                  {}, res.stopped, racks=np.asarray(res.rack_mm, dtype=float), mode=mode)
+#: How each analysis is solved: f(design, steering mode) -> the engine's result.
+_SOLVERS = {"vertical": lambda design, mode: engine.vertical(design),
+            "steering": lambda design, mode: engine.steering(design, mode=mode),
+            "roll": lambda design, mode: engine.roll(design),
+            "map": lambda design, mode: engine.bump_steer_map(design)}
 
 
-_cache: OrderedDict[tuple, Solved] = OrderedDict()
-_sensitivity_cache: OrderedDict[tuple, engine.SensitivityResult] = OrderedDict()
+class _Recent(OrderedDict):
+    """The results of the last CACHE_SIZE distinct inputs, by key (the least recently used
+    one is forgotten first)."""
+
+    def get_or_make(self, key, make):
+        """The entry of ``key``, made by ``make()`` (and kept) when there is none."""
+        if key in self:
+            self.move_to_end(key)
+            return self[key]
+        entry = self[key] = make()
+        if len(self) > CACHE_SIZE:
+            self.popitem(last=False)
+        return entry
+
+
+_cache = _Recent()
+_sensitivity_cache = _Recent()
 
 
 def _frozen(values) -> tuple:
@@ -302,31 +323,18 @@ def analysis_of(analysis) -> str:
 def solved(hardpoints, settings, analysis: str = "vertical") -> Solved:
     """The run for these ranges, solved once and then served from the cache."""
     analysis = analysis_of(analysis)
-    key = (analysis, _frozen(hardpoints), _frozen(settings))
-    hit = _cache.get(key)
-    if hit is not None:
-        _cache.move_to_end(key)
-        return hit
-    entry = _solve(analysis, *design_of(hardpoints, settings))
-    _cache[key] = entry
-    if len(_cache) > CACHE_SIZE:
-        _cache.popitem(last=False)
-    return entry
+
+    def solve() -> Solved:
+        design, mode = design_of(hardpoints, settings)
+        return Solved(analysis, design, _SOLVERS[analysis](design, mode), mode)
+    return _cache.get_or_make((analysis, _frozen(hardpoints), _frozen(settings)), solve)
 
 
 def sensitivity_of(hardpoints, settings) -> engine.SensitivityResult:
     """The sensitivity table of these ranges' design, computed once and then served from
     the cache."""
-    key = (_frozen(hardpoints), _frozen(settings))
-    hit = _sensitivity_cache.get(key)
-    if hit is not None:
-        _sensitivity_cache.move_to_end(key)
-        return hit
-    design, mode = design_of(hardpoints, settings)
-    result = _sensitivity_cache[key] = engine.sensitivity(design, mode)
-    if len(_sensitivity_cache) > CACHE_SIZE:
-        _sensitivity_cache.popitem(last=False)
-    return result
+    return _sensitivity_cache.get_or_make((_frozen(hardpoints), _frozen(settings)),
+                                          lambda: engine.sensitivity(*design_of(hardpoints, settings)))
 
 
 def clear_cache() -> None:
