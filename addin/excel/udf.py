@@ -39,7 +39,6 @@ point between a run's steps is solved exactly, once.
 
 from __future__ import annotations
 
-import re
 from collections import OrderedDict
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -49,18 +48,16 @@ import xlwings as xw
 
 import engine
 from engine.errors import finite_number, quoted
-from engine.mechanisms import MECHANISMS
+from engine.mechanisms import types_with
 from addin.errors import WorkbookError
 from addin.sheets.kinds import X_KEYS, quantity
-from addin.sheets.toolbook import (ADDED_LATER, FRAMES, SETTINGS, SETTINGS_ROW, STEER_MODES, design_keys,
+from addin.sheets.toolbook import (ADDED_LATER, SETTINGS, SETTINGS_ROW, design_keys,
                                    rack_positions_iso)
-from addin.templateio.template import DESIGN_KEYS
+from addin.templateio.template import DESIGN_KEYS, axis_columns, is_code
 
 CACHE_SIZE = 64
 ANALYSES = ("vertical", "steering", "roll", "map")
 
-_CODE = re.compile(r"^\s*(hp\d+)\s*$", re.IGNORECASE)
-_AXIS = re.compile(r"^\s*([xyz])(\s*\[.*\])?\s*$", re.IGNORECASE)
 _SETTINGS = {s.key: s for s in SETTINGS}
 _SETTING_KEYS = set(_SETTINGS)
 _NOT_ENGINE = {s.key for s in SETTINGS if not s.engine}
@@ -99,23 +96,22 @@ def _number(value, what: str) -> float:
 
 
 def parse_hardpoints(values) -> tuple[dict[str, list[float]], dict[str, str]]:
-    """(code -> [x, y, z], code -> body) from a hardpoint range."""
+    """(code -> [x, y, z], code -> body) from a hardpoint range: codes and the X / Y / Z
+    header found as the template reader finds them (``addin.templateio.template``)."""
     rows = _rows(values)
-    header = next((i for i, row in enumerate(rows)
-                   if {m.group(1).upper() for v in row if isinstance(v, str) for m in [_AXIS.match(v)] if m}
-                   == {"X", "Y", "Z"}), None)
+    header = next((i for i, row in enumerate(rows) if len(axis_columns(row, start=0)) == 3), None)
     if header is None:
         xyz_cols, body_col, data = (1, 2, 3), None, rows
     else:
         labels = [v.strip().lower() if isinstance(v, str) else "" for v in rows[header]]
-        xyz_cols = tuple(next(i for i, v in enumerate(rows[header]) if isinstance(v, str)
-                              and (m := _AXIS.match(v)) and m.group(1).lower() == axis) for axis in "xyz")
+        found = axis_columns(rows[header], start=0)
+        xyz_cols = tuple(found[axis] for axis in "XYZ")
         body_col = labels.index("body") if "body" in labels else None
         data = rows[header + 1:]
     points: dict[str, list[float]] = {}
     bodies: dict[str, str] = {}
     for row in data:
-        code = next((m.group(1).lower() for v in row if isinstance(v, str) for m in [_CODE.match(v)] if m), None)
+        code = next((v.strip().lower() for v in row if is_code(v)), None)
         if code is None:
             continue
         if header is None and len(row) < 4:
@@ -133,58 +129,47 @@ def parse_hardpoints(values) -> tuple[dict[str, list[float]], dict[str, str]]:
 
 def parse_settings(values) -> tuple[str, dict[str, float | int], str, dict]:
     """(frame, settings for the engine, steering mode, the design's type keys: suspension,
-    axle, steered and the type's options) from a settings range."""
+    axle, steered and the type's options) from a settings range. Each value is read as
+    Input reads it (``toolbook.Setting.parse``, ``design_keys``); a blank optional one or
+    one of the settings added later is left to its default."""
     raw: dict[str, object] = {}
     for row in _rows(values):
         key = next((v.strip() for v in row if isinstance(v, str) and v.strip() in _SETTING_KEYS), None)
         if key is not None:
             raw[key] = row[1] if len(row) > 1 else None
-    frame = str(raw.pop("frame", None) or "cevt").strip().lower()
-    if frame not in FRAMES:
-        raise UdfInputError(f"frame: {quoted(frame)} is not one of {', '.join(FRAMES)}")
-    mode = str(raw.pop("steer_mode", None) or "ground").strip().lower()
-    if mode not in STEER_MODES:
-        raise UdfInputError(f"steer_mode: {quoted(mode)} is not one of {', '.join(STEER_MODES)}")
+    missing = [key for key in _REQUIRED_SETTINGS if key not in raw]
     try:
+        words = {key: None if _blank(v := raw.pop(key, None)) else _SETTINGS[key].parse(v, key)
+                 for key in ("frame", "steer_mode")}
         design = design_keys({key: (raw[key], f"setting {key}") for key in DESIGN_KEYS if key in raw})
+        if missing:
+            raise UdfInputError(f"settings: {', '.join(missing)} not in the range")
+        settings: dict[str, float | int | str | tuple] = {}
+        for key, value in raw.items():
+            if key in _NOT_ENGINE or _blank(value) and key not in _REQUIRED_SETTINGS:
+                continue
+            if _blank(value):
+                raise UdfInputError(f"setting {key} is empty")
+            settings[key] = _SETTINGS[key].parse(value, f"setting {key}", number=_number)
     except WorkbookError as error:
         raise UdfInputError(str(error)) from None
-    missing = [key for key in _REQUIRED_SETTINGS if key not in raw]
-    if missing:
-        raise UdfInputError(f"settings: {', '.join(missing)} not in the range")
-    settings: dict[str, float | int | str | tuple] = {}
-    racks = {}
-    for key, value in raw.items():
-        if key in _NOT_ENGINE:
-            continue
-        if value is None or isinstance(value, str) and not value.strip():
-            if key in _REQUIRED_SETTINGS:
-                raise UdfInputError(f"setting {key} is empty")
-            continue
-        setting = _SETTINGS[key]
-        if setting.choices:
-            word = str(value).strip().lower()
-            if word not in setting.choices:
-                raise UdfInputError(f"setting {key}: {quoted(value)} is not one of {', '.join(setting.choices)}")
-            settings[key] = word
-        elif setting.racks:
-            racks[key] = value
-        else:
-            number = _number(value, f"setting {key}")
-            settings[key] = int(number) if setting.whole and number == int(number) else number
-    for key, value in racks.items():    # typed in the frame of the hardpoints, as on Input
-        settings[key] = rack_positions_iso(value, frame, settings.get("rack_travel_mm"), f"setting {key}")
-    return frame, settings, mode, design
+    frame = words["frame"] or "cevt"
+    for key in [k for k in settings if _SETTINGS[k].racks]:   # typed in the frame of the hardpoints, as on Input
+        settings[key] = rack_positions_iso(settings[key], frame, settings.get("rack_travel_mm"), f"setting {key}")
+    return frame, settings, words["steer_mode"] or "ground", design
+
+
+def _blank(value) -> bool:
+    return value is None or isinstance(value, str) and not value.strip()
 
 
 def _check_type(points: dict, design: dict) -> None:
     """Refuse hardpoints of another suspension type than the settings give, with advice."""
-    own = set(MECHANISMS[design["suspension"]].REQUIRED_CODES)
-    for name, mech in MECHANISMS.items():
-        if name != design["suspension"] and set(mech.REQUIRED_CODES) <= set(points) and not own <= set(points):
-            raise UdfInputError(f"the hardpoints are a {name}'s but the settings give suspension "
-                                f"{design['suspension']}: include Input's suspension rows in the settings "
-                                f"range ({_INPUT_SETTINGS})")
+    fits = types_with(points)
+    if fits and design["suspension"] not in fits:
+        raise UdfInputError(f"the hardpoints are a {fits[0]}'s but the settings give suspension "
+                            f"{design['suspension']}: include Input's suspension rows in the settings "
+                            f"range ({_INPUT_SETTINGS})")
 
 
 # --- solving, with the cache ----------------------------------------------------------

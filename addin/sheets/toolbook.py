@@ -91,13 +91,15 @@ class Setting:
     def whole(self) -> bool:
         return self.range is not None and self.range.whole
 
-    def parse(self, value: Value, where: str) -> Value:
+    def parse(self, value: Value, where: str, number=number) -> Value:
         """The value of a cell of this setting, checked (``where`` names the cell in the
         error): a word of ``choices`` in lower case (yes / no also from a TRUE / FALSE
-        cell), the text of a free-text setting, a number (an int if ``whole``); a blank
-        cell gives None for an optional setting and the default for a required one with
-        a blank default, and is refused otherwise; rack positions come back as typed (the
-        caller reads them in their frame)."""
+        cell), the text of a free-text setting, a number (an int if ``whole``) read by
+        ``number(value, where)`` (default: ``templateio.template.number``, the workbook
+        cell rule; the worksheet functions pass their own); a blank cell gives None for
+        an optional setting and the default for a required one with a blank default, and
+        is refused otherwise; rack positions come back as typed (the caller reads them in
+        their frame)."""
         if isinstance(value, bool) and self.choices == YES_NO:
             return "yes" if value else "no"
         if value is None or isinstance(value, str) and not value.strip():

@@ -37,7 +37,7 @@ from xml.etree.ElementTree import ParseError
 
 from engine.design import AXLES
 from engine.errors import DesignError, finite_number, quoted
-from engine.mechanisms import DEFAULT, MECHANISMS
+from engine.mechanisms import DEFAULT, MECHANISMS, types_with
 from engine.settings import Settings
 
 from addin.errors import WorkbookError
@@ -56,6 +56,22 @@ TEMPLATE_KEYS = DESIGN_KEYS + tuple(f.name for f in fields(Settings))
 
 _CODE_RE = re.compile(r"^\s*hp\d+\s*$", re.IGNORECASE)
 _AXIS_RE = re.compile(r"^\s*([xyz])(\s*\[.*\])?\s*$", re.IGNORECASE)
+
+
+def is_code(value: Value) -> bool:
+    """Whether a cell holds a hardpoint code (``hp7``, blanks around it and any case)."""
+    return isinstance(value, str) and bool(_CODE_RE.match(value))
+
+
+def axis_columns(values: list[Value], start: int = 1) -> dict[str, int]:
+    """The header cells of a row naming an axis: "X" / "Y" / "Z" -> the column of the first
+    cell saying it (``X``, ``x [mm]``, ...), counted from ``start``."""
+    found: dict[str, int] = {}
+    for c, v in enumerate(values, start=start):
+        match = _AXIS_RE.match(v) if isinstance(v, str) else None
+        if match:
+            found.setdefault(match.group(1).upper(), c)
+    return found
 
 
 @dataclass(frozen=True)
@@ -137,8 +153,7 @@ def hardpoints_from_grid(grid: Grid, sheet: str, required: tuple[str, ...] = ())
     code, a missing X/Y/Z header, or a coordinate that is empty or not a number.
     """
     codes = [(r, c) for r, values in enumerate(grid, start=1)
-             for c, v in enumerate(values, start=1)
-             if isinstance(v, str) and _CODE_RE.match(v)]
+             for c, v in enumerate(values, start=1) if is_code(v)]
     if not codes:
         raise WorkbookError(f"{sheet}: no hardpoint codes (hp3, hp7, ...) found on the sheet")
     code_col = Counter(c for _, c in codes).most_common(1)[0][0]
@@ -166,11 +181,7 @@ def hardpoints_from_grid(grid: Grid, sheet: str, required: tuple[str, ...] = ())
 def _find_header(grid: Grid, first_code_row: int, sheet: str) -> tuple[int, tuple[int, int, int]]:
     """The nearest row above the first code with X, Y and Z header cells."""
     for r in range(first_code_row - 1, 0, -1):
-        found = {}
-        for c, v in enumerate(grid[r - 1], start=1):
-            match = _AXIS_RE.match(v) if isinstance(v, str) else None
-            if match:
-                found.setdefault(match.group(1).upper(), c)
+        found = axis_columns(grid[r - 1])
         if len(found) == 3:
             return r, (found["X"], found["Y"], found["Z"])
     raise WorkbookError(f"{sheet}: no header row with X, Y and Z above the first hardpoint "
@@ -287,8 +298,7 @@ def _suspension_of(grid: Grid, sheet: str, stated: dict[str, tuple[Value, str]])
         return word, axle
     if known:
         return known
-    codes = {v.strip().lower() for row in grid for v in row if isinstance(v, str) and _CODE_RE.match(v)}
-    fits = [n for n, m in MECHANISMS.items() if set(m.REQUIRED_CODES) <= codes]
+    fits = types_with(v.strip().lower() for row in grid for v in row if is_code(v))
     return (fits[0] if len(fits) == 1 else DEFAULT), axle
 
 

@@ -32,6 +32,8 @@ MECHANISMS = {macpherson.NAME: macpherson, double_wishbone.NAME: double_wishbone
 DEFAULT = macpherson.NAME
 
 
-def mechanism(name):
-    """The mechanism module of suspension type ``name`` (KeyError if unknown)."""
-    return MECHANISMS[name]
+def types_with(codes):
+    """The suspension types (names, in MECHANISMS order) whose required hardpoint codes
+    (``REQUIRED_CODES``) are all among ``codes``: the types a set of hardpoints can be."""
+    codes = set(codes)
+    return [name for name, m in MECHANISMS.items() if set(m.REQUIRED_CODES) <= codes]
