@@ -21,7 +21,7 @@ from datetime import datetime
 
 import engine
 from engine.frames import from_iso, to_iso
-from engine.sensitivity import SETTING_PARAMETERS
+from engine.sensitivity import SETTING_PARAMETERS, default_tolerance
 from addin.errors import WorkbookError
 from addin.sheets import suspension as types
 from addin.templateio.export import check_complete, hardpoint_columns
@@ -32,7 +32,7 @@ from addin.sheets.runsheet import (DERIVED_NAMES, Run, describe_changes, previou
 from addin.sheets.proposal import HARDPOINTS_MARKER as PROPOSAL_HARDPOINTS
 from addin.sheets.proposal import Proposal, headline, proposal_name, proposal_spec, read_proposal
 from addin.sheets.sensitivity import SHEET as SENSITIVITY_SHEET
-from addin.sheets.sensitivity import Sensitivity, default_tolerance, read_tolerances, sensitivity_spec
+from addin.sheets.sensitivity import Sensitivity, read_tolerances, sensitivity_spec
 from addin.sheets.sensitivity import empty_spec as empty_sensitivity_spec
 from addin.sheets.sensitivity import columns as sensitivity_columns
 from addin.sheets.sensitivity import listed

@@ -48,7 +48,7 @@ from .results import (ANTI_KEYS, CHARACTERISTICS, GAIN_KEYS, GAIN_UNITS, REAR_AX
                       ROLL_GAIN_DEG, ROLL_GAINS, SPRING_KEYS, STEERING_SUMMARY, VERTICAL_KEYS, vertical_keys)
 from .roll import axle, axle_characteristics, roll_coefficients, roll_travel
 from .rotation import degrees
-from .steering_package import kerb_diameter_mm, steering_ratio, turning_radius_mm
+from .steering_package import kerb_diameter_mm, lock_ends, steering_ratio, turning_radius_mm
 from .sweeps import STEER_MODES, check_steered, mechanism_points, solve_poses, travel_hold
 
 #: the static settings that are parameters too (deg)
@@ -60,6 +60,8 @@ TOP_COUNT = 5
 ROLL_ANGLES_DEG = (-ROLL_GAIN_DEG, 0.0, ROLL_GAIN_DEG)
 #: the tables of a SensitivityResult: what each holds the derivatives of
 TABLES = ("design", "gains", "roll", "steering")
+#: the table of each kind of value ("of": a worksheet function's, a target's), by name
+TABLE_OF = {"design": "design", "gain": "gains", "gains": "gains", "roll": "roll", "steering": "steering"}
 #: the steering package's values that move with the design (the lock rack positions are
 #: the setting rack_travel_mm)
 STEERING_TABLE_KEYS = ("rack_gain_deg_per_mm", "steering_ratio",
@@ -82,6 +84,12 @@ def coordinates(design):
 def coordinate_unit(name):
     """"deg" for the static camber/toe settings, "mm" for a hardpoint coordinate."""
     return "deg" if name in SETTING_PARAMETERS else "mm"
+
+
+def default_tolerance(name):
+    """The +- tolerance a coordinate gets unless one is given: DEFAULT_TOLERANCE_MM for a
+    hardpoint coordinate, DEFAULT_TOLERANCE_DEG for the static camber / toe."""
+    return DEFAULT_TOLERANCE_DEG if coordinate_unit(name) == "deg" else DEFAULT_TOLERANCE_MM
 
 
 def check_coordinate(design, name, what="coordinate"):
@@ -265,8 +273,7 @@ def steering_derivatives(design, names, mode="ground", moved=None):
         steer = degrees(ch.heading(wheels.side[n:], axis) - ch.heading(wheels.side[n:], wheels.spin0[n:]))
         at = dict(zip(racks[1:], steer.reshape(2, n)))            # the design wheel at -T, +T
         track, base = 2 * design.side * wheels.contact0[:n, 1], wheels.wheelbase[:n]
-        for turn, sign in (("left", 1.0), ("right", -1.0)):
-            end = sign * np.copysign(s.rack_travel_mm, gain[0].real)
+        for turn, end in lock_ends(s.rack_travel_mm, gain[0].real).items():
             own, mirror = at[end], -at[-end]                          # the other wheel: the mirror at -rack
             inner, outer = ch.inner_outer(*((own, mirror) if design.side > 0 else (mirror, own)))
             radius = turning_radius_mm(inner, outer, base)
@@ -419,9 +426,9 @@ class SensitivityResult:
         """d(key)/d(coordinate): of "design" (value at design), "gain", "roll" or
         "steering"; DesignError naming an unknown key, coordinate or kind (what a
         worksheet function shows)."""
-        of = "gains" if of == "gain" else of
-        if of not in self.tables:
+        if of not in TABLE_OF:
             raise DesignError(f"sensitivity: 'of' {of!r} is not design, gain, roll or steering")
+        of = TABLE_OF[of]
         if key not in self.tables[of]:
             raise DesignError(f"sensitivity: no {of} key {key!r} (known: {', '.join(self.tables[of])})")
         if coordinate not in self.coordinates:
@@ -443,8 +450,7 @@ class SensitivityResult:
     def tolerance_stack(self, tolerances=None, n=TOP_COUNT):
         """ToleranceStack for tolerances {name: +- tol} (default DEFAULT_TOLERANCE_MM for
         every hardpoint coordinate, DEFAULT_TOLERANCE_DEG for static camber/toe)."""
-        tol = {c: DEFAULT_TOLERANCE_DEG if coordinate_unit(c) == "deg" else DEFAULT_TOLERANCE_MM
-               for c in self.coordinates}
+        tol = {c: default_tolerance(c) for c in self.coordinates}
         for name, value in (tolerances or {}).items():
             if name not in tol:
                 raise DesignError(f"tolerance for {name!r}: not a coordinate of this design "

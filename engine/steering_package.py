@@ -78,6 +78,17 @@ def _at(values, i):
     return None if i is None or not np.isfinite(values[i]) else float(values[i])
 
 
+LOCK_TURNS = ("left", "right")
+
+
+def lock_ends(rack_travel_mm, rack_gain_deg_per_mm):
+    """{"left": rack (mm), "right": rack}: the full-rack end (+-rack_travel_mm) that turns
+    the car each way - the end whose mean steer (rack gain x rack, + to the left) is to
+    that side; rack_gain_deg_per_mm must not be 0."""
+    left = np.copysign(rack_travel_mm, rack_gain_deg_per_mm)
+    return {"left": left, "right": -left}
+
+
 def summary(rack, chars, rack_travel_mm, rack_gain_deg_per_mm, rack_travel_per_rev_mm):
     """The steering run's summary: rack gain at centre, steering ratio and lock values.
 
@@ -88,8 +99,9 @@ def summary(rack, chars, rack_travel_mm, rack_gain_deg_per_mm, rack_travel_per_r
     """
     out = {"rack_gain_deg_per_mm": rack_gain_deg_per_mm,
            "steering_ratio": steering_ratio(rack_gain_deg_per_mm, rack_travel_per_rev_mm)}
-    for turn, sign in (("left", 1.0), ("right", -1.0)):
-        end = sign * np.copysign(rack_travel_mm, rack_gain_deg_per_mm) if rack_gain_deg_per_mm else None
+    ends = lock_ends(rack_travel_mm, rack_gain_deg_per_mm) if rack_gain_deg_per_mm else {}
+    for turn in LOCK_TURNS:
+        end = ends.get(turn)
         hit = np.flatnonzero(rack == end) if end is not None else []
         i = int(hit[0]) if len(hit) else None
         out[f"{turn}_lock_rack_mm"] = end

@@ -38,12 +38,12 @@ from .design import read_json
 from .errors import DesignError, finite_number
 from .inputs import travels
 from .gains import ANTI_PCT, GAIN_TRAVELS_MM, anti_pct_factor
-from .sensitivity import (STEERING_TABLE_KEYS, UNITS_AND_LABELS, TravelMotion, check_coordinate,
+from .sensitivity import (STEERING_TABLE_KEYS, TABLE_OF, UNITS_AND_LABELS, TravelMotion, check_coordinate,
                           complex_step_design, gains_of, moved_design, steering_derivatives, table_keys)
 
 KINDS = ("design", "gain", "curve", "roll", "steering")
-#: the SensitivityResult table of each kind of target
-_TABLE = {"design": "design", "curve": "design", "gain": "gains", "roll": "roll", "steering": "steering"}
+#: the SensitivityResult table of each kind of target (a curve's values are design values)
+_TABLE = {**TABLE_OF, "curve": "design"}
 TARGET_FIELDS = ("key", "of", "value", "weight", "tolerance", "travel_mm")
 OPTIONS = {"starts": 3, "max_evaluations": 100, "seed": 0}
 DEFAULT_TOLERANCE = 1e-3

@@ -49,6 +49,7 @@ import xlwings as xw
 import engine
 from engine.errors import finite_number, quoted
 from engine.mechanisms import types_with
+from engine.sensitivity import TABLE_OF
 from addin.errors import WorkbookError
 from addin.sheets.kinds import X_KEYS, quantity
 from addin.sheets.toolbook import (ADDED_LATER, SETTINGS, SETTINGS_ROW, design_keys,
@@ -413,7 +414,7 @@ def sweep_table(sweep: Solved, keys) -> list[list]:
     else:
         columns = [(x_key, sweep.travel)] + [(k, sweep.characteristics[k]) for k in wanted]
     q = {k: quantity(k) for k, _ in columns}
-    sign = np.array([-1.0 if q[k].in_frame(1.0, frame) == -1.0 else 1.0 for k, _ in columns])
+    sign = np.array([q[k].sign_in(frame) for k, _ in columns])
     table = np.column_stack([v for _, v in columns]) * sign + 0.0
     order = np.lexsort(tuple(table[:, i] for i in range(2 if sweep.analysis == "map" else 1))[::-1])
     table = table[order]
@@ -422,14 +423,11 @@ def sweep_table(sweep: Solved, keys) -> list[list]:
     return [[k for k, _ in columns], *body.tolist()]
 
 
-SENSITIVITY_TABLES = {"design": "design", "gain": "gains", "gains": "gains", "roll": "roll", "steering": "steering"}
-
-
 def sensitivity_entry(res: engine.SensitivityResult, key, coordinate, of="design") -> float:
     """d(key)/d(coordinate) as the Sensitivity sheet shows it: per mm of the coordinate in
     the design's frame (per deg for static_camber_deg / static_toe_deg), a value along X
     or Y in that frame's sign. ``of``: design (value at design), gain, roll or steering."""
-    table = SENSITIVITY_TABLES.get(str(of or "design").strip().lower())
+    table = TABLE_OF.get(str(of or "design").strip().lower())
     if table is None:
         raise UdfInputError(f"of {quoted(of)} is not one of design, gain, roll, steering")
     if not res.tables[table] and not res.success:
@@ -438,7 +436,7 @@ def sensitivity_entry(res: engine.SensitivityResult, key, coordinate, of="design
     value = res.derivative(key, coordinate, table)
     if not np.isfinite(value):
         raise NotAvailable(f"d {key} / d {coordinate} is not defined for this design")
-    return 0.0 + quantity(key).in_frame(1.0, res.frame) * value
+    return 0.0 + quantity(key).sign_in(res.frame) * value
 
 
 def _excel(compute):

@@ -22,10 +22,10 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 import engine
+from engine.frames import FRAMES
 
 from addin.sheets.steps import CHANGES, at_rack, map_steps, rack_of, roll_steps, steering_steps
 
-FRAMES = ("cevt", "iso")
 FRAME_NAMES = {"cevt": "CEVT design axes: X rearward, Y right, Z up",
                "iso": "ISO 8855: X forward, Y left, Z up"}
 #: Number format of a quantity by its unit (Excel number format codes).
@@ -65,6 +65,12 @@ class Quantity:
 
     def short_in(self, frame: str) -> str:
         return self.short.get(frame, "") if isinstance(self.short, Mapping) else self.short
+
+    def sign_in(self, frame: str, source: str = "iso") -> float:
+        """-1.0 when a value of this quantity changes sign from the frame ``source``
+        (default: the engine's ISO) to ``frame`` (an X or Y component between cevt and
+        iso), else 1.0: the factor of its values, and of its derivatives."""
+        return -1.0 if self.axis in ("x", "y") and frame != source else 1.0
 
     def in_frame(self, value: float | None, frame: str, source: str = "iso") -> float | None:
         """A value of this quantity given in the frame ``source`` (default: the engine's

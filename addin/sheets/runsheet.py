@@ -37,6 +37,8 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from datetime import datetime
 
+from engine.mechanisms import MECHANISMS
+
 from addin.sheets import suspension as types
 from addin.sheets.charts import RUN_GRID, chart_specs
 from addin.sheets.kinds import (FRAME_NAMES, MISSING, RUN_KINDS, WHOLE_RUN, RunKind, gain_format,
@@ -47,8 +49,9 @@ from addin.sheets.steps import rack_of
 from addin.sheets.tables import (CHARTS_MARKER, DESIGN_MARKER, DataTable, Grid, KeyedTable,
                                  read_data_tables)
 
-DERIVED_NAMES = {"hp20": "Spindle axis point (derived)", "hp21": "Tyre contact point (derived)",
-                 "hp46": "Auxiliary point (derived)"}
+#: The names of the points the engine derives (every suspension type's DERIVED_CODES).
+DERIVED_NAMES = {code: f"{m.HARDPOINT_NAMES[code].capitalize()} (derived)"
+                 for m in MECHANISMS.values() for code in m.DERIVED_CODES}
 SETTINGS_MARKER = "Settings"
 HARDPOINTS_MARKER = "Input hardpoints"
 CHANGES_MARKER = "Changes since the previous run"

@@ -38,8 +38,7 @@ from datetime import datetime
 import numpy as np
 
 import engine
-from engine.sensitivity import (DEFAULT_TOLERANCE_DEG, DEFAULT_TOLERANCE_MM, SETTING_PARAMETERS,
-                                UNITS_AND_LABELS, coordinate_unit)
+from engine.sensitivity import SETTING_PARAMETERS, UNITS_AND_LABELS, coordinate_unit, default_tolerance
 
 from addin.errors import WorkbookError
 from addin.sheets.kinds import FRAME_NAMES, gain_format, quantity
@@ -121,11 +120,6 @@ class Sensitivity:
         return self.result.frame
 
 
-def default_tolerance(coordinate: str) -> float:
-    """+-1 mm for a hardpoint coordinate, 0 for the static camber/toe (set at alignment)."""
-    return DEFAULT_TOLERANCE_DEG if coordinate_unit(coordinate) == "deg" else DEFAULT_TOLERANCE_MM
-
-
 def sign_text(key: str, frame: str) -> str:
     """A few words for what + means: the sheet quantity's (``kinds``), else the clause of
     the engine's description that starts with "+ " (roll quantities), else none."""
@@ -157,7 +151,7 @@ def columns(sens: Sensitivity) -> tuple[list[Column], list[str]]:
                 left_out.append(f"{label} ({of})")
                 continue
             q = quantity(key)
-            flip = q.in_frame(1.0, frame)       # -1 for an X/Y component on a CEVT sheet
+            flip = q.sign_in(frame)             # -1 for an X/Y component on a CEVT sheet
             value = res.values[of].get(key)
             shown.append(Column(of, key, label, unit, sign_text(key, frame),
                                 None if value is None else q.in_frame(value, frame),

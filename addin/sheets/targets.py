@@ -26,7 +26,7 @@ import re
 
 import engine
 from engine.errors import quoted
-from engine.sensitivity import STEERING_TABLE_KEYS, UNITS_AND_LABELS, check_coordinate, table_keys
+from engine.sensitivity import STEERING_TABLE_KEYS, TABLE_OF, UNITS_AND_LABELS, check_coordinate, table_keys
 from engine.targets import DEFAULT_TOLERANCE, KINDS, OPTIONS
 
 from addin.errors import WorkbookError
@@ -58,9 +58,9 @@ OPTION_MEANINGS = {"starts": "start points: Input, the bounds' centre, random",
 OF_MEANINGS = {"design": "value at design (travel 0)", "gain": "the +-10 mm gain (per m of travel)",
                "curve": "values at the travels in column F", "roll": "per deg of roll (both wheels)",
                "steering": "steering package (rack gain, locks)"}
-#: reference columns: kind of target -> the engine table whose unit it shows
-KIND_COLUMNS = (("design", "design", "At design, curve"), ("gain", "gains", "Gain"),
-                ("roll", "roll", "Roll"), ("steering", "steering", "Steering"))
+#: reference columns: kind of target, the engine table whose unit it shows, header
+KIND_COLUMNS = tuple((kind, TABLE_OF[kind], header) for kind, header in (
+    ("design", "At design, curve"), ("gain", "Gain"), ("roll", "Roll"), ("steering", "Steering")))
 _LIST = re.compile(r"[;,]")
 
 
@@ -220,7 +220,7 @@ def read_targets(grid: Grid, design: engine.Design) -> list[dict]:
         if _blank(value):
             raise WorkbookError(f"{SHEET}!C{r} ({key}): no target value")
         values = _numbers(value, f"{SHEET}!C{r} ({key} value)")
-        frame_sign = quantity(key).in_frame(1.0, "iso", design.frame)
+        frame_sign = quantity(key).sign_in("iso", design.frame)
         if of == "curve":
             if _blank(travel):
                 raise WorkbookError(f"{SHEET}!F{r} ({key} curve): no travels - give them, e.g. -50, 0, 50")

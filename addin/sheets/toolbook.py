@@ -30,10 +30,12 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from engine.design import AXLES
+from engine.frames import FRAMES
 from engine.errors import DesignError, quoted
 from engine.mechanisms import DEFAULT, MECHANISMS
 from engine.mechanisms.double_wishbone import ON
 from engine.settings import RANGES, TRAVEL_AT, Range, check_racks, rack_positions
+from engine.sweeps import STEER_MODES
 
 from addin.errors import WorkbookError
 from addin.sheets import suspension as types
@@ -51,8 +53,6 @@ SETTINGS_COL = 1          # column A
 HARDPOINTS_ROW = 6        # header row of the hardpoint table
 HARDPOINTS_COL = 6        # column F
 BODY_COL = HARDPOINTS_COL + 6
-FRAMES = ("cevt", "iso")
-STEER_MODES = ("ground", "thesis")
 YES_NO = ("yes", "no")
 BUTTON_ROW = 3
 BUTTON_GAP_PX = 126       # buttons 120 px wide, 6 px apart, from the left edge
@@ -182,7 +182,7 @@ SETTINGS = (
     Setting("steer_mode", "Steering mode", "-", "ground",
             "Constraint of the steering run: ground = the tyre contact centre stays at ground "
             "height (default); thesis = the ball joint keeps its height, as the thesis did.",
-            choices=STEER_MODES, engine=False),
+            choices=tuple(STEER_MODES), engine=False),
     # where travel is measured; the roll run, the bump-steer map and the steering package
     Setting("travel_at", "Travel measured at", "-", "wheel_centre",
             "Where wheel travel is measured, in the vertical run, the roll run and the map "
