@@ -24,10 +24,31 @@ arm's angle and the ball joint's velocity its angular rate.
 """
 import numpy as np
 
+from ..errors import DesignError
 from ..rotation import cross, norm
 
 HOLDS = ("wheel_centre", "ground", "ball_joint")
 EZ = np.array([0.0, 0.0, 1.0])
+#: the shortest link, lever or axis a design may have (mm): shorter is degenerate
+MIN_LENGTH_MM = 0.1
+
+
+def link_length(p, a, b, what):
+    """|p[b] - p[a]| (mm) of a design's link ``what`` (p: code -> ISO point), or DesignError
+    "<a> and <b> coincide ...: zero-length <what>" below MIN_LENGTH_MM."""
+    d = float(np.linalg.norm(p[a] - p[b]))
+    if d < MIN_LENGTH_MM:
+        raise DesignError(f"{a} and {b} coincide ({d:.3g} mm apart): zero-length {what}")
+    return d
+
+
+def check_lever(p, front, rear, ball, name):
+    """Refuse an arm ``name`` whose ball joint lies on its pivot axis front -> rear (no
+    lever to turn it); the axis itself must have a length (link_length)."""
+    axis = (p[rear] - p[front]) / np.linalg.norm(p[rear] - p[front])
+    off = p[ball] - p[front]
+    if np.linalg.norm(off - (off @ axis) * axis) < MIN_LENGTH_MM:
+        raise DesignError(f"{ball} lies on the {name} pivot axis {front}-{rear}: the {name} has no lever")
 
 
 class RigidKnuckle:

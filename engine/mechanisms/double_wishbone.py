@@ -31,7 +31,7 @@ import numpy as np
 
 from ..errors import DesignError, quoted
 from ..rotation import cross
-from .base import RigidKnuckle, arm_point
+from .base import MIN_LENGTH_MM, RigidKnuckle, arm_point, check_lever, link_length
 
 NAME = "double_wishbone"
 HARDPOINT_NAMES = {
@@ -75,7 +75,6 @@ CHASSIS_CODES = ("hp3", "hp4", "hp53", "hp54", "hp57", "hp61")
 RACK_CODE = "hp14"
 #: the type's points whose body each design chooses (damper_on / spring_on)
 CARRIED_CODES = ("hp60", "hp94")
-_MIN_LENGTH_MM = 0.1
 
 
 def options(raw):
@@ -98,30 +97,20 @@ def default_bodies(opts):
     return bodies
 
 
-def _length(p, a, b, what):
-    d = float(np.linalg.norm(p[a] - p[b]))
-    if d < _MIN_LENGTH_MM:
-        raise DesignError(f"{a} and {b} coincide ({d:.3g} mm apart): zero-length {what}")
-    return d
-
-
 def _check_arm(p, front, rear, ball, name):
-    _length(p, front, rear, f"{name} pivot axis (coincident {name} pivots)")
-    axis = (p[rear] - p[front]) / np.linalg.norm(p[rear] - p[front])
-    off = p[ball] - p[front]
-    if np.linalg.norm(off - (off @ axis) * axis) < _MIN_LENGTH_MM:
-        raise DesignError(f"{ball} lies on the {name} pivot axis {front}-{rear}: the {name} has no lever")
+    link_length(p, front, rear, f"{name} pivot axis (coincident {name} pivots)")
+    check_lever(p, front, rear, ball, name)
 
 
 def check_geometry(p):
     """Refuse a design whose links are degenerate (p: code -> ISO point, mm)."""
     _check_arm(p, "hp3", "hp4", "hp6", "lower wishbone")
     _check_arm(p, "hp53", "hp54", "hp56", "upper wishbone")
-    _length(p, "hp6", "hp56", "kingpin axis (coincident ball joints)")
-    _length(p, "hp12", "hp14", "tie rod / toe link")
-    _length(p, "hp94", "hp57", "damper")
-    _length(p, "hp60", "hp61", "spring")
-    if abs(p["hp56"][2] - p["hp6"][2]) < _MIN_LENGTH_MM:
+    link_length(p, "hp6", "hp56", "kingpin axis (coincident ball joints)")
+    link_length(p, "hp12", "hp14", "tie rod / toe link")
+    link_length(p, "hp94", "hp57", "damper")
+    link_length(p, "hp60", "hp61", "spring")
+    if abs(p["hp56"][2] - p["hp6"][2]) < MIN_LENGTH_MM:
         raise DesignError("hp6 and hp56 are at the same height: the kingpin axis is horizontal")
 
 

@@ -16,7 +16,7 @@ import numpy as np
 
 from ..errors import DesignError
 from ..rotation import cross, norm
-from .base import RigidKnuckle
+from .base import MIN_LENGTH_MM, RigidKnuckle, check_lever, link_length
 
 NAME = "macpherson"
 HARDPOINT_NAMES = {
@@ -59,7 +59,6 @@ CHASSIS_CODES = ("hp3", "hp4", "hp7")
 RACK_CODE = "hp14"
 #: the type's points whose body each design chooses: none
 CARRIED_CODES = ()
-_MIN_LENGTH_MM = 0.1
 _STRUT_LINE_TOLERANCE_MM = 0.5
 
 
@@ -73,27 +72,17 @@ def default_bodies(opts):
     return dict(DEFAULT_BODIES)
 
 
-def _length(p, a, b, what):
-    d = float(np.linalg.norm(p[a] - p[b]))
-    if d < _MIN_LENGTH_MM:
-        raise DesignError(f"{a} and {b} coincide ({d:.3g} mm apart): zero-length {what}")
-    return d
-
-
 def check_geometry(p):
     """Refuse a design whose links are degenerate (p: code -> ISO point, mm)."""
-    _length(p, "hp3", "hp4", "lower arm pivot axis (coincident lower-arm bushes)")
-    _length(p, "hp6", "hp3", "lower arm front link")
-    _length(p, "hp6", "hp4", "lower arm rear link")
-    _length(p, "hp12", "hp14", "tie rod")
-    _length(p, "hp7", "hp44", "strut (damper)")
-    axis = (p["hp4"] - p["hp3"]) / np.linalg.norm(p["hp4"] - p["hp3"])
-    off = p["hp6"] - p["hp3"]
-    if np.linalg.norm(off - (off @ axis) * axis) < _MIN_LENGTH_MM:
-        raise DesignError("hp6 lies on the lower-arm pivot axis hp3-hp4: the lower arm has no lever")
+    link_length(p, "hp3", "hp4", "lower arm pivot axis (coincident lower-arm bushes)")
+    link_length(p, "hp6", "hp3", "lower arm front link")
+    link_length(p, "hp6", "hp4", "lower arm rear link")
+    link_length(p, "hp12", "hp14", "tie rod")
+    link_length(p, "hp7", "hp44", "strut (damper)")
+    check_lever(p, "hp3", "hp4", "hp6", "lower arm")
     if "hp36" in p:
         u = p["hp7"] - p["hp36"]
-        if np.linalg.norm(u) < _MIN_LENGTH_MM:
+        if np.linalg.norm(u) < MIN_LENGTH_MM:
             raise DesignError("hp36 and hp7 coincide: the strut axis is undefined")
         u = u / np.linalg.norm(u)
         r = p["hp44"] - p["hp7"]
