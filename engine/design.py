@@ -24,7 +24,7 @@ import numpy as np
 
 from .errors import DesignError, finite_number, quoted
 from .frames import FRAMES, from_iso, to_iso
-from .inputs import MAX_COORDINATE_MM, check_design, read_json_file, shown
+from .inputs import MAX_COORDINATE_MM, check_design, read_json_file
 from .mechanisms import DEFAULT as DEFAULT_SUSPENSION
 from .mechanisms import MECHANISMS
 from .rotation import norm
@@ -115,7 +115,7 @@ def lowest_direction(axis):
 
 def _point(code, value):
     if not isinstance(value, (list, tuple)) or len(value) != 3:
-        raise DesignError(f"hardpoint {code}: expected [x, y, z], got {shown(value)}")
+        raise DesignError(f"hardpoint {code}: expected [x, y, z], got {quoted(value)}")
     xyz = np.array([finite_number(v, f"hardpoint {code}: {axis} =") for axis, v in zip("xyz", value)])
     far = np.flatnonzero(np.abs(xyz) > MAX_COORDINATE_MM)
     if far.size:
@@ -157,12 +157,12 @@ def load_design(source):
     check_design(raw, mech.DERIVED_CODES if mech else (), mech.ALIASES if mech else {})
     frame = raw.get("frame", "iso").lower()
     if frame not in FRAMES:
-        raise DesignError(f"frame {shown(raw.get('frame'))} is not one of {', '.join(FRAMES)}")
+        raise DesignError(f"frame {quoted(raw.get('frame'))} is not one of {', '.join(FRAMES)}")
     hps = raw.get("hardpoints")
     if not hps:
         raise DesignError("the design has no 'hardpoints' table")
     if mech is None:
-        raise DesignError(f"suspension {shown(suspension)} is not one of {', '.join(MECHANISMS)}")
+        raise DesignError(f"suspension {quoted(suspension)} is not one of {', '.join(MECHANISMS)}")
     settings = settings_from_dict(raw.get("settings") or {})
     hps = _codes(hps, mech)
     for code in mech.REQUIRED_CODES:
@@ -181,7 +181,7 @@ def load_design(source):
     bodies = dict(fixed)
     for code, body in (raw.get("bodies") or {}).items():
         if body not in mech.BODIES:
-            raise DesignError(f"hardpoint {code}: body {shown(body)} is not one of {', '.join(mech.BODIES)}")
+            raise DesignError(f"hardpoint {code}: body {quoted(body)} is not one of {', '.join(mech.BODIES)}")
         if code in fixed:
             raise DesignError(f"hardpoint {code}: its body is fixed by the mechanism ({fixed[code]})")
         bodies[code] = body

@@ -3,12 +3,16 @@ number parser every input goes through (design JSON, Input sheet, template cells
 worksheet-function ranges)."""
 import math
 import re
+import reprlib
 
 #: A number given as text: optional sign, digits 0-9 with at most one decimal point,
 #: optional exponent. No digit separators ("8_65.2"), no other digits ("６１.７"), no
 #: words ("nan", "inf"); blanks around it are ignored.
 PLAIN_DECIMAL = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
 QUOTE_LIMIT = 60
+_REPR = reprlib.Repr()
+_REPR.maxlevel, _REPR.maxstring, _REPR.maxother, _REPR.maxlist, _REPR.maxdict = 2, 30, 30, 4, 4
+_HUGE = 10 ** 30             # an integer beyond this is named by its number of digits
 
 
 class DesignError(ValueError):
@@ -20,12 +24,22 @@ class DesignError(ValueError):
 
 
 def quoted(value, limit=QUOTE_LIMIT):
-    """repr(value) for a one-line message; a long text is cut to ``limit`` characters
-    with "..." and its length."""
-    text = value if isinstance(value, str) else repr(value)
-    if len(text) <= limit:
-        return repr(value)
-    return f"{text[:limit]!r}... ({len(text)} characters)"
+    """repr(value) for a one-line message (every message quotes a bad value this way): a
+    long text cut to ``limit`` characters with "..." and its length; an integer too long
+    to read as its number of digits; a list or table (however long or deeply nested) cut
+    to a few items and ``limit`` characters."""
+    if isinstance(value, str):
+        return repr(value) if len(value) <= limit else f"{value[:limit]!r}... ({len(value)} characters)"
+    if _huge(value):
+        return f"an integer of about {int(abs(value).bit_length() * math.log10(2)) + 1} digits"
+    if isinstance(value, (list, tuple, dict)) and any(map(_huge, value.values() if isinstance(value, dict) else value)):
+        return f"a {type(value).__name__} with a huge integer"
+    text = _REPR.repr(value)
+    return text if len(text) <= limit else text[:limit] + "..."
+
+
+def _huge(value):
+    return isinstance(value, int) and not isinstance(value, bool) and abs(value) > _HUGE
 
 
 def finite_number(value, where):

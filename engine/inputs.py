@@ -18,12 +18,11 @@ value by the Numbers rule (engine.errors.finite_number), within a limit, at most
 import codecs
 import json
 import math
-import reprlib
 from pathlib import Path
 
 import numpy as np
 
-from .errors import DesignError, finite_number
+from .errors import DesignError, finite_number, quoted
 from .settings import MAX_TRAVEL_MM, MAX_TRAVELS
 
 MAX_FILE_BYTES = 1_000_000          # a design JSON is a few kB
@@ -32,25 +31,7 @@ MAX_NAME_CHARS = 40                 # hardpoint codes, body and frame names
 MAX_TEXT_CHARS = 100                # a number given as text
 MAX_COORDINATE_MM = 10_000.0        # |x|, |y|, |z| in the design's frame
 MAX_LIST_SETTING = 1000             # values of a setting given as a list
-_SHOWN_CHARS = 40                   # of a bad value, in a message
 _MAX_SETTING_INT = 10 ** 15         # an integer setting beyond this is refused before float()
-
-
-_REPR = reprlib.Repr()
-_REPR.maxlevel, _REPR.maxstring, _REPR.maxother, _REPR.maxlist, _REPR.maxdict = 2, 30, 30, 4, 4
-
-
-def shown(value):
-    """A short repr of ``value`` for a message (huge integers, long texts and deep or long
-    lists cut)."""
-    if isinstance(value, int) and not isinstance(value, bool) and abs(value) > 10 ** 30:
-        return f"an integer of about {int(abs(value).bit_length() * math.log10(2)) + 1} digits"
-    if isinstance(value, (list, tuple, dict)) and any(
-            isinstance(v, int) and not isinstance(v, bool) and abs(v) > 10 ** 30
-            for v in (value.values() if isinstance(value, dict) else value)):
-        return f"a {type(value).__name__} with a huge integer"
-    text = _REPR.repr(value)
-    return text if len(text) <= _SHOWN_CHARS else text[:_SHOWN_CHARS] + "..."
 
 
 def read_json_file(path, what="design"):
@@ -99,7 +80,7 @@ def _table(pairs):
     out = {}
     for key, value in pairs:
         if key in out:
-            raise DesignError(f"key {shown(key)} appears twice in one table (keep one)")
+            raise DesignError(f"key {quoted(key)} appears twice in one table (keep one)")
         out[key] = value
     return out
 
@@ -119,7 +100,7 @@ def check_design(raw, derived_codes=(), aliases=None):
         raise DesignError(f"a design must be a table with 'hardpoints' and 'settings', not {_kind(raw)}")
     for key in ("frame", "suspension"):
         if key in raw and not _name(raw[key]):
-            raise DesignError(f"{key}: expected a name, got {shown(raw[key])}")
+            raise DesignError(f"{key}: expected a name, got {quoted(raw[key])}")
     hps = raw.get("hardpoints")
     if hps is not None and not isinstance(hps, dict):
         raise DesignError(f"hardpoints: expected a table of code: [x, y, z], not {_kind(hps)}")
@@ -131,19 +112,19 @@ def check_design(raw, derived_codes=(), aliases=None):
             raise DesignError(f"hardpoints: {len(hps)} of them, at most {MAX_HARDPOINTS}")
         for code, xyz in hps.items():
             if not _name(code):
-                raise DesignError(f"hardpoints: {shown(code)} is not a hardpoint code")
+                raise DesignError(f"hardpoints: {quoted(code)} is not a hardpoint code")
             if aliases.get(code, code) in derived_codes:
                 raise DesignError(f"hardpoint {code} is derived by the engine from the other points and "
                                   "the settings (README, Conventions): remove it from the design")
             if xyz is None:
                 continue
             if not isinstance(xyz, (list, tuple)) or len(xyz) != 3:
-                raise DesignError(f"hardpoint {code}: expected [x, y, z], got {shown(xyz)}")
+                raise DesignError(f"hardpoint {code}: expected [x, y, z], got {quoted(xyz)}")
             for axis, v in zip("xyz", xyz):
                 _size(v, f"hardpoint {code}: {axis}", MAX_COORDINATE_MM, "mm")
     for name, v in (raw.get("settings") or {}).items():
         if not _name(name):
-            raise DesignError(f"settings: {shown(name)} is not a setting name")
+            raise DesignError(f"settings: {quoted(name)} is not a setting name")
         if isinstance(v, (list, tuple)):            # a list setting (map_rack_mm)
             if len(v) > MAX_LIST_SETTING:
                 raise DesignError(f"setting {name}: {len(v)} values, at most {MAX_LIST_SETTING}")
@@ -153,11 +134,11 @@ def check_design(raw, derived_codes=(), aliases=None):
             _size(v, f"setting {name}", _MAX_SETTING_INT, "", floats=False)
     for code, body in (raw.get("bodies") or {}).items():
         if not _name(code) or not _name(body):
-            raise DesignError(f"bodies: {shown(code)}: {shown(body)} is not a hardpoint code and a body name")
+            raise DesignError(f"bodies: {quoted(code)}: {quoted(body)} is not a hardpoint code and a body name")
 
 
 def _kind(value):
-    return {list: "a list", tuple: "a list", str: "a text"}.get(type(value), shown(value))
+    return {list: "a list", tuple: "a list", str: "a text"}.get(type(value), quoted(value))
 
 
 def _name(value):
@@ -171,14 +152,14 @@ def _size(value, where, limit, unit, floats=True):
         return                                    # the field's parser names these
     if isinstance(value, (int, float)):
         if isinstance(value, float) and not math.isfinite(value):
-            raise DesignError(f"{where} {shown(value)} is not a finite number")
+            raise DesignError(f"{where} {quoted(value)} is not a finite number")
         if abs(value) > limit and (floats or isinstance(value, int)):
-            raise DesignError(f"{where} {shown(value)} is beyond +-{limit:g}{' ' + unit if unit else ''}")
+            raise DesignError(f"{where} {quoted(value)} is beyond +-{limit:g}{' ' + unit if unit else ''}")
     elif isinstance(value, str):
         if len(value) > MAX_TEXT_CHARS:
-            raise DesignError(f"{where} {shown(value)} is a text of {len(value)} characters, not a number")
+            raise DesignError(f"{where} {quoted(value)} is a text of {len(value)} characters, not a number")
     else:
-        raise DesignError(f"{where} {shown(value)} is not a number")
+        raise DesignError(f"{where} {quoted(value)} is not a number")
 
 
 def within(value, where, limit, unit="mm"):
@@ -197,14 +178,14 @@ def travels(name, values, limit=MAX_TRAVEL_MM, count=MAX_TRAVELS, unit="mm"):
     within +-limit; a (k,) float array, else DesignError naming ``name`` and the index
     ("travel_mm[1] = nan is not a finite number")."""
     if values is None or isinstance(values, (str, bytes, bytearray, dict, bool)):
-        raise DesignError(f"{name}: expected a list of numbers ({unit}), got {shown(values)}")
+        raise DesignError(f"{name}: expected a list of numbers ({unit}), got {quoted(values)}")
     fast = isinstance(values, np.ndarray) and values.dtype.kind in "iuf"
     items = np.atleast_1d(values if fast else np.asarray(values, dtype=object))
     if items.ndim != 1 or not items.size:
         raise DesignError(f"{name}: expected a non-empty list of numbers ({unit})")
     if items.size > count:
         raise DesignError(f"{name}: {items.size} values, at most {count}")
-    x = items.astype(float) if fast else np.array([_number(v, f"{name}[{i}] =")
+    x = items.astype(float) if fast else np.array([finite_number(v, f"{name}[{i}] =")
                                                    for i, v in enumerate(items.tolist())])
     bad = np.flatnonzero(~np.isfinite(x) | (np.abs(x) > limit))
     if bad.size:
@@ -212,10 +193,3 @@ def travels(name, values, limit=MAX_TRAVEL_MM, count=MAX_TRAVELS, unit="mm"):
         finite_number(x[i], f"{name}[{i}] =")          # NaN or infinity: named as such
         raise DesignError(f"{name}[{i}] = {x[i]:g} is beyond +-{limit:g} {unit}")
     return x
-
-
-def _number(value, where):
-    """finite_number, with a list or table (perhaps nested deeply) named shortly."""
-    if isinstance(value, (list, tuple, dict, set)):
-        raise DesignError(f"{where} {shown(value)} is not a number")
-    return finite_number(value, where)

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import characteristics as ch
-from .results import ROLL_EVEN_KEYS, ROLL_GAIN_DEG, ROLL_KEYS, Outcome, _json, json_scalars
+from .results import ROLL_EVEN_KEYS, ROLL_GAIN_DEG, ROLL_KEYS, Outcome, _json_all, json_scalars
 from .rotation import degrees
 from .settings import check_roll
 from .sweeps import mechanism_points, points_in_input_frame, solve_poses, sweep_grid, travel_hold
@@ -60,13 +60,15 @@ class RollResult(Outcome):
 
     def to_dict(self):
         """The JSON object of `suskin solve --analysis roll --json`."""
+        sides = [(side, list(pts)) for side, pts in self.points.items()]
+        values = iter(_json_all([self.roll_deg, self.travel_mm["left"], self.travel_mm["right"], self.residual_mm,
+                                 *self.characteristics.values(),
+                                 *(p for pts in self.points.values() for p in pts.values())]))
         out = {"analysis": self.analysis, "frame": self.frame, "travel_at": self.travel_at,
-               "roll_deg": _json(self.roll_deg),
-               "travel_left_mm": _json(self.travel_mm["left"]), "travel_right_mm": _json(self.travel_mm["right"]),
-               "characteristics": {k: _json(v) for k, v in self.characteristics.items()},
-               "gains": json_scalars(self.gains),
-               "points": {side: {k: _json(v) for k, v in pts.items()} for side, pts in self.points.items()},
-               "residual_mm": _json(self.residual_mm)}
+               "roll_deg": next(values), "travel_left_mm": next(values), "travel_right_mm": next(values)}
+        residual = next(values)
+        out.update(characteristics=dict(zip(self.characteristics, values)), gains=json_scalars(self.gains),
+                   points={side: dict(zip(codes, values)) for side, codes in sides}, residual_mm=residual)
         out.update(self._outcome())
         return out
 

@@ -45,7 +45,8 @@ from .errors import DesignError, finite_number
 from .frames import to_iso
 from .gains import GAIN_TRAVELS_MM, anti_pct_keys, vertical_gains
 from .results import (ANTI_KEYS, CHARACTERISTICS, GAIN_KEYS, GAIN_UNITS, REAR_AXLE_KEYS,
-                      ROLL_GAIN_DEG, ROLL_GAINS, SPRING_KEYS, STEERING_SUMMARY, VERTICAL_KEYS, vertical_keys)
+                      ROLL_GAIN_DEG, ROLL_GAINS, SPRING_KEYS, STEERING_SUMMARY, VERTICAL_KEYS, _json_all,
+                      json_scalars, vertical_keys)
 from .roll import axle, axle_characteristics, roll_coefficients, roll_travel
 from .rotation import degrees
 from .steering_package import kerb_diameter_mm, lock_ends, steering_ratio, turning_radius_mm
@@ -315,15 +316,6 @@ def gains_of(design, rows, at):
     return {k: v for k, v in gains.items() if v is not None}
 
 
-def _float(v):
-    """float for JSON; NaN / inf (e.g. a roll centre at infinity) become None."""
-    return float(v) if np.isfinite(v) else None
-
-
-def _floats(a):
-    return [_float(v) for v in np.asarray(a, float)]
-
-
 def _units_and_labels():
     """{table: {key: (unit, label)}} of every key a table may hold."""
     design = {k: (CHARACTERISTICS[k].unit, CHARACTERISTICS[k].label)
@@ -476,7 +468,7 @@ class SensitivityResult:
         """The JSON of `suskin solve --analysis sensitivity --json`."""
         return {"analysis": "sensitivity", "frame": self.frame, "success": self.success,
                 "message": self.message, "coordinates": list(self.coordinates),
-                **{of: {k: _floats(v) for k, v in table.items()} for of, table in self.tables.items()},
+                **{of: dict(zip(table, _json_all(table.values()))) for of, table in self.tables.items()},
                 "values": self.values, "units": self.units, "labels": self.labels,
                 "top": self.top(), "tolerance_stack": self.tolerance_stack().to_dict()}
 
@@ -511,7 +503,7 @@ def sensitivity(design, steer_mode="ground"):
             values["steering"], tables["steering"] = steering_derivatives(design, names, steer_mode, moved)
     except DesignError as exc:
         missing.append(f"no steering table: {exc}")
-    values = {of: {k: _float(v) for k, v in values.get(of, {}).items()} for of in TABLES}
+    values = {of: json_scalars(values.get(of, {})) for of in TABLES}
     tables = {of: tables.get(of, {}) for of in TABLES}
     if missing:
         return SensitivityResult(names, tables, values, design.frame, False, "; ".join(missing))

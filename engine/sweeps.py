@@ -16,8 +16,8 @@ import numpy as np
 from . import characteristics as ch
 from . import steering_package as sp
 from .continuation import LaneLimits, distinct, solve_targets, tangent
-from .errors import DesignError
-from .inputs import shown, travels, within
+from .errors import DesignError, quoted
+from .inputs import travels, within
 from .mechanisms.base import HOLDS, arm_point
 from .gains import vertical_gains
 from .results import GAIN_TRAVEL_MM, SweepResult, vertical_keys
@@ -425,7 +425,7 @@ def steering(design, mode="ground", rack_travel_mm=None, steps=None):
     gain at centre (exact, from the mechanism's tangent at the design position), the
     overall steering ratio (with rack_travel_per_rev_mm) and the lock values."""
     if not isinstance(mode, str) or mode not in STEER_MODES:
-        raise DesignError(f"steering mode {shown(mode)} is not one of {', '.join(STEER_MODES)}")
+        raise DesignError(f"steering mode {quoted(mode)} is not one of {', '.join(STEER_MODES)}")
     check_steered(design)
     s = design.settings
     travel, n = check_steering(s.rack_travel_mm if rack_travel_mm is None else rack_travel_mm,
@@ -466,7 +466,7 @@ def sweep(design, travel_mm=0.0, rack_mm=0.0, hold="wheel_centre"):
     characteristics (camber, toe, track, wc_x, kpi, caster).
     """
     if hold not in HOLDS:
-        raise DesignError(f"sweep: hold {shown(hold)} is not one of {', '.join(HOLDS)}")
+        raise DesignError(f"sweep: hold {quoted(hold)} is not one of {', '.join(HOLDS)}")
     travel = travels("travel_mm", travel_mm)
     rack = travels("rack_mm", rack_mm, MAX_RACK_TRAVEL_MM)
     if travel.size > 1 and rack.size > 1:
