@@ -22,9 +22,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import DesignError, finite_number, quoted
+from .errors import DesignError, quoted
 from .frames import FRAMES, from_iso, to_iso
-from .inputs import MAX_COORDINATE_MM, check_design, read_json_file
+from .inputs import MAX_COORDINATE_MM, check_design, read_json_file, within
 from .mechanisms import DEFAULT as DEFAULT_SUSPENSION
 from .mechanisms import MECHANISMS
 from .rotation import norm
@@ -114,14 +114,10 @@ def lowest_direction(axis):
 
 
 def _point(code, value):
-    if not isinstance(value, (list, tuple)) or len(value) != 3:
-        raise DesignError(f"hardpoint {code}: expected [x, y, z], got {quoted(value)}")
-    xyz = np.array([finite_number(v, f"hardpoint {code}: {axis} =") for axis, v in zip("xyz", value)])
-    far = np.flatnonzero(np.abs(xyz) > MAX_COORDINATE_MM)
-    if far.size:
-        raise DesignError(f"hardpoint {code}: {'xyz'[far[0]]} = {xyz[far[0]]:g} is beyond "
-                          f"+-{MAX_COORDINATE_MM:g} mm (10 m from the origin)")
-    return xyz
+    """The point [x, y, z] (engine.inputs.check_design checked its shape): each coordinate
+    by the Numbers rule, within +-MAX_COORDINATE_MM."""
+    return np.array([within(v, f"hardpoint {code}: {axis} =", MAX_COORDINATE_MM, "mm", " (10 m from the origin)")
+                     for axis, v in zip("xyz", value)])
 
 
 def derive_points(p, s, side, mech):

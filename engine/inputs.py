@@ -5,15 +5,17 @@ the workbook commands and Excel buttons (Input's cells as a dict), the worksheet
 functions (their ranges as a dict) and the Python API (dicts, batches). So the checks
 here are the structural ones every source needs before any number is used: the file
 (size, encoding, JSON without NaN/Infinity literals or duplicate keys), the shape (a
-table where a table belongs, [x, y, z] lists, strings where names belong) and the size
-of every number (no integer or float too large to be a length, no derived point given).
-Value rules (a setting's range, a coordinate's text) stay with the fields' own parsers
-(engine.settings, engine.errors.finite_number). Every refusal is a DesignError naming
+table where a table belongs, [x, y, z] lists, strings where names belong, no derived
+point given) and the size of every setting's number (no integer too large for float(),
+no text too long to be one). Value rules (a setting's range, a coordinate's text and
+range) stay with the fields' own parsers (engine.settings, engine.design with
+``within`` below, engine.errors.finite_number). Every refusal is a DesignError naming
 the file, key, hardpoint or setting.
 
-The engine functions' own number arguments (a sweep's ``travel_mm`` and ``rack_mm``, the
-map's travels, a curve target's travels) go through ``within`` and ``travels`` here: each
-value by the Numbers rule (engine.errors.finite_number), within a limit, at most so many.
+Numbers with a limit go through ``within`` and ``travels`` here - a design's
+coordinates, the engine functions' own number arguments (a sweep's ``travel_mm`` and
+``rack_mm``, the map's travels, a curve target's travels): each value by the Numbers
+rule (engine.errors.finite_number), within a limit, at most so many.
 """
 import codecs
 import json
@@ -116,12 +118,8 @@ def check_design(raw, derived_codes=(), aliases=None):
             if aliases.get(code, code) in derived_codes:
                 raise DesignError(f"hardpoint {code} is derived by the engine from the other points and "
                                   "the settings (README, Conventions): remove it from the design")
-            if xyz is None:
-                continue
-            if not isinstance(xyz, (list, tuple)) or len(xyz) != 3:
+            if xyz is not None and (not isinstance(xyz, (list, tuple)) or len(xyz) != 3):
                 raise DesignError(f"hardpoint {code}: expected [x, y, z], got {quoted(xyz)}")
-            for axis, v in zip("xyz", xyz):
-                _size(v, f"hardpoint {code}: {axis}", MAX_COORDINATE_MM, "mm")
     for name, v in (raw.get("settings") or {}).items():
         if not _name(name):
             raise DesignError(f"settings: {quoted(name)} is not a setting name")
@@ -129,9 +127,9 @@ def check_design(raw, derived_codes=(), aliases=None):
             if len(v) > MAX_LIST_SETTING:
                 raise DesignError(f"setting {name}: {len(v)} values, at most {MAX_LIST_SETTING}")
             for i, x in enumerate(v):
-                _size(x, f"setting {name}[{i}]", _MAX_SETTING_INT, "", floats=False)
+                _size(x, f"setting {name}[{i}]")
         else:
-            _size(v, f"setting {name}", _MAX_SETTING_INT, "", floats=False)
+            _size(v, f"setting {name}")
     for code, body in (raw.get("bodies") or {}).items():
         if not _name(code) or not _name(body):
             raise DesignError(f"bodies: {quoted(code)}: {quoted(body)} is not a hardpoint code and a body name")
@@ -145,16 +143,17 @@ def _name(value):
     return isinstance(value, str) and 0 < len(value) <= MAX_NAME_CHARS
 
 
-def _size(value, where, limit, unit, floats=True):
-    """Refuse a number too large to be meant (ints before float() overflows) or a long text.
-    floats=False: finite floats are left to the field's parser (which knows its range)."""
+def _size(value, where):
+    """Refuse a setting's integer too large to be meant (before float() overflows), a
+    non-finite float or a long text; finite floats are left to the setting's parser
+    (which knows its range)."""
     if isinstance(value, bool) or value is None:
         return                                    # the field's parser names these
     if isinstance(value, (int, float)):
         if isinstance(value, float) and not math.isfinite(value):
             raise DesignError(f"{where} {quoted(value)} is not a finite number")
-        if abs(value) > limit and (floats or isinstance(value, int)):
-            raise DesignError(f"{where} {quoted(value)} is beyond +-{limit:g}{' ' + unit if unit else ''}")
+        if isinstance(value, int) and abs(value) > _MAX_SETTING_INT:
+            raise DesignError(f"{where} {quoted(value)} is beyond +-{_MAX_SETTING_INT:g}")
     elif isinstance(value, str):
         if len(value) > MAX_TEXT_CHARS:
             raise DesignError(f"{where} {quoted(value)} is a text of {len(value)} characters, not a number")
@@ -162,12 +161,15 @@ def _size(value, where, limit, unit, floats=True):
         raise DesignError(f"{where} {quoted(value)} is not a number")
 
 
-def within(value, where, limit, unit="mm"):
+def within(value, where, limit, unit="mm", why=""):
     """float(value) by the Numbers rule (engine.errors.finite_number), within +-limit;
-    else DesignError "<where> ...". ``where`` names the argument ("rack_mm")."""
-    x = finite_number(value, f"{where}:")
+    else DesignError "<where> <value> is beyond +-<limit> <unit><why>". ``where`` names
+    the value ("rack_mm:", "hardpoint hp7: y =")."""
+    if isinstance(value, int) and not isinstance(value, bool) and abs(value) > limit:   # before float() overflows
+        raise DesignError(f"{where} {quoted(value)} is beyond +-{limit:g} {unit}{why}")
+    x = finite_number(value, where)
     if abs(x) > limit:
-        raise DesignError(f"{where}: {x:g} is beyond +-{limit:g} {unit}")
+        raise DesignError(f"{where} {x:g} is beyond +-{limit:g} {unit}{why}")
     return x
 
 

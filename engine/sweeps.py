@@ -295,7 +295,7 @@ def batch_vertical(designs, rack_mm=0.0, travel_mm=None):
     designs = list(designs)
     if not designs:
         return []
-    rack_mm = within(rack_mm, "rack_mm", MAX_RACK_TRAVEL_MM)
+    rack_mm = within(rack_mm, "rack_mm:", MAX_RACK_TRAVEL_MM)
     hold = travel_hold(designs)
     starts = None
     if rack_mm:
