@@ -26,7 +26,7 @@ targets.py (inverse design; scipy imported there only).
 from .design import Design, load_design
 from .errors import DesignError
 from .bump_steer import MapResult, bump_steer_map
-from .results import (CHARACTERISTICS, GAIN_UNITS, MAP_KEYS, ROLL_GAIN_UNITS, ROLL_GAINS, ROLL_KEYS, RUN_CHARTS,
+from .results import (CHARACTERISTICS, GAIN_UNITS, MAP_KEYS, ROLL_GAIN_UNITS, ROLL_GAINS, ROLL_KEYS,
                       STEERING_KEYS, STEERING_SUMMARY, VERTICAL_KEYS, Characteristic, SweepResult,
                       vertical_keys)
 from .roll import RollResult, roll
@@ -36,7 +36,7 @@ from .sweeps import STEER_MODES, batch_vertical, steering, sweep, vertical, vert
 from .targets import TargetResult, solve_targets
 
 __all__ = ["CHARACTERISTICS", "Characteristic", "Design", "DesignError", "GAIN_UNITS", "MAP_KEYS", "MapResult",
-           "ROLL_GAIN_UNITS", "ROLL_GAINS", "ROLL_KEYS", "RUN_CHARTS", "RollResult", "STEERING_KEYS",
+           "ROLL_GAIN_UNITS", "ROLL_GAINS", "ROLL_KEYS", "RollResult", "STEERING_KEYS",
            "STEERING_SUMMARY", "STEER_MODES", "SensitivityResult", "Settings", "SweepResult", "TargetResult",
            "ToleranceStack", "VERTICAL_KEYS", "batch_vertical", "bump_steer_map", "load_design", "roll",
            "sensitivity", "solve_targets", "steering", "sweep", "vertical", "vertical_keys", "vertical_near"]

@@ -1,6 +1,6 @@
 """Results and their JSON form (the object `suskin solve --json` prints); the labels,
 units and signs of every key (CHARACTERISTICS, GAIN_UNITS, ROLL_GAINS / ROLL_GAIN_UNITS,
-STEERING_SUMMARY) and the charts each kind of run draws (RUN_CHARTS)."""
+STEERING_SUMMARY). The charts each kind of run draws are the sheets' (addin.sheets.kinds)."""
 import gc
 import math
 from contextlib import contextmanager
@@ -131,17 +131,6 @@ STEERING_SUMMARY = {
                                 ("outer_deg", "outer steer angle", "deg"), ("radius_mm", "turning-circle radius", "mm"),
                                 ("kerb_diameter_mm", "kerb-to-kerb diameter", "mm"))},
 }
-#: the charts each kind of run draws: (x key, y keys); a map chart has one series per rack
-#: position (addin.sheets lays them out and titles them)
-RUN_CHARTS = {
-    "roll": (("roll_deg", ("camber_ground_left_deg", "camber_ground_right_deg")),
-             ("roll_deg", ("toe_left_deg", "toe_right_deg")), ("roll_deg", ("rch_mm",)), ("roll_deg", ("rc_y_mm",))),
-    "map": (("travel_mm", ("toe_deg",)),),
-    "steering_package": (("steer_inner_deg", ("steer_outer_deg", "steer_outer_ideal_deg")),
-                         ("rack_mm", ("turning_radius_mm",))),
-}
-
-
 def _json(x):
     """An array (any shape) or a number as JSON values: nested lists of floats (or a
     float), NaN/inf as None. Whole arrays at once (tolist), not value by value."""

@@ -47,7 +47,7 @@ from .gains import GAIN_TRAVELS_MM, anti_pct_keys, vertical_gains
 from .results import (ANTI_KEYS, CHARACTERISTICS, GAIN_KEYS, GAIN_UNITS, REAR_AXLE_KEYS,
                       ROLL_GAIN_DEG, ROLL_GAINS, SPRING_KEYS, STEERING_SUMMARY, VERTICAL_KEYS, _json_all,
                       json_scalars, vertical_keys)
-from .roll import axle, axle_characteristics, roll_coefficients, roll_travel
+from .roll import axle_characteristics, roll_coefficients, roll_travel
 from .rotation import degrees
 from .steering_package import kerb_diameter_mm, lock_ends, steering_ratio, turning_radius_mm
 from .sweeps import STEER_MODES, check_steered, mechanism_points, solve_poses, travel_hold

@@ -127,10 +127,6 @@ class Solved:
         """The stacked rows of design i (a slice)."""
         return slice(self.offsets[i], self.offsets[i + 1])
 
-    def split(self, x):
-        """Per-design pieces of a stacked array."""
-        return [x[self.offsets[i]:self.offsets[i + 1]] for i in range(len(self.counts))]
-
 
 def solve_poses(designs, hold, swept, values, fixed=None, starts=None, exact_tangents=True):
     """Solve each design at each of its values of the swept parameter (outward from 0).

@@ -63,7 +63,6 @@ CONFIG_NOTES = (
 )
 
 _PROCEDURE = re.compile(r"^\s*(?:Public\s+|Private\s+)?(Sub|Function)\s+(\w+)\s*\(", re.IGNORECASE | re.MULTILINE)
-_RIBBON_NS = "{http://schemas.microsoft.com/office/2006/01/customui}"
 
 
 class BuildError(RuntimeError):

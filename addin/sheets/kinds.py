@@ -499,6 +499,3 @@ KINDS = tuple(RUN_KINDS)
 FIGURE_SHEETS = {k.name: k.figure_sheet for k in RUN_KINDS.values()}
 X_KEYS = {k.name: k.x_key for k in RUN_KINDS.values()}
 
-
-def kind_of_letter(letter: str) -> RunKind | None:
-    return next((k for k in RUN_KINDS.values() if k.letter == letter), None)

@@ -293,15 +293,6 @@ def merge_axes(axes: list[Axis | None]) -> Axis | None:
     return exact_axis(min(a.lo for a in found), max(a.hi for a in found))
 
 
-def rows_of(spec: SheetSpec) -> int:
-    """The last row any block of ``spec`` writes."""
-    last = 0
-    for block in spec.blocks:
-        row0, _ = parse_cell(block.anchor)
-        last = max(last, row0 + len(block.rows) - 1)
-    return last
-
-
 def used_range(spec: SheetSpec) -> str:
     """A1 range from A1 to the last row and column any block writes."""
     last_row, last_col = 1, 1

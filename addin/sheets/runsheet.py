@@ -90,11 +90,6 @@ class Run:
     setup_text: str = ""
 
     @property
-    def axle(self) -> str:
-        found = types.parse_tag(self.setup)
-        return found[1] if found else "front"
-
-    @property
     def setting(self) -> dict[str, Value]:
         return {key: value for _, value, _, key in self.settings}
 

@@ -137,14 +137,6 @@ class ChartSpec:
     show_legend: bool = True
     design_x: float | None = None
 
-    @property
-    def x_title(self) -> str:
-        return self.x.title
-
-    @property
-    def y_title(self) -> str:
-        return self.y.title
-
 
 @dataclass(frozen=True)
 class ButtonSpec:

@@ -35,7 +35,6 @@ from addin.errors import WorkbookError
 from addin.sheets.spec import cell, column_index, column_letter
 from addin.templateio.template import HardpointTable, cell_text, find_sheet_name, not_readable, read_template
 
-_NS_REL = "http://schemas.openxmlformats.org/officeDocument/2006/relationships"
 MAX_COLUMN = 16384   # XFD, Excel's last column
 
 
