@@ -278,28 +278,42 @@ class _Problem:
         if key not in self._cache:
             if time.perf_counter() > self.deadline:
                 raise _OutOfTime
-            self.evaluations += 1
             try:
                 design = moved_design(self.base, dict(zip(self.names, map(float, x))))
                 rows = achieved(design, self.targets, self.names, self.travels)
             except DesignError:
-                self._cache[key] = None
-            else:
-                value = np.concatenate([r[0] for r in rows])
-                jac = np.concatenate([r[1] for r in rows])
-                residual = self.weights * (value - self.wanted)
-                self._cache[key] = (residual, self.weights[:, None] * jac)
-                cost = 0.5 * float(residual @ residual)
-                if self.best is None or cost < self.best[0]:
-                    self.best = (cost, np.array(x, float))
-            if len(self._cache) > 64:
-                self._cache.pop(next(iter(self._cache)))
-        return self._cache[key]
+                rows = None
+            self.store(x, rows)
+        got = self._cache[key]
+        return None if got is None else got[:2]
+
+    def store(self, x, rows):
+        """Cache one evaluation at offsets x: achieved(...)'s rows, None if unsolvable."""
+        self.evaluations += 1
+        key = np.asarray(x, float).tobytes()
+        if rows is None:
+            self._cache[key] = None
+        else:
+            value = np.concatenate([r[0] for r in rows])
+            jac = np.concatenate([r[1] for r in rows])
+            residual = self.weights * (value - self.wanted)
+            self._cache[key] = (residual, self.weights[:, None] * jac, value)
+            cost = 0.5 * float(residual @ residual)
+            if self.best is None or cost < self.best[0]:
+                self.best = (cost, np.array(x, float))
+        if len(self._cache) > 64:
+            self._cache.pop(next(iter(self._cache)))
 
     def values(self, x):
-        """Achieved values per target (list of (n,)) at offsets x."""
+        """(proposal design, achieved values per target (list of (n,))) at offsets x; from
+        the cache when x was evaluated."""
         design = moved_design(self.base, dict(zip(self.names, map(float, x))))
-        return design, [r[0] for r in achieved(design, self.targets, self.names, self.travels)]
+        got = self._cache.get(np.asarray(x, float).tobytes())
+        if got is not None:
+            value = got[2]
+        else:
+            value = np.concatenate([r[0] for r in achieved(design, self.targets, self.names, self.travels)])
+        return design, np.split(value, np.cumsum([len(t.value) for t in self.targets])[:-1])
 
 
 def _starts(lower, upper, count, seed):
@@ -366,6 +380,9 @@ def solve_targets(design, targets, free, options=None):
         raise DesignError(f"targets: today's design cannot be evaluated: {exc}") from None
     before = [r[0] for r in rows0]
     jac0 = np.concatenate([r[1] for r in rows0])
+    today = np.zeros(len(names))
+    if np.all((lower <= today) & (today <= upper)):
+        problem.store(today, rows0)  # the first start is today's design: solved once
     best = None
     tried = 0
     for x0 in _starts(lower, upper, opts["starts"], opts["seed"]):
