@@ -165,11 +165,12 @@ def input_error(error: engine.DesignError, grid: Grid) -> str:
     return f"{INPUT}!{found[1]} ({match.group(1)}){text[match.end():]}"
 
 
-def check_run_input(comment: str, cells: Cells) -> None:
+def check_run_input(comment: str, cells: Cells) -> tuple[InputData, engine.Design]:
     """Everything a run checks before solving (the comment, Input's settings and
-    hardpoints, the design), so a command can refuse before it shows any progress."""
+    hardpoints, the design), so a command can refuse before it shows any progress;
+    ``input_design``'s (data, design)."""
     cell_text(comment, "comment")
-    input_design(cells)
+    return input_design(cells)
 
 
 def _changes(kind: str, cells: Cells, figure: Figure, frame: str, settings: dict,

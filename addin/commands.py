@@ -84,8 +84,9 @@ def new_tool_workbook() -> Workbook:
     return wb
 
 
-def load_tool_workbook(path: Path) -> Workbook:
-    """Open a tool workbook (.xlsx, or .xlsm keeping its VBA) and rebuild its charts."""
+def load_tool_workbook(path: Path, charts: bool = True) -> Workbook:
+    """Open a tool workbook (.xlsx, or .xlsm keeping its VBA) and rebuild its charts
+    (``charts=False``: to read it only, nothing rebuilt)."""
     path = Path(path)
     if not path.is_file():
         raise WorkbookError(f"{path}: file not found")
@@ -98,7 +99,8 @@ def load_tool_workbook(path: Path) -> Workbook:
     if INPUT not in wb.sheetnames:
         raise WorkbookError(f"{path}: sheet '{INPUT}' not found - not a tool workbook "
                             f"(make one with: suskin read TEMPLATE {path.name})")
-    restore_charts(wb)
+    if charts:
+        restore_charts(wb)
     return wb
 
 
@@ -153,13 +155,16 @@ def snapshot(wb: Workbook) -> actions.Cells:
 
 
 def add_run(wb: Workbook, kind: str, comment: str = "", mode: str | None = None,
-            clock: Callable[[], datetime] = datetime.now) -> RunResult:
+            clock: Callable[[], datetime] = datetime.now, cells: actions.Cells | None = None) -> RunResult:
     """Solve Input's design (``kind`` vertical, steering, roll or map), add its run sheet
     and list it on its figure sheet - the same layouts as the buttons of that name draw.
-    ``mode``: steering mode (default: Input's steer_mode setting)."""
-    outcome = actions.run_outcome(kind, comment, snapshot(wb), clock(), mode)
+    ``mode``: steering mode (default: Input's steer_mode setting). ``cells``: the
+    workbook's ``snapshot`` when the caller has one (runs in a row); the sheets drawn are
+    put into it, so it stays the workbook's values."""
+    cells = cells or snapshot(wb)
+    outcome = actions.run_outcome(kind, comment, cells, clock(), mode)
     for spec in outcome.specs:
-        render_sheet(wb, spec)
+        cells.grids[spec.name] = sheet_grid(render_sheet(wb, spec))
     return RunResult(outcome.name, kind, outcome.seconds, outcome.steps, outcome.stopped)
 
 
@@ -258,7 +263,7 @@ def export_command(tool: Path, template: Path, comment: str = "",
     """``suskin export``: Input's hardpoints into the template's next free columns, on
     ``sheet`` (default: Input's template_sheet, else the sheet of Input's suspension type,
     else found as Read finds it)."""
-    wb = load_tool_workbook(tool)
+    wb = load_tool_workbook(tool, charts=False)     # Input is all it reads
     data = read_input(sheet_grid(wb[INPUT]))
     return export_hardpoints(Path(template), actions.cevt_points(data), comment, clock(), sheet,
                              actions.export_preference(data))
@@ -325,8 +330,7 @@ def run_command(template: Path | None, output: Path, comment: str = "",
     wb = new_tool_workbook()
     apply_template(wb, table, template.name)
     cells = snapshot(wb)
-    actions.check_run_input(comment, cells)
-    _, design = actions.input_design(cells)
+    _, design = actions.check_run_input(comment, cells)
     kinds = [kind for kind in RUN_ORDER if design.steered or kind != "steering"]
     steps = iter(range(1, len(kinds) + 4))
     total = len(kinds) + 3     # read, the runs, figures, save
@@ -340,7 +344,7 @@ def run_command(template: Path | None, output: Path, comment: str = "",
     runs = []
     for kind in kinds:
         step(f"{kind} run")
-        runs.append(add_run(wb, kind, comment, mode=mode, clock=clock))
+        runs.append(add_run(wb, kind, comment, mode=mode, clock=clock, cells=cells))
     step("figures")
     plot_runs(wb, [r.name for r in runs])
     step(f"saving {output.name}")
