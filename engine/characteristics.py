@@ -189,7 +189,8 @@ def instant_screw_characteristics(wheels, t, tau, points):
     * anti_squat_tan (when a row is a rear axle): slope of the line from the wheel
       centre to the side-view instant centre, + when the instant centre is ahead and
       above (= -anti_lift_tan: the wheel centre moves rearward in bump).
-    * ir: wheel travel / damper compression, instantaneous (MacPherson: hp7-hp44);
+    * ir: wheel travel / damper compression, instantaneous (MacPherson: hp7-hp44, double
+      wishbone: hp57-hp94);
       ir_spring the same for the spring, where the type has spring roles.
     """
     def velocity(x):

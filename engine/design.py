@@ -1,4 +1,4 @@
-"""Design model: hardpoints plus settings, in ISO 8855, for one front wheel.
+"""Design model: hardpoints plus settings, in ISO 8855, for one wheel (front or rear axle).
 
 A design comes from the design JSON of DESIGN.md or a plain dict. Hardpoints may be
 given in the CEVT design frame (X rearward, Y right, Z up) or in ISO 8855 (X forward,

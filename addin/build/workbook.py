@@ -7,9 +7,10 @@ works on the active workbook). Both carry, as VBA modules:
 
 * xlwings's own standalone modules from the installed xlwings package (``xlwings.bas``
   and its ``Dictionary`` class), so users need no separate xlwings add-in;
-* ``addin/vba/SuspensionButtons.bas`` (the button macros), ``addin/vba/xlwings_udfs.bas``
-  (the UDF wrappers) and, in the add-in, ``addin/vba/SuspensionRibbon.bas`` (the ribbon
-  callback, ribbon from ``addin/vba/customUI.xml``);
+* ``addin/build/vba/SuspensionButtons.bas`` (the button macros),
+  ``addin/build/vba/xlwings_udfs.bas`` (the UDF wrappers) and, in the add-in,
+  ``addin/build/vba/SuspensionRibbon.bas`` (the ribbon callback, ribbon from
+  ``addin/build/vba/customUI.xml``);
 * a document module for the workbook and for every sheet.
 
 Each workbook has an ``xlwings.conf`` sheet (xlwings's sheet settings) naming the UDF

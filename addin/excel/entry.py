@@ -1,5 +1,5 @@
 """The Python ends of the tool's buttons: what ``RunPython`` calls from the VBA macros in
-``addin/vba/SuspensionButtons.bas`` (form buttons of the .xlsm, ribbon of the .xlam).
+``addin/build/vba/SuspensionButtons.bas`` (form buttons of the .xlsm, ribbon of the .xlam).
 
 Each entry point reads the workbook's cells once, lets ``addin.actions`` decide
 everything (where every check happens), then draws the resulting sheet specs with
