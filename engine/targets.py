@@ -381,8 +381,8 @@ def solve_targets(design, targets, free, options=None):
     before = [r[0] for r in rows0]
     jac0 = np.concatenate([r[1] for r in rows0])
     today = np.zeros(len(names))
-    if np.all((lower <= today) & (today <= upper)):
-        problem.store(today, rows0)  # the first start is today's design: solved once
+    if np.all((lower <= today) & (today <= upper)) and time.perf_counter() <= problem.deadline:
+        problem.store(today, rows0)  # the first start is today's design (within max_time_s, as evaluate)
     best = None
     tried = 0
     for x0 in _starts(lower, upper, opts["starts"], opts["seed"]):
