@@ -89,9 +89,14 @@ class Wheels:
         return v
 
 
+def _unit_clip(x):
+    """x clipped to [-1, 1] (np.clip, with less overhead; keeps a complex step's part)."""
+    return np.minimum(np.maximum(x, -1.0), 1.0)
+
+
 def wheel_angles(side, axis):
     """Camber (+ top outward) and toe (+ toe-in), deg, from outboard spin axes (n, 3)."""
-    camber = degrees(np.arcsin(np.clip(-axis[:, 2], -1, 1)))
+    camber = degrees(np.arcsin(_unit_clip(-axis[:, 2])))
     toe = degrees(atan2(axis[:, 0], side * axis[:, 1]))
     return camber, toe
 
@@ -280,7 +285,7 @@ def steering_characteristics(wheels, points, axis):
 def camber_to_ground(axis, ground_normal):
     """Camber relative to the ground, deg, + top outward: outboard spin axes (n, 3) against
     the ground's upward unit normals (n, 3) (the body-frame camber when the normal is +Z)."""
-    return degrees(np.arcsin(np.clip(-(axis * ground_normal).sum(1), -1, 1)))
+    return degrees(np.arcsin(_unit_clip(-(axis * ground_normal).sum(1))))
 
 
 def ground_normal(contact_left, contact_right):

@@ -118,41 +118,47 @@ def _newton(mech, R, t, s, lanes, tol, max_it, with_tangent=True):
     tau = np.zeros((m, 6))
     corr = np.zeros(m)
     accepted = np.full(m, np.inf)
+    # the rows still iterating: all of them (the caller's arrays, no gathers), then compact
+    # copies of those left (index: their rows)
+    index, Rw, tw, sw, lw, tw_tol, left = np.arange(m), R, t, s, lanes, tol, max_it
     limit = None
-    rows = slice(None)   # rows still iterating: all of them (no gathers), then an index
     for it in range(int(max_it.max(initial=0))):
-        if isinstance(rows, slice):
-            F, J, dFds = mech.evaluate(R, t, s, lanes)
-        else:
-            F, J, dFds = mech.evaluate(R[rows], t[rows], s[rows], lanes[rows])
+        F, J, dFds = mech.evaluate(Rw, tw, sw, lw)
         res = np.abs(F).max(1)
         if limit is None:
             limit = 1e3 * np.maximum(res, 1.0)   # diverged: residual grown 1000-fold
-        rhs = np.empty(F.shape + (2 if with_tangent else 1,))
-        rhs[..., 0] = F
         if with_tangent:
-            rhs[..., 1] = dFds
+            rhs = np.empty(F.shape + (2,), F.dtype)
+            rhs[..., 0], rhs[..., 1] = F, dFds
+        else:
+            rhs = F[..., None]
         try:
             sol = np.linalg.solve(J, rhs)           # minus the Newton step and the tangent
         except np.linalg.LinAlgError:
             sol = np.full_like(rhs, np.nan)
         step = sol[..., 0]
-        good = np.isfinite(step).all(1) & (res <= limit[rows])
-        done = good & (res <= tol[rows])
-        index = np.arange(m)[rows]
-        u, step_u = (index, step) if good.all() else (index[good], step[good])
-        R[u] = expmap(-step_u[:, :3]) @ R[u]
-        t[u] -= step_u[:, 3:]
-        corr[u] += _norm6(step_u)
+        good = np.isfinite(step).all(1) & (res <= limit)
+        done = good & (res <= tw_tol)
+        rows = index
+        if not good.all():
+            rows, Rw, tw, step = index[good], Rw[good], tw[good], step[good]
+        Rw = expmap(-step[:, :3]) @ Rw
+        tw = tw - step[:, 3:]
+        R[rows], t[rows] = Rw, tw
+        corr[rows] += _norm6(step)
         if done.any():
             finished = index[done]
             ok[finished] = True
             accepted[finished] = res[done]
             if with_tangent:
                 tau[finished] = -sol[done, :, 1]
-        rows = index[good & ~done & (it + 1 < max_it[rows])]
-        if rows.size == 0:
+        go = ~done[good] & (it + 1 < left[good])
+        if not go.any():
             break
+        keep = good.copy()
+        keep[good] = go
+        index, Rw, tw = index[keep], Rw[go], tw[go]
+        sw, lw, tw_tol, left, limit = sw[keep], lw[keep], tw_tol[keep], left[keep], limit[keep]
     return ok, tau, corr, accepted
 
 

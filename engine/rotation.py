@@ -36,10 +36,16 @@ for _i, _j, _k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
     _LEVI_CIVITA[3 * _j + _i, _k] = -1.0
 
 
+_NEXT, _AFTER = np.array([1, 2, 0]), np.array([2, 0, 1])
+
+
 def cross(a, b):
-    """Cross product over the last axis; small arrays go through one matmul (less overhead)."""
+    """Cross product over the last axis, with less overhead than np.cross on small arrays:
+    one matmul for a stack of vectors, index shifts for stacks of stacks."""
     if a.size > 3000:
         return np.cross(a, b)
+    if a.ndim > 2:
+        return a[..., _NEXT] * b[..., _AFTER] - a[..., _AFTER] * b[..., _NEXT]
     outer = (a[..., :, None] * b[..., None, :]).reshape(a.shape[:-1] + (9,))
     return outer @ _LEVI_CIVITA
 

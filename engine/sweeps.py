@@ -278,10 +278,12 @@ def _grid(lo, hi, steps):
     is not a grid point (then the sweep has steps + 2 rows), and a grid point within
     1e-9 of the range's span from 0 is snapped to exactly 0.
     """
-    grid = np.linspace(lo, hi, steps + 1)
+    grid = np.arange(steps + 1.0) * ((hi - lo) / steps) + lo   # np.linspace(lo, hi, steps + 1)
+    grid[-1] = hi
     grid[np.abs(grid) <= 1e-9 * max(hi - lo, 1.0)] = 0.0
-    if not np.any(grid == 0.0):
-        grid = np.insert(grid, np.searchsorted(grid, 0.0), 0.0)
+    at = int(np.searchsorted(grid, 0.0))
+    if at == grid.size or grid[at] != 0.0:
+        grid = np.concatenate((grid[:at], [0.0], grid[at:]))
     return grid
 
 
@@ -381,7 +383,7 @@ def _vertical_results(designs, grids, sol, rack_mm, gains):
     core = {c: block[:, j] for j, c in enumerate(codes)}
     chars = ch.vertical_characteristics(wheels, core, axis, t, sol.filled_tau())
     names = list(chars)
-    table = np.stack([chars[k] for k in names])          # (keys, m)
+    table = np.array([chars[k] for k in names])          # (keys, m)
     results = []
     for i, (d, g) in enumerate(zip(designs, grids)):
         rows = sol.rows(i)

@@ -27,7 +27,7 @@ import numpy as np
 from ..rotation import cross, norm
 
 HOLDS = ("wheel_centre", "ground", "ball_joint")
-EZ = np.array([0.0, 0.0, 1.0])
+_DRIVE_ROW = np.array([0.0, 0.0, 0.0, 1.0])   # row 5 of J from column 2 on: d/d(w_z), d/dt
 
 
 class RigidKnuckle:
@@ -36,34 +36,37 @@ class RigidKnuckle:
     designs: list of engine.Design (one per lane, all of this suspension type). hold:
     driver kind (HOLDS). swept: "travel" or "rack". hold_mm / rack_mm: the fixed value
     of the other one, per lane. Subclasses set ``ball_joint`` (the code whose z the
-    "ball_joint" hold keeps) and fill their own constants in ``_setup``.
+    "ball_joint" hold keeps) and ``setup_codes`` (the codes their ``_setup`` reads, fetched
+    in one pass), and fill their own constants in ``_setup``.
     """
 
     ball_joint = "hp6"
+    setup_codes = ()
 
     def __init__(self, designs, hold, swept, hold_mm=0.0, rack_mm=0.0):
         if hold not in HOLDS:
             raise ValueError(f"hold must be one of {HOLDS}")
         self.hold, self.swept = hold, swept
-        pts = [d.points_iso for d in designs]
-        points = {}
+        held = self.ball_joint if hold == "ball_joint" else "hp9"
+        codes = list(dict.fromkeys(("hp9", "hp20", "hp21", held) + tuple(self.setup_codes)))
+        block = np.array([[d.points_iso[c] for c in codes] for d in designs])   # (n, codes, 3)
+        column = {c: j for j, c in enumerate(codes)}
 
         def g(code):
             """The design points of ``code`` of every lane, (n, 3)."""
-            if code not in points:
-                points[code] = np.array([p[code] for p in pts])
-            return points[code]
+            if code in column:
+                return block[:, column[code]]
+            return np.array([d.points_iso[code] for d in designs])
 
         self.n = len(designs)
         spin = g("hp9") - g("hp20")
         self.spin_axis = spin / norm(spin, keepdims=True)  # outboard
         self.radius = np.array([d.settings.tyre_loaded_radius_mm for d in designs])
         self.ground_z = g("hp21")[:, 2]
-        held = self.ball_joint if hold == "ball_joint" else "hp9"
         self.held_point = g(held)  # knuckle point whose height the driver sets
         self.hold_ref = self.ground_z if hold == "ground" else self.held_point[:, 2]
-        self.hold_mm = np.broadcast_to(np.asarray(hold_mm, float), (self.n,)).copy()
-        self.rack_mm = np.broadcast_to(np.asarray(rack_mm, float), (self.n,)).copy()
+        self.hold_mm = np.full(self.n, hold_mm, float)
+        self.rack_mm = np.full(self.n, rack_mm, float)
         self._setup(g)
 
     def _setup(self, g):
@@ -80,6 +83,10 @@ class RigidKnuckle:
             return s, self.rack_mm[lanes]
         return self.hold_mm[lanes], s
 
+    def hold_offset(self, s, lanes):
+        """The driver offset per lane for sweep parameter values s."""
+        return s if self.swept == "travel" else self.hold_mm[lanes]
+
     def drive(self, R, t, held, hold_off, lanes, F, J):
         """Fill row 5 (the driver) of F (m, 6) and J (m, 6, 6) in place.
 
@@ -87,20 +94,25 @@ class RigidKnuckle:
         Row 5 is z(held) - (reference + offset); for the "ground" hold the contact centre
         (lowest point of the wheel disc) is held instead of the wheel centre.
         """
-        lever = held - t                  # (lever x ez) = (y, -x, 0)
-        J[:, 5, 0] = lever[:, 1]
-        J[:, 5, 1] = -lever[:, 0]
-        J[:, 5, 2] = 0.0
-        J[:, 5, 3:] = EZ
-        F[:, 5] = held[:, 2] - (self.hold_ref[lanes] + hold_off)
+        axis = self.spin(R, lanes) if self.hold == "ground" else None
+        self.drive_lever(held - t, held[:, 2], hold_off, lanes, F, J, axis)
+
+    def drive_lever(self, lever, z, hold_off, lanes, F, J, axis=None):
+        """drive() from the held point's lever arm from the pose origin (m, 3) and its
+        height z (m,); axis: the outboard spin axes (m, 3) at the poses (for the "ground"
+        hold; may be None otherwise)."""
+        row = J[:, 5]
+        row[:, 0] = lever[:, 1]           # (lever x ez) = (y, -x, 0)
+        row[:, 1] = -lever[:, 0]
+        row[:, 2:] = _DRIVE_ROW
+        F[:, 5] = z - (self.hold_ref[lanes] + hold_off)
         if self.hold == "ground":
-            axis = self.spin(R, lanes)
             sin_tilt = np.sqrt(1.0 - axis[:, 2] ** 2)
             F[:, 5] -= self.radius[lanes] * sin_tilt
             # d(-radius * sqrt(1 - a_z^2)) = radius * a_z / sqrt(1 - a_z^2) * (a x ez) . dw
             k = self.radius[lanes] * axis[:, 2] / sin_tilt
-            J[:, 5, 0] += k * axis[:, 1]
-            J[:, 5, 1] -= k * axis[:, 0]
+            row[:, 0] += k * axis[:, 1]
+            row[:, 1] -= k * axis[:, 0]
 
     def hold_z(self, R, t, lanes=slice(None)):
         """Height (mm) of the held point: wheel centre, tyre contact or ball joint."""

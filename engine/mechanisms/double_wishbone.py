@@ -150,10 +150,11 @@ class Mechanism(RigidKnuckle):
     """n lanes of the double-wishbone mechanism (see the module doc for the equations)."""
 
     ball_joint = "hp6"
+    setup_codes = BODY_CODES + _ANCHORS
 
     def _setup(self, g):
-        self.body = np.stack([g(c) for c in BODY_CODES], axis=1)  # (n, 4, 3)
-        self.anchor = np.stack([g(c) for c in _ANCHORS], axis=1)  # (n, 5, 3)
+        self.body = np.array([g(c) for c in BODY_CODES]).transpose(1, 0, 2)  # (n, 4, 3)
+        self.anchor = np.array([g(c) for c in _ANCHORS]).transpose(1, 0, 2)  # (n, 5, 3)
         gap = self.body[:, _LINK_END] - self.anchor
         self.length = np.sqrt((gap * gap).sum(2))  # complex-step safe (np.linalg.norm is not)
         self._held = _HP6 if self.hold == "ball_joint" else _HP9

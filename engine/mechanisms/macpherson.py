@@ -123,9 +123,11 @@ def move_body_point(design, body, p, R, t):
 BODY_CODES = ("hp6", "hp6", "hp12", "hp44", "hp9")
 _HP6, _HP12, _HP44, _HP9 = 0, 2, 3, 4
 # per-lane constants, one row per lane: the knuckle-fixed vectors turned by R - body
-# points (5 x 3) and the strut normals (2 x 3) -, anchors hp3, hp4, hp14 (3 x 3), link
+# points (5 x 3), the strut normals (2 x 3) and the outboard spin axis (3) -, anchors
+# hp3, hp4, hp14 (3 x 3; hp14 moved by the lane's rack when the rack is fixed), link
 # lengths (3), hp7 (3)
-_TURNED, _ANCHOR, _LENGTH, _TOP = slice(0, 21), slice(21, 30), slice(30, 33), slice(33, 36)
+_TURNED, _ANCHOR, _LENGTH, _TOP = slice(0, 24), slice(24, 33), slice(33, 36), slice(36, 39)
+_NORMALS, _AXIS = slice(5, 7), 7
 
 
 def _perpendiculars(u):
@@ -133,38 +135,42 @@ def _perpendiculars(u):
     helper = np.where(np.abs(u[:, :1]) < 0.9, np.array([[1.0, 0, 0]]), np.array([[0, 1.0, 0]]))
     e1 = cross(u, helper)
     e1 = e1 / norm(e1, keepdims=True)
-    return np.stack([e1, cross(u, e1)], axis=1)
+    return np.array([e1, cross(u, e1)]).transpose(1, 0, 2)
 
 
 class Mechanism(RigidKnuckle):
     """n lanes of the MacPherson mechanism (see the module doc for the equations)."""
 
     ball_joint = "hp6"
+    setup_codes = ("hp6", "hp12", "hp44", "hp3", "hp4", "hp14", "hp7")
 
     def _setup(self, g):
-        body = np.stack([g(c) for c in BODY_CODES], axis=1)  # (n, 5, 3)
-        anchor = np.stack([g("hp3"), g("hp4"), g("hp14")], axis=1)  # (n, 3, 3), hp14 before rack
+        body = np.array([g(c) for c in BODY_CODES]).transpose(1, 0, 2)  # (n, 5, 3)
+        anchor = np.array([g("hp3"), g("hp4"), g("hp14")]).transpose(1, 0, 2)  # (n, 3, 3), hp14 before rack
         length = norm(body[:, :3] - anchor)
         hp7 = g("hp7")
         strut = hp7 - body[:, _HP44]
         self.strut_dir = strut / norm(strut, keepdims=True)
         normals = _perpendiculars(self.strut_dir)  # (n, 2, 3), knuckle-fixed
-        self.const = np.concatenate([body.reshape(-1, 15), normals.reshape(-1, 6), anchor.reshape(-1, 9),
-                                     length, hp7], axis=1)
+        if self.swept == "travel":   # the rack is fixed per lane: move hp14 once, here
+            anchor[:, 2, 1] += self.rack_mm
+        self.const = np.concatenate([body.reshape(-1, 15), normals.reshape(-1, 6), self.spin_axis,
+                                     anchor.reshape(-1, 9), length, hp7], axis=1)
         self._held = _HP6 if self.hold == "ball_joint" else _HP9
 
-    def _turned(self, R, t, lanes, rack):
-        """Per lane: world body points P (m, 5, 3), their lever arms P - t, strut normals
-        (m, 2, 3), anchors with hp14 moved by the rack (m, 3, 3), lengths (m, 3), hp7."""
+    def _turned(self, R, s, lanes):
+        """Per lane: the knuckle-fixed vectors turned by R (m, 8, 3: body points' lever
+        arms, strut normals, spin axis), anchors with hp14 moved by the rack (m, 3, 3),
+        lengths (m, 3), hp7 (m, 3)."""
         c = self.const[lanes]
         m = c.shape[0]
-        turned = c[:, _TURNED].reshape(m, 7, 3) @ R.transpose(0, 2, 1)
-        arms = turned[:, :5]
+        turned = c[:, _TURNED].reshape(m, 8, 3) @ np.ascontiguousarray(R.transpose(0, 2, 1))
         anchor = c[:, _ANCHOR].reshape(m, 3, 3)
-        if c.base is self.const:  # a view of the constants (all lanes): do not move them
-            anchor = anchor.copy()
-        anchor[:, 2, 1] += rack
-        return arms + t[:, None, :], arms, turned[:, 5:], anchor, c[:, _LENGTH], c[:, _TOP]
+        if self.swept == "rack":
+            if c.base is self.const:  # a view of the constants (all lanes): do not move them
+                anchor = anchor.copy()
+            anchor[:, 2, 1] += s
+        return turned, anchor, c[:, _LENGTH], c[:, _TOP]
 
     def evaluate(self, R, t, s, lanes=slice(None)):
         """Residuals F (m, 6), Jacobian J (m, 6, 6) wrt (dw, dt), and dF/ds (m, 6).
@@ -174,22 +180,26 @@ class Mechanism(RigidKnuckle):
         the moving point and a_k that point's lever arm from the pose origin t.
         """
         m = R.shape[0]
-        hold_off, rack = self.drivers(s, lanes)
-        P, arms, E, anchor, L, hp7 = self._turned(R, t, lanes, rack)
-        D = P[:, :3] - anchor
-        real = np.result_type(R, t, self.const)  # complex under a complex step
-        F = np.empty((m, 6), real)
-        J = np.empty((m, 6, 6), real)
-        B = J[:, :5, 3:]                       # the gradients b_k, written in place
+        turned, anchor, L, hp7 = self._turned(R, s, lanes)
+        arms = turned[:, :5]
+        E = turned[:, _NORMALS]
+        D = (arms[:, :3] + t[:, None, :]) - anchor
+        real = np.result_type(turned, t)  # complex under a complex step
+        B = np.empty((m, 5, 3), real)          # the gradients b_k
         grad = np.divide(D, L[:, :, None], out=B[:, :3])
         np.negative(E, out=B[:, 3:])
-        F[:, :3] = 0.5 * ((D * grad).sum(2) - L)
-        F[:, 3:5] = (E * (hp7 - P[:, _HP44])[:, None, :]).sum(2)
-        A = np.empty((m, 5, 3), real)
+        F = np.empty((m, 6), real)
+        F[:, :3] = 0.5 * (np.einsum("nkj,nkj->nk", D, grad) - L)
+        lever = hp7 - t
+        F[:, 3:5] = np.einsum("nkj,nj->nk", E, lever - arms[:, _HP44])
+        A = np.empty((m, 5, 3), real)          # the lever arms a_k
         A[:, :3] = arms[:, :3]
-        A[:, 3:] = (hp7 - t)[:, None, :]
+        A[:, 3:] = lever[:, None, :]
+        J = np.empty((m, 6, 6), real)
         J[:, :5, :3] = cross(A, B)
-        self.drive(R, t, P[:, self._held], hold_off, lanes, F, J)
+        J[:, :5, 3:] = B
+        held = arms[:, self._held]
+        self.drive_lever(held, held[:, 2] + t[:, 2], self.hold_offset(s, lanes), lanes, F, J, turned[:, _AXIS])
         dFds = np.zeros((m, 6), real)
         if self.swept == "rack":
             dFds[:, 2] = -grad[:, 2, 1]
@@ -199,10 +209,12 @@ class Mechanism(RigidKnuckle):
 
     def residual_mm(self, R, t, s, lanes=slice(None)):
         """Largest constraint error per lane, mm, from exact distances (not the Newton form)."""
-        _, rack = self.drivers(s, lanes)
-        P, _, E, anchor, L, hp7 = self._turned(R, t, lanes, rack)
-        errs = np.sqrt(((P[:, :3] - anchor) ** 2).sum(2)) - L
+        turned, anchor, L, hp7 = self._turned(R, s, lanes)
+        arms = turned[:, :5]
+        D = (arms[:, :3] + t[:, None, :]) - anchor
+        errs = np.sqrt(np.einsum("nkj,nkj->nk", D, D)) - L
         # distance of hp7 from the strut axis: its components along the two unit normals
-        off_strut = np.sqrt(((E * (hp7 - P[:, _HP44])[:, None, :]).sum(2) ** 2).sum(1))
+        off = np.einsum("nkj,nj->nk", turned[:, _NORMALS], hp7 - t - arms[:, _HP44])
+        off_strut = np.sqrt((off * off).sum(1))
         held = self.driver_error(R, t, s, lanes)
         return np.maximum(np.abs(errs).max(1), np.maximum(off_strut, np.abs(held)))
