@@ -54,18 +54,18 @@ class Wheels:
     @classmethod
     def of(cls, designs, counts):
         """Rows for designs[i] repeated counts[i] times."""
-        def rows(values):
-            return np.repeat(np.asarray(values) + 0.0, counts, axis=0)  # float (or complex step)
-        p = [d.points_iso for d in designs]
-        spin = np.array([q["hp9"] - q["hp20"] for q in p])
+        # two tables, each repeated once: the points (designs, 3, 3): hp9, spin axis, hp21
+        # (float, or complex under a complex step), and side, radius, wheelbase, tyre width
+        points = np.array([(p["hp9"], p["hp9"] - p["hp20"], p["hp21"]) for p in (d.points_iso for d in designs)]) + 0.0
+        points[:, 1] /= norm(points[:, 1], keepdims=True)
+        points = np.repeat(points, counts, axis=0)
+        scalars = np.repeat(np.array([(d.side, d.settings.tyre_loaded_radius_mm, d.settings.wheelbase_mm,
+                                       d.settings.tyre_width_mm or 0.0) for d in designs]) + 0.0, counts, axis=0)
         mech = designs[0].mechanism
         carriers = {role: np.repeat([d.bodies[code] for d in designs], counts)
                     for role, code in mech.ROLES.items() if code in mech.CARRIED_CODES}
-        return cls(rows([d.side for d in designs]), rows([d.settings.tyre_loaded_radius_mm for d in designs]),
-                   rows([q["hp9"] for q in p]), rows(spin / norm(spin, keepdims=True)),
-                   rows([d.settings.wheelbase_mm for d in designs]), mech.ROLES,
-                   rows([q["hp21"] for q in p]), rows([d.settings.tyre_width_mm or 0.0 for d in designs]),
-                   mech.ARMS, carriers, np.repeat([d.axle == "rear" for d in designs], counts))
+        return cls(scalars[:, 0], scalars[:, 1], points[:, 0], points[:, 1], scalars[:, 2], mech.ROLES, points[:, 2],
+                   scalars[:, 3], mech.ARMS, carriers, np.repeat([d.axle == "rear" for d in designs], counts))
 
     def at(self, points, role):
         """The points (n, 3) of the hardpoint playing ``role``."""

@@ -53,12 +53,14 @@ class _Lanes:
     """
 
     def __init__(self, v):
-        self.up = distinct(v[v > 0])
-        below = distinct(v[v < 0])
-        self.down = below[::-1]
-        self.side = np.where(v > 0, 0, np.where(v < 0, 1, -1))
-        self.index = np.where(v > 0, np.searchsorted(self.up, v),
-                              np.where(v < 0, len(below) - 1 - np.searchsorted(below, v), 0))
+        values = distinct(v)                              # ascending
+        first_up = int(np.searchsorted(values, 0.0, side="right"))
+        below = int(np.searchsorted(values, 0.0))         # how many are < 0
+        self.up, self.down = values[first_up:], values[below - 1::-1] if below else values[:0]
+        at = np.searchsorted(values, v)                   # each value's place among them
+        up, down = v > 0, v < 0
+        self.side = np.where(up, 0, np.where(down, 1, -1))
+        self.index = np.where(up, at - first_up, np.where(down, below - 1 - at, 0))
 
 
 def _plan(values):
@@ -390,7 +392,7 @@ def _vertical_results(designs, grids, sol, rack_mm, gains):
         m = len(g)
         ok = sol.ok[rows]
         c = table[:, rows]
-        keep = np.flatnonzero(ok[:m]) if not ok.all() else np.arange(m)
+        keep = slice(0, m) if ok[:m].all() else np.flatnonzero(ok[:m])
         keys = vertical_keys(d)  # a front design batched with rear ones has no anti-squat
         picked = [j for j, k in enumerate(names) if k in keys]
         c = c[picked]
@@ -407,9 +409,12 @@ def _vertical_gains(d, names, c, ok, m):
     """The value table of one design: c (keys ``names``, rows), rows m, m+1, m+2 at -10,
     0 and +10 mm: the secant gains and the anti values at design (_anti_gains)."""
     lo, mid, hi = m, m + 1, m + 2
-    secant = (c[:, hi] - c[:, lo]) * (1000.0 / (2 * GAIN_TRAVEL_MM))
-    gains = {k: float(secant[names.index(k)]) if ok[lo] and ok[hi] else None for k in GAIN_KEYS if k in names}
-    gains.update(_anti_gains(d, {k: float(c[names.index(k), mid]) for k in ANTI_KEYS if k in names}))
+    row = {k: j for j, k in enumerate(names)}
+    both = bool(ok[lo] and ok[hi])
+    secant = ((c[:, hi] - c[:, lo]) * (1000.0 / (2 * GAIN_TRAVEL_MM))).tolist()
+    gains = {k: secant[row[k]] if both else None for k in GAIN_KEYS if k in row}
+    at_design = c[:, mid].tolist()
+    gains.update(_anti_gains(d, {k: at_design[row[k]] for k in ANTI_KEYS if k in row}))
     return gains
 
 
