@@ -320,7 +320,9 @@ def _direct(mech, targets, tol, max_it, R0, t0, s0, tau0, J0, exact_tangents=Tru
     # at the final poses instead (and the Newton passes then solve for the step alone)
     ok, tau, corr, _ = _newton(mech, R, t, s, lane_of, tol[lane_of],
                                np.minimum(max_it[lane_of], DIRECT_ITERATIONS), with_tangent=not exact_tangents)
-    if exact_tangents and ok.any():
+    if exact_tangents and ok.all():
+        tau = tangent(mech, R, t, s, lane_of)
+    elif exact_tangents and ok.any():
         tau[ok] = tangent(mech, R[ok], t[ok], s[ok], lane_of[ok])
     ok &= corr <= DIRECT_BRANCH * _norm6(xi) + 0.01                        # branch guard
     ok &= _norm6(tau) <= DIRECT_GROWTH * _norm6(tau0)[lane_of]            # no toggle near
