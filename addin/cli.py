@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 
 import engine
+from engine.results import collector_paused
 from addin import commands
 from addin.errors import WorkbookError
 from addin.sheets.kinds import FIGURE_SHEETS as FIGURE_KINDS
@@ -247,7 +248,11 @@ def main(argv: list[str] | None = None) -> int:
         # a terminated command unwinds (its temporary file is removed) instead of vanishing
         previous = signal.signal(signal.SIGTERM, _terminated)
     try:
-        args.func(args)
+        # a command makes ~10^5 objects (openpyxl's cells point to their sheet and back);
+        # the cyclic collector would rescan the loaded workbook again and again (~10 % of
+        # a click); what a command leaves is collected after it, or freed at exit
+        with collector_paused():
+            args.func(args)
     except WorkbookError as exc:
         _say(f"suskin {args.command}: error: {' '.join(str(exc).splitlines())}")
         return EXIT_BAD_INPUT

@@ -153,10 +153,11 @@ def _json(x):
 
 
 @contextmanager
-def _collector_paused():
-    """Python's cyclic garbage collector off while the JSON lists are built (tolist makes
-    thousands of small lists per result; the collector would keep rescanning them: 4x
-    slower for a batch's to_dict()). The lists hold no cycles; the previous state returns."""
+def collector_paused():
+    """Python's cyclic garbage collector off for the ``with`` block; the previous state
+    returns after it. Used where thousands of objects without cycles are made at once
+    (tolist: the collector would keep rescanning them, 4x slower for a batch's to_dict())
+    and around a whole command (addin.cli)."""
     was = gc.isenabled()
     gc.disable()
     try:
@@ -173,13 +174,13 @@ def _json_all(arrays):
         return []
     finite = np.isfinite(np.concatenate([a.ravel() for a in arrays]))
     if finite.all():
-        with _collector_paused():
+        with collector_paused():
             return [a.tolist() for a in arrays]
     sizes = np.array([a.size for a in arrays])
     filled = np.flatnonzero(sizes)
     bad = np.zeros(len(arrays), int)
     bad[filled] = np.add.reduceat(~finite, (np.cumsum(sizes) - sizes)[filled])
-    with _collector_paused():
+    with collector_paused():
         return [_json(a) if n else a.tolist() for a, n in zip(arrays, bad)]
 
 

@@ -115,19 +115,6 @@ def header_width(text: str, bold: bool = True) -> float:
 
 # --- fitting a sheet ------------------------------------------------------------------
 
-def cell_formats(spec: SheetSpec) -> dict[tuple[int, int], str]:
-    """(row, col) -> number format of every cell the spec formats."""
-    out = {}
-    for ref, fmt in spec.number_formats.items():
-        first, _, last = ref.partition(":")
-        r0, c0 = parse_cell(first)
-        r1, c1 = parse_cell(last) if last else (r0, c0)
-        for r in range(r0, r1 + 1):
-            for c in range(c0, c1 + 1):
-                out[(r, c)] = fmt
-    return out
-
-
 def block_cells(block: Block):
     """(row, col, value) of every non-blank cell of ``block``."""
     row0, col0 = parse_cell(block.anchor)
@@ -137,38 +124,92 @@ def block_cells(block: Block):
                 yield row0 + dr, col0 + dc, value
 
 
+def _format_ranges(spec: SheetSpec) -> dict[int, list[tuple[int, int, str]]]:
+    """column -> (first row, last row, number format) of the spec's formatted ranges, the
+    later of two overlapping ranges first (it wins: it was written last)."""
+    out: dict[int, list[tuple[int, int, str]]] = {}
+    for ref, fmt in reversed(spec.number_formats.items()):
+        first, _, last = ref.partition(":")
+        r0, c0 = parse_cell(first)
+        r1, c1 = parse_cell(last) if last else (r0, c0)
+        for c in range(c0, c1 + 1):
+            out.setdefault(c, []).append((r0, r1, fmt))
+    return out
+
+
+def _format_at(ranges: list[tuple[int, int, str]] | None, row: int) -> str | None:
+    for r0, r1, fmt in ranges or ():
+        if r0 <= row <= r1:
+            return fmt
+    return None
+
+
+def _fixed_decimals(fmt: str | None) -> bool:
+    """True for the formats ``0`` and ``0.0..``: a number's shown width then depends only
+    on its count of integer digits and its sign."""
+    return fmt is not None and fmt[:1] == "0" and fmt.strip("0.") == "" and fmt.count(".") <= 1
+
+
 def fit(spec: SheetSpec, minimum: float = 4.0) -> SheetSpec:
     """Give every column holding cells of a fitted block (``Block.fit``) the width its
     widest cell needs, and every row of wrapped cells the height its lines need.
 
     A header cell wraps into at most :data:`MAX_HEADER_LINES` lines; a ``wrap`` cell
     makes its column as wide as its longest word and wraps into as many lines as it
-    needs; any other cell is one line. Widths set in the spec are kept where wider."""
-    formats = cell_formats(spec)
+    needs; any other cell is one line. Widths set in the spec are kept where wider.
+
+    Numbers in a fixed-decimals format (``0``, ``0.00``) are measured once per column and
+    format: the shown text of the largest positive and of the most negative value is the
+    widest of the column (it has the most integer digits, and the sign where there is one).
+    """
+    ranges = _format_ranges(spec)
     need: dict[int, float] = {}
     headers: list[tuple[int, int, str, bool]] = []
     for block in spec.blocks:
         if not block.fit:
             continue
         bold = block.style in ("header", "heading", "title")
-        for r, c, value in block_cells(block):
-            text = display_text(value, formats.get((r, c)))
-            if block.style == "header":
-                need[c] = max(need.get(c, minimum), header_width(text, bold))
-                headers.append((r, c, text, bold))
-            elif block.wraps:
-                words = text.replace("\n", " ").split(" ")
-                least = min(width_for(text, bold), WRAP_WIDTH) if isinstance(value, str) else 0
-                need[c] = max([need.get(c, minimum), least] + [width_for(w, bold) for w in words])
-                headers.append((r, c, text, bold))
-            elif isinstance(value, (int, float)) and not isinstance(value, bool):
-                need[c] = max(need.get(c, minimum), width_for(text, bold), number_width(text))
-            elif block.style == "key":
-                need[c] = max(need.get(c, minimum), text_width(text) * KEY_SIZE + PADDING)
-            else:
-                indent = INDENT if block.style == "note" else 0.0
-                scale = INPUT_FONT_SCALE if block.style == "input" else 1.0
-                need[c] = max(need.get(c, minimum), width_for(text, bold) * scale + indent)
+        plain = block.style != "header" and not block.wraps
+        extremes: dict[tuple[int, str], list[float]] = {}   # (column, format) -> [largest, smallest]
+        row0, col0 = parse_cell(block.anchor)
+        for dr, values in enumerate(block.rows):
+            r = row0 + dr
+            for dc, value in enumerate(values):
+                if value is None or value == "":
+                    continue
+                c = col0 + dc
+                fmt = _format_at(ranges.get(c), r)
+                if (plain and type(value) in (float, int) and _fixed_decimals(fmt) and math.isfinite(value)):
+                    known = extremes.get((c, fmt))
+                    if known is None:
+                        extremes[(c, fmt)] = [value, value]
+                        need.setdefault(c, minimum)
+                    elif value > known[0]:
+                        known[0] = value
+                    elif value < known[1]:
+                        known[1] = value
+                    continue
+                text = display_text(value, fmt)
+                if block.style == "header":
+                    need[c] = max(need.get(c, minimum), header_width(text, bold))
+                    headers.append((r, c, text, bold))
+                elif block.wraps:
+                    words = text.replace("\n", " ").split(" ")
+                    least = min(width_for(text, bold), WRAP_WIDTH) if isinstance(value, str) else 0
+                    need[c] = max([need.get(c, minimum), least] + [width_for(w, bold) for w in words])
+                    headers.append((r, c, text, bold))
+                elif isinstance(value, (int, float)) and not isinstance(value, bool):
+                    need[c] = max(need.get(c, minimum), width_for(text, bold), number_width(text))
+                elif block.style == "key":
+                    need[c] = max(need.get(c, minimum), text_width(text) * KEY_SIZE + PADDING)
+                else:
+                    indent = INDENT if block.style == "note" else 0.0
+                    scale = INPUT_FONT_SCALE if block.style == "input" else 1.0
+                    need[c] = max(need.get(c, minimum), width_for(text, bold) * scale + indent)
+        for (c, fmt), values in extremes.items():
+            for value in values:
+                text = display_text(value, fmt)
+                need[c] = max(need[c], width_for(text, bold), number_width(text))
     widths = dict(spec.column_widths)
     for c, w in need.items():
         letter = column_letter(c)

@@ -23,12 +23,14 @@ from openpyxl.chart.data_source import NumFmt
 from openpyxl.chart.shapes import GraphicalProperties
 from openpyxl.chart.text import RichText, Text
 from openpyxl.chart.title import Title
+from openpyxl.cell.cell import Cell
 from openpyxl.comments import Comment
 from openpyxl.drawing.line import LineProperties
 from openpyxl.drawing.spreadsheet_drawing import AnchorMarker, TwoCellAnchor
 from openpyxl.drawing.text import CharacterProperties, Paragraph, ParagraphProperties, RegularTextRun
 from openpyxl.formatting.rule import ColorScaleRule
 from openpyxl.styles import Alignment, Border, Font, PatternFill, Side
+from openpyxl.styles.cell_style import StyleArray
 from openpyxl.utils.cell import range_boundaries
 from openpyxl.workbook import Workbook
 from openpyxl.worksheet.datavalidation import DataValidation
@@ -74,16 +76,9 @@ def render_sheet(wb: Workbook, spec: SheetSpec) -> Worksheet:
     ws.sheet_properties.codeName = code_name
     ws.sheet_format.defaultRowHeight = 15
     ws.sheet_format.customHeight = True
-    written = write_blocks(ws, spec.blocks)
-    for ref, fmt in spec.number_formats.items():
-        # only the cells written: formatting a range's blank cells would create (and save)
-        # thousands of empty cells on a run sheet
-        first_col, first_row, last_col, last_row = range_boundaries(ref)
-        for r in range(first_row, last_row + 1):
-            for col in range(first_col, last_col + 1):
-                c = written.get((r, col))
-                if c is not None:
-                    c.number_format = fmt
+    # only the cells written get a number format: formatting a range's blank cells would
+    # create (and save) thousands of empty cells on a run sheet
+    write_blocks(ws, spec.blocks, _number_formats(spec))
     for ref, text in spec.notes.items():
         note = Comment(text, "suskin")
         note.width, note.height = 320, 110
@@ -103,35 +98,78 @@ def render_sheet(wb: Workbook, spec: SheetSpec) -> Worksheet:
     return ws
 
 
-def write_blocks(ws: Worksheet, blocks: list[Block]) -> dict:
+def _number_formats(spec: SheetSpec) -> dict[int, list[tuple[int, int, str]]]:
+    """column -> (first row, last row, format) of the spec's number formats, the later of
+    two overlapping ranges first (it wins)."""
+    out: dict[int, list[tuple[int, int, str]]] = {}
+    for ref, fmt in reversed(spec.number_formats.items()):
+        first_col, first_row, last_col, last_row = range_boundaries(ref)
+        for col in range(first_col, last_col + 1):
+            out.setdefault(col, []).append((first_row, last_row, fmt))
+    return out
+
+
+def _style(c, style: str, fmt: str | None) -> None:
+    """Give cell ``c`` the look of block style ``style`` and the number format ``fmt``."""
+    if style == "input":
+        c.style = "Input"
+    if style in _FONTS:
+        c.font = _FONTS[style]
+    if style == "header":
+        c.fill, c.border = _HEADER_FILL, _HEADER_BORDER
+    if style in WRAPPED:
+        c.alignment = _WRAP
+    elif style == "note":
+        c.alignment = _INDENT
+    if fmt is not None:
+        c.number_format = fmt
+
+
+def write_blocks(ws: Worksheet, blocks: list[Block], formats: dict | None = None) -> dict:
     """Write cell values and styles of ``blocks``; strings are always text, never formulas.
 
-    A blank of an unstyled block writes no cell (nothing to show; an existing cell there is
-    cleared). Returns (row, column) -> cell of the cells written.
+    ``formats``: column -> (first row, last row, number format) ranges (``_number_formats``)
+    for the cells written. A blank of an unstyled block writes no cell (nothing to show; an
+    existing cell there is cleared). Returns (row, column) -> cell of the cells written.
+
+    Every cell of one look (block style and number format) shares its style: the first is
+    styled through openpyxl's cell attributes, the others are made with its style array
+    (``Cell(..., style_array=...)``, as openpyxl's reader makes the cells of a loaded sheet) -
+    assigning a font or format cell by cell hashes the style objects again every time.
     """
+    formats = formats or {}
     written = {}
+    looks = {}   # (style, number format) -> the style array of the first cell of that look
+    fresh = not ws._cells
     for block in blocks:
         row0, col0 = parse_cell(block.anchor)
+        style = block.style
         for dr, values in enumerate(block.rows):
+            r = row0 + dr
             for dc, value in enumerate(values):
-                at = (row0 + dr, col0 + dc)
-                if value is None and block.style is None:
+                at = (r, col0 + dc)
+                if value is None and style is None:
                     if ws.max_row >= at[0] and ws.max_column >= at[1]:
                         ws.cell(*at).value = None
                     continue
-                c = written[at] = ws.cell(*at, value=value)
+                fmt = None
+                for first, last, f in formats.get(at[1], ()):
+                    if first <= r <= last:
+                        fmt = f
+                        break
+                look = looks.get((style, fmt))
+                first = fresh and at not in written
+                if look is not None and first:
+                    c = Cell(ws, row=r, column=at[1], value=value, style_array=look)
+                    ws._add_cell(c)
+                else:
+                    c = ws.cell(*at, value=value)
+                    _style(c, style, fmt)
+                    if first:
+                        looks[(style, fmt)] = StyleArray(c._style or StyleArray())
+                written[at] = c
                 if isinstance(value, str) and value.startswith("="):
                     c.data_type = "s"
-                if block.style == "input":
-                    c.style = "Input"
-                if block.style in _FONTS:
-                    c.font = _FONTS[block.style]
-                if block.style == "header":
-                    c.fill, c.border = _HEADER_FILL, _HEADER_BORDER
-                if block.style in WRAPPED:
-                    c.alignment = _WRAP
-                elif block.style == "note":
-                    c.alignment = _INDENT
     return written
 
 
