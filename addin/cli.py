@@ -1,4 +1,5 @@
-"""``suskin``: the command line (entry point ``addin.cli:run``, which calls ``main``).
+"""``suskin``: the command line (entry point ``addin.launch:main``, which calls ``run``,
+which calls ``main``).
 
     suskin run [TEMPLATE] -o RESULTS.xlsx [--sheet NAME] [--comment TEXT] [--steer-mode ground|thesis]
     suskin read TEMPLATE TOOL [--sheet NAME]
@@ -21,6 +22,11 @@ its JSON on stdout (targets that cannot all be met are a result, not an error: e
 """
 
 from __future__ import annotations
+
+import gc
+
+if __name__ == "__main__":   # python -m addin.cli: start as the suskin command does (addin.launch)
+    gc.disable()
 
 import argparse
 import json
@@ -272,7 +278,12 @@ def run() -> None:
     Every file is written and closed when main() returns; tearing the interpreter down
     (freeing the loaded workbook's objects and every module one by one) would add tens
     of ms to each command, so the process exits without it (os._exit, after flushing the
-    output), as other command-line tools do for the same reason."""
+    output), as other command-line tools do for the same reason.
+
+    The modules loaded so far are moved out of the cyclic collector's scans (they stay
+    to the end) and the collector is on again (addin.launch pauses it while they load)."""
+    gc.freeze()
+    gc.enable()
     status = main()
     sys.stdout.flush()
     sys.stderr.flush()

@@ -19,6 +19,7 @@ from pathlib import Path
 import xlwings as xw
 
 import engine
+from engine.results import collector_paused
 from addin import actions, safe_write
 from addin.errors import WorkbookError
 from addin.sheets.tables import Grid
@@ -188,7 +189,8 @@ def _button(title: str, work: Callable[[xw.Book], str]) -> None:
     app.status_bar = f"{TITLE}: {title} ..."
     app.screen_updating = False
     try:
-        message = work(book)
+        with collector_paused():   # as a suskin command (addin.cli.main)
+            message = work(book)
     except (WorkbookError, engine.DesignError) as error:
         app.screen_updating = True
         app.status_bar = False
