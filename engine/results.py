@@ -1,6 +1,6 @@
 """Results and their JSON form (the object `suskin solve --json` prints); the labels,
 units and signs of every key (CHARACTERISTICS, GAIN_UNITS, ROLL_GAINS / ROLL_GAIN_UNITS,
-STEERING_SUMMARY) and the charts each kind of run draws (RUN_CHARTS)."""
+STEERING_SUMMARY). The charts each kind of run draws are the sheets' (addin.sheets.kinds)."""
 import gc
 import math
 from contextlib import contextmanager
@@ -77,17 +77,19 @@ ROLL_KEYS = ("rch_mm", "rc_y_mm", "camber_left_deg", "camber_right_deg", "camber
              "track_ground_mm", "wc_x_left_mm", "wc_x_right_mm")
 MAP_KEYS = ("toe_deg", "camber_deg", "caster_deg", "kpi_deg", "track_mm", "track_ground_mm", "wc_x_mm")
 #: vertical keys of some designs only: a spring off the damper's axis (double wishbone),
-#: a rear axle
+#: a front axle (anti-dive / anti-lift: braking and driving on a front axle), a rear axle
 SPRING_KEYS = ("ir_spring",)
+FRONT_AXLE_KEYS = ("anti_dive_tan", "anti_lift_tan")
 REAR_AXLE_KEYS = ("anti_squat_tan",)
 
 
 def vertical_keys(design):
-    """The vertical characteristic keys of ``design`` (engine.Design): VERTICAL_KEYS, plus
-    SPRING_KEYS where its type has spring points of its own, plus REAR_AXLE_KEYS for a rear
-    axle."""
-    return (VERTICAL_KEYS + (SPRING_KEYS if "spring_lower" in design.mechanism.ROLES else ())
-            + (REAR_AXLE_KEYS if design.axle == "rear" else ()))
+    """The vertical characteristic keys of ``design`` (engine.Design): VERTICAL_KEYS
+    (FRONT_AXLE_KEYS only for a front axle), plus SPRING_KEYS where its type has spring
+    points of its own, plus REAR_AXLE_KEYS for a rear axle."""
+    rear = design.axle == "rear"
+    return (tuple(k for k in VERTICAL_KEYS if not (rear and k in FRONT_AXLE_KEYS))
+            + (SPRING_KEYS if "spring_lower" in design.mechanism.ROLES else ()) + (REAR_AXLE_KEYS if rear else ()))
 
 
 GAIN_KEYS = ("camber_deg", "toe_deg", "track_mm", "wc_x_mm", "rch_mm", "kpi_deg", "caster_deg",
@@ -129,17 +131,6 @@ STEERING_SUMMARY = {
                                 ("outer_deg", "outer steer angle", "deg"), ("radius_mm", "turning-circle radius", "mm"),
                                 ("kerb_diameter_mm", "kerb-to-kerb diameter", "mm"))},
 }
-#: the charts each kind of run draws: (x key, y keys); a map chart has one series per rack
-#: position (addin.sheets lays them out and titles them)
-RUN_CHARTS = {
-    "roll": (("roll_deg", ("camber_ground_left_deg", "camber_ground_right_deg")),
-             ("roll_deg", ("toe_left_deg", "toe_right_deg")), ("roll_deg", ("rch_mm",)), ("roll_deg", ("rc_y_mm",))),
-    "map": (("travel_mm", ("toe_deg",)),),
-    "steering_package": (("steer_inner_deg", ("steer_outer_deg", "steer_outer_ideal_deg")),
-                         ("rack_mm", ("turning_radius_mm",))),
-}
-
-
 def _json(x):
     """An array (any shape) or a number as JSON values: nested lists of floats (or a
     float), NaN/inf as None. Whole arrays at once (tolist), not value by value."""

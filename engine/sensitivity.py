@@ -43,11 +43,13 @@ from . import characteristics as ch
 from .design import derive_points, load_design
 from .errors import DesignError, finite_number
 from .frames import to_iso
-from .results import (ANTI_KEYS, CHARACTERISTICS, GAIN_KEYS, GAIN_TRAVEL_MM, GAIN_UNITS, REAR_AXLE_KEYS,
-                      ROLL_GAIN_DEG, ROLL_GAINS, SPRING_KEYS, STEERING_SUMMARY, VERTICAL_KEYS, vertical_keys)
-from .roll import axle, axle_characteristics, roll_coefficients
+from .gains import GAIN_TRAVELS_MM, anti_pct_keys, vertical_gains
+from .results import (ANTI_KEYS, CHARACTERISTICS, GAIN_KEYS, GAIN_UNITS, REAR_AXLE_KEYS,
+                      ROLL_GAIN_DEG, ROLL_GAINS, SPRING_KEYS, STEERING_SUMMARY, VERTICAL_KEYS, _json_all,
+                      json_scalars, vertical_keys)
+from .roll import axle_characteristics, roll_coefficients, roll_travel
 from .rotation import degrees
-from .steering_package import kerb_diameter_mm, steering_ratio, turning_radius_mm
+from .steering_package import kerb_diameter_mm, lock_ends, steering_ratio, turning_radius_mm
 from .sweeps import STEER_MODES, check_steered, mechanism_points, solve_poses, travel_hold
 
 #: the static settings that are parameters too (deg)
@@ -56,10 +58,11 @@ AXES = "xyz"
 DEFAULT_TOLERANCE_MM = 1.0
 DEFAULT_TOLERANCE_DEG = 0.0   # static camber/toe are alignment settings, not jig tolerances
 TOP_COUNT = 5
-GAIN_TRAVELS_MM = (-GAIN_TRAVEL_MM, 0.0, GAIN_TRAVEL_MM)
 ROLL_ANGLES_DEG = (-ROLL_GAIN_DEG, 0.0, ROLL_GAIN_DEG)
 #: the tables of a SensitivityResult: what each holds the derivatives of
 TABLES = ("design", "gains", "roll", "steering")
+#: the table of each kind of value ("of": a worksheet function's, a target's), by name
+TABLE_OF = {"design": "design", "gain": "gains", "gains": "gains", "roll": "roll", "steering": "steering"}
 #: the steering package's values that move with the design (the lock rack positions are
 #: the setting rack_travel_mm)
 STEERING_TABLE_KEYS = ("rack_gain_deg_per_mm", "steering_ratio",
@@ -82,6 +85,12 @@ def coordinates(design):
 def coordinate_unit(name):
     """"deg" for the static camber/toe settings, "mm" for a hardpoint coordinate."""
     return "deg" if name in SETTING_PARAMETERS else "mm"
+
+
+def default_tolerance(name):
+    """The +- tolerance a coordinate gets unless one is given: DEFAULT_TOLERANCE_MM for a
+    hardpoint coordinate, DEFAULT_TOLERANCE_DEG for the static camber / toe."""
+    return DEFAULT_TOLERANCE_DEG if coordinate_unit(name) == "deg" else DEFAULT_TOLERANCE_MM
 
 
 def check_coordinate(design, name, what="coordinate"):
@@ -185,8 +194,8 @@ class TravelMotion:
         self.n = n = len(names)
         moved = moved or [complex_step_design(design, name) for name in names]
         hold = travel_hold([design])
-        tan = np.tan(np.radians(ROLL_ANGLES_DEG)) if roll else np.zeros(0)
-        z = design.side * design.points_iso["hp21"][1] * tan             # roll travel of the right wheel
+        angles = np.array(ROLL_ANGLES_DEG if roll else ())
+        z = roll_travel(design, angles)                                   # the right wheel's
         wanted = np.union1d(self.travels, np.r_[z, -z])
         R, t = _poses([design], hold, "travel", [wanted], "wheel travel")
         at = lambda x: int(np.searchsorted(wanted, x))  # noqa: E731
@@ -196,13 +205,12 @@ class TravelMotion:
         rows = [at(x) for x in self.travels for _ in range(n)]
         s, Rl, tl = list(np.repeat(self.travels, n)), [R[i] for i in rows], [t[i] for i in rows]
         if roll:
-            half = np.array([d.side * d.points_iso["hp21"][1] for d in moved])   # complex: T/2 moves
             for wheel in (-1.0, 1.0):                                     # left wheel (-z), right (+z)
                 mine = wheel * design.side < 0                            # the design's own side
-                for x, tn in zip(wheel * z, tan):
+                for x, phi in zip(wheel * z, angles):
                     i = at(x)
                     lane.append(own if mine else other)
-                    s += list(wheel * half * tn)
+                    s += [wheel * roll_travel(d, phi) for d in moved]     # complex: T/2 moves
                     Rl += [R[i] if mine else _MIRROR[:, None] * R[i] * _MIRROR] * n
                     tl += [t[i] if mine else _MIRROR * t[i]] * n
         self.lanes = [designs[j] for j in np.concatenate(lane)]
@@ -266,8 +274,7 @@ def steering_derivatives(design, names, mode="ground", moved=None):
         steer = degrees(ch.heading(wheels.side[n:], axis) - ch.heading(wheels.side[n:], wheels.spin0[n:]))
         at = dict(zip(racks[1:], steer.reshape(2, n)))            # the design wheel at -T, +T
         track, base = 2 * design.side * wheels.contact0[:n, 1], wheels.wheelbase[:n]
-        for turn, sign in (("left", 1.0), ("right", -1.0)):
-            end = sign * np.copysign(s.rack_travel_mm, gain[0].real)
+        for turn, end in lock_ends(s.rack_travel_mm, gain[0].real).items():
             own, mirror = at[end], -at[-end]                          # the other wheel: the mirror at -rack
             inner, outer = ch.inner_outer(*((own, mirror) if design.side > 0 else (mirror, own)))
             radius = turning_radius_mm(inner, outer, base)
@@ -277,26 +284,6 @@ def steering_derivatives(design, names, mode="ground", moved=None):
     return {k: float(v[0].real) for k, v in out.items()}, {k: v.imag / STEP for k, v in out.items()}
 
 
-def anti_pct_factor(settings, fraction_name, rear=False):
-    """% anti per unit tan (the axle's share x wheelbase / CoG height x 100), or None if not
-    set; the share is the front fraction setting, or 1 - it for a rear axle's anti-squat."""
-    fraction = getattr(settings, fraction_name)
-    if fraction is None or settings.cog_height_mm is None:
-        return None
-    return ((1.0 - fraction) if rear else fraction) * settings.wheelbase_mm / settings.cog_height_mm * 100.0
-
-
-#: % anti gains: key -> (its tan, the fraction setting, the rear share 1 - it)
-ANTI_PCT = {"anti_dive_pct": ("anti_dive_tan", "brake_front_fraction", False),
-            "anti_lift_pct": ("anti_lift_tan", "drive_front_fraction", False),
-            "anti_squat_pct": ("anti_squat_tan", "drive_front_fraction", True)}
-
-
-def _anti_pct_keys(design):
-    """The % anti gains of the design's axle: front anti-dive / anti-lift, rear anti-squat."""
-    return ("anti_squat_pct",) if design.axle == "rear" else ("anti_dive_pct", "anti_lift_pct")
-
-
 def table_keys(design, table):
     """The keys the "design" or "gains" table has for ``design``: its vertical keys
     (engine.vertical_keys) and gains (the % ones whether or not their settings are given)."""
@@ -304,26 +291,7 @@ def table_keys(design, table):
     if table == "design":
         return keys
     return ([k for k in GAIN_KEYS if k in keys] + [k for k in ANTI_KEYS if k in keys]
-            + list(_anti_pct_keys(design)))
-
-
-def gain_rows(design, rows_at):
-    """The vertical gains from per-travel rows: rows_at(key, travel) -> array (value or
-    derivative). Secants between -10 and +10 mm per metre; anti tangents at design and
-    as % where the settings give the CoG height and the axle's share (front: anti-dive,
-    anti-lift; rear: anti-squat)."""
-    keys = vertical_keys(design)
-    out = {k: (rows_at(k, GAIN_TRAVEL_MM) - rows_at(k, -GAIN_TRAVEL_MM)) / (2 * GAIN_TRAVEL_MM) * 1000.0
-           for k in GAIN_KEYS if k in keys}
-    pct = _anti_pct_keys(design)
-    for key in ANTI_KEYS:
-        if key in keys:
-            out[key] = rows_at(key, 0.0)
-        pct_key = key.replace("_tan", "_pct")
-        factor = anti_pct_factor(design.settings, *ANTI_PCT[pct_key][1:]) if pct_key in pct else None
-        if factor is not None:
-            out[pct_key] = out[key] * factor
-    return out
+            + list(anti_pct_keys(design)))
 
 
 def design_and_gains(design, motion):
@@ -334,19 +302,18 @@ def design_and_gains(design, motion):
     at = {x: i for i, x in enumerate(GAIN_TRAVELS_MM)}
     keys = vertical_keys(design)
     out_values = {"design": {k: values[k][at[0.0]] for k in keys},
-                  "gains": gain_rows(design, lambda k, x: values[k][at[x]])}
+                  "gains": gains_of(design, values, at)}
     out_slopes = {"design": {k: slopes[k][at[0.0]] for k in keys},
-                  "gains": gain_rows(design, lambda k, x: slopes[k][at[x]])}
+                  "gains": gains_of(design, slopes, at)}
     return out_values, out_slopes
 
 
-def _float(v):
-    """float for JSON; NaN / inf (e.g. a roll centre at infinity) become None."""
-    return float(v) if np.isfinite(v) else None
-
-
-def _floats(a):
-    return [_float(v) for v in np.asarray(a, float)]
+def gains_of(design, rows, at):
+    """The vertical gains (engine.gains.vertical_gains) of per-travel rows {key: (k, ...)}
+    (values or derivatives) at the row indices ``at`` {travel: row}; the % anti gains the
+    settings do not give are left out."""
+    gains = vertical_gains(design, lambda k, x: rows[k][at[x]])
+    return {k: v for k, v in gains.items() if v is not None}
 
 
 def _units_and_labels():
@@ -451,9 +418,9 @@ class SensitivityResult:
         """d(key)/d(coordinate): of "design" (value at design), "gain", "roll" or
         "steering"; DesignError naming an unknown key, coordinate or kind (what a
         worksheet function shows)."""
-        of = "gains" if of == "gain" else of
-        if of not in self.tables:
+        if of not in TABLE_OF:
             raise DesignError(f"sensitivity: 'of' {of!r} is not design, gain, roll or steering")
+        of = TABLE_OF[of]
         if key not in self.tables[of]:
             raise DesignError(f"sensitivity: no {of} key {key!r} (known: {', '.join(self.tables[of])})")
         if coordinate not in self.coordinates:
@@ -475,8 +442,7 @@ class SensitivityResult:
     def tolerance_stack(self, tolerances=None, n=TOP_COUNT):
         """ToleranceStack for tolerances {name: +- tol} (default DEFAULT_TOLERANCE_MM for
         every hardpoint coordinate, DEFAULT_TOLERANCE_DEG for static camber/toe)."""
-        tol = {c: DEFAULT_TOLERANCE_DEG if coordinate_unit(c) == "deg" else DEFAULT_TOLERANCE_MM
-               for c in self.coordinates}
+        tol = {c: default_tolerance(c) for c in self.coordinates}
         for name, value in (tolerances or {}).items():
             if name not in tol:
                 raise DesignError(f"tolerance for {name!r}: not a coordinate of this design "
@@ -502,7 +468,7 @@ class SensitivityResult:
         """The JSON of `suskin solve --analysis sensitivity --json`."""
         return {"analysis": "sensitivity", "frame": self.frame, "success": self.success,
                 "message": self.message, "coordinates": list(self.coordinates),
-                **{of: {k: _floats(v) for k, v in table.items()} for of, table in self.tables.items()},
+                **{of: dict(zip(table, _json_all(table.values()))) for of, table in self.tables.items()},
                 "values": self.values, "units": self.units, "labels": self.labels,
                 "top": self.top(), "tolerance_stack": self.tolerance_stack().to_dict()}
 
@@ -537,7 +503,7 @@ def sensitivity(design, steer_mode="ground"):
             values["steering"], tables["steering"] = steering_derivatives(design, names, steer_mode, moved)
     except DesignError as exc:
         missing.append(f"no steering table: {exc}")
-    values = {of: {k: _float(v) for k, v in values.get(of, {}).items()} for of in TABLES}
+    values = {of: json_scalars(values.get(of, {})) for of in TABLES}
     tables = {of: tables.get(of, {}) for of in TABLES}
     if missing:
         return SensitivityResult(names, tables, values, design.frame, False, "; ".join(missing))

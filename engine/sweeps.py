@@ -8,7 +8,7 @@ the ball-joint z held (mode "thesis", as the thesis did), and the steering packa
 (engine.steering_package) in its characteristics and summary. Each sweep is solved
 outward from the design position in both directions (engine.continuation); the gains
 come from extra solves at exactly -10 and +10 mm. The helpers here (solve_poses,
-mechanism_points, points_in_input_frame, travel_hold, travel_grid) serve the other
+mechanism_points, points_in_input_frame, travel_hold, travel_grid, sweep_grid) serve the other
 analyses too (engine.roll, engine.bump_steer).
 """
 import numpy as np
@@ -16,11 +16,12 @@ import numpy as np
 from . import characteristics as ch
 from . import steering_package as sp
 from .continuation import LaneLimits, distinct, solve_targets, tangent
-from .errors import DesignError
-from .inputs import shown
+from .errors import DesignError, quoted
+from .inputs import travels, within
 from .mechanisms.base import HOLDS, arm_point
-from .results import ANTI_KEYS, GAIN_KEYS, GAIN_TRAVEL_MM, SweepResult, vertical_keys
-from .settings import MAX_RACK_TRAVEL_MM, MAX_TARGETS, MAX_TRAVEL_MM
+from .gains import vertical_gains
+from .results import GAIN_TRAVEL_MM, SweepResult, vertical_keys
+from .settings import MAX_RACK_TRAVEL_MM, check_steering
 
 STEER_MODES = {"ground": "ground", "thesis": "ball_joint"}
 #: the driver (engine.mechanisms.base.HOLDS) for each value of the setting travel_at
@@ -37,7 +38,7 @@ def travel_hold(designs):
 
 def travel_grid(settings):
     """The vertical run's wheel travels: rebound..bump in `steps` intervals (mm)."""
-    return _grid(settings.rebound_mm, settings.bump_mm, settings.steps)
+    return sweep_grid(settings.rebound_mm, settings.bump_mm, settings.steps)
 
 
 def _limits(design):
@@ -127,10 +128,6 @@ class Solved:
     def rows(self, i):
         """The stacked rows of design i (a slice)."""
         return slice(self.offsets[i], self.offsets[i + 1])
-
-    def split(self, x):
-        """Per-design pieces of a stacked array."""
-        return [x[self.offsets[i]:self.offsets[i + 1]] for i in range(len(self.counts))]
 
 
 def solve_poses(designs, hold, swept, values, fixed=None, starts=None, exact_tangents=True):
@@ -273,7 +270,7 @@ def stop_info(key, upper, lower):
     return {"reason": text, key: reasons[0][1]["s"]}
 
 
-def _grid(lo, hi, steps):
+def sweep_grid(lo, hi, steps):
     """The sweep grid: ``steps`` equal intervals from lo to hi, plus the design position 0.
 
     0 is always a row, so every sweep gives its values at design: it is inserted when it
@@ -289,65 +286,6 @@ def _grid(lo, hi, steps):
     return grid
 
 
-def _finite(name, value, limit):
-    """A finite number given as ``name`` (mm) within +-limit, else DesignError."""
-    if isinstance(value, (bool, str)):
-        raise DesignError(f"{name}: {shown(value)} is not a number")
-    try:
-        x = float(value)
-    except (TypeError, ValueError, OverflowError):
-        raise DesignError(f"{name}: {shown(value)} is not a number") from None
-    if not np.isfinite(x) or abs(x) > limit:
-        raise DesignError(f"{name}: {shown(value)} is not a finite number within +-{limit:g} mm")
-    return x
-
-
-def _travels(name, values):
-    """Travels given as ``name``: a non-empty 1-D list of finite numbers (mm), else DesignError."""
-    if isinstance(values, (str, bytes, dict, bool)):
-        raise DesignError(f"{name}: expected a list of numbers (mm), got {shown(values)}")
-    try:
-        x = np.atleast_1d(np.asarray(values, dtype=float))
-    except (TypeError, ValueError, OverflowError):
-        raise DesignError(f"{name}: expected a list of numbers (mm), got {shown(values)}") from None
-    if x.ndim != 1 or not x.size:
-        raise DesignError(f"{name}: expected a non-empty list of numbers (mm)")
-    if x.size > MAX_TARGETS:
-        raise DesignError(f"{name}: {x.size} values, at most {MAX_TARGETS} are solved in one call")
-    bad = np.flatnonzero(~np.isfinite(x) | (np.abs(x) > MAX_TRAVEL_MM))
-    if bad.size:
-        raise DesignError(f"{name}[{bad[0]}] = {x[bad[0]]:g} is not a finite number within "
-                          f"+-{MAX_TRAVEL_MM:g} mm")
-    return x
-
-
-def _anti_pct(tan, fraction, s):
-    """% anti = tan * the axle's share of the force * wheelbase / CoG height; None if not set."""
-    if fraction is None or s.cog_height_mm is None:
-        return None
-    return tan * fraction * s.wheelbase_mm / s.cog_height_mm * 100.0
-
-
-def _anti_gains(design, tan):
-    """Anti-dive / anti-lift (front axle) and anti-squat (rear axle) at design: tan (the
-    characteristics at design: anti_dive_tan, anti_lift_tan, anti_squat_tan) and %.
-
-    Front: % anti-dive on the front braking share, % anti-lift on the front driving share.
-    Rear: % anti-squat on the rear driving share 1 - drive_front_fraction; the front-axle
-    percentages are None there.
-    """
-    s = design.settings
-    out = {"anti_dive_tan": tan["anti_dive_tan"], "anti_lift_tan": tan["anti_lift_tan"]}
-    if design.axle == "rear":
-        rear = None if s.drive_front_fraction is None else 1.0 - s.drive_front_fraction
-        out.update(anti_dive_pct=None, anti_lift_pct=None, anti_squat_tan=tan["anti_squat_tan"],
-                   anti_squat_pct=_anti_pct(tan["anti_squat_tan"], rear, s))
-    else:
-        out["anti_dive_pct"] = _anti_pct(tan["anti_dive_tan"], s.brake_front_fraction, s)
-        out["anti_lift_pct"] = _anti_pct(tan["anti_lift_tan"], s.drive_front_fraction, s)
-    return out
-
-
 def batch_vertical(designs, rack_mm=0.0, travel_mm=None):
     """Vertical sweeps of many designs solved together (vectorised); list of SweepResult.
 
@@ -357,7 +295,7 @@ def batch_vertical(designs, rack_mm=0.0, travel_mm=None):
     designs = list(designs)
     if not designs:
         return []
-    rack_mm = _finite("rack_mm", rack_mm, MAX_RACK_TRAVEL_MM)
+    rack_mm = within(rack_mm, "rack_mm:", MAX_RACK_TRAVEL_MM)
     hold = travel_hold(designs)
     starts = None
     if rack_mm:
@@ -368,7 +306,7 @@ def batch_vertical(designs, rack_mm=0.0, travel_mm=None):
     if travel_mm is None:
         grids = [travel_grid(d.settings) for d in designs]
     else:
-        grids = [_travels("travel_mm", travel_mm)] * len(designs)
+        grids = [travels("travel_mm", travel_mm)] * len(designs)
     extra = np.array([-GAIN_TRAVEL_MM, 0.0, GAIN_TRAVEL_MM])
     values = [np.concatenate((g, extra)) for g in grids]
     sol = solve_poses(designs, hold, "travel", values, fixed=[(0.0, rack_mm)] * len(designs),
@@ -406,16 +344,12 @@ def _vertical_results(designs, grids, sol, rack_mm, gains):
 
 
 def _vertical_gains(d, names, c, ok, m):
-    """The value table of one design: c (keys ``names``, rows), rows m, m+1, m+2 at -10,
-    0 and +10 mm: the secant gains and the anti values at design (_anti_gains)."""
-    lo, mid, hi = m, m + 1, m + 2
-    row = {k: j for j, k in enumerate(names)}
-    both = bool(ok[lo] and ok[hi])
-    secant = ((c[:, hi] - c[:, lo]) * (1000.0 / (2 * GAIN_TRAVEL_MM))).tolist()
-    gains = {k: secant[row[k]] if both else None for k in GAIN_KEYS if k in row}
-    at_design = c[:, mid].tolist()
-    gains.update(_anti_gains(d, {k: at_design[row[k]] for k in ANTI_KEYS if k in row}))
-    return gains
+    """The value table of one design (engine.gains.vertical_gains): c (keys ``names``,
+    rows), rows m, m+1, m+2 at -10, 0 and +10 mm (read as one list)."""
+    column = {-GAIN_TRAVEL_MM: 0, 0.0: 1, GAIN_TRAVEL_MM: 2}
+    rows = c[:, m:m + 3].tolist()
+    at = {k: i for i, k in enumerate(names)}
+    return vertical_gains(d, lambda k, x: rows[at[k]][column[x]], secants=bool(ok[m] and ok[m + 2]))
 
 
 def vertical(design, rack_mm=0.0, travel_mm=None):
@@ -440,7 +374,7 @@ def vertical_near(design, sweep, travel_mm):
     """
     if getattr(sweep, "analysis", None) != "vertical" or sweep.poses is None:
         raise DesignError("vertical_near needs a vertical sweep result (engine.vertical) to start from")
-    x = _travels("travel_mm", travel_mm)
+    x = travels("travel_mm", travel_mm)
     solved = np.asarray(sweep.travel, float)
     if not solved.size:
         raise DesignError("the sweep solved no step to start from")
@@ -480,19 +414,24 @@ class _OneTargetLanes(Solved):
         self.stops = [(None, None)]
 
 
-def steering(design, mode="ground"):
+def steering(design, mode="ground", rack_travel_mm=None, steps=None):
     """Steering sweep over rack travel -T..+T (``steps`` intervals, plus rack 0); mode
     "ground" (contact centre held at ground height) or "thesis" (ball-joint z held, as
     the thesis did).
 
+    rack_travel_mm, steps: the range T (mm) and its intervals instead of the settings
+    rack_travel_mm / steps (DesignError when out of range, as for the settings); the
+    lock values are then those at +-T.
     The summary holds the steering package (engine.results.STEERING_SUMMARY): the rack
     gain at centre (exact, from the mechanism's tangent at the design position), the
     overall steering ratio (with rack_travel_per_rev_mm) and the lock values."""
     if not isinstance(mode, str) or mode not in STEER_MODES:
-        raise DesignError(f"steering mode {shown(mode)} is not one of {', '.join(STEER_MODES)}")
+        raise DesignError(f"steering mode {quoted(mode)} is not one of {', '.join(STEER_MODES)}")
     check_steered(design)
     s = design.settings
-    rack = _grid(-s.rack_travel_mm, s.rack_travel_mm, s.steps)
+    travel, n = check_steering(s.rack_travel_mm if rack_travel_mm is None else rack_travel_mm,
+                               s.steps if steps is None else steps)
+    rack = sweep_grid(-travel, travel, n)
     sol = solve_poses([design], STEER_MODES[mode], "rack", [rack], exact_tangents=False)
     ok = sol.ok
     # unsolved rows stay NaN so the mirrored wheel's missing steps show as NaN too
@@ -500,7 +439,7 @@ def steering(design, mode="ground"):
     chars = ch.steering_characteristics(wheels, {c: block[:, j] for j, c in enumerate(codes)}, axis)
     keep = np.flatnonzero(ok)
     chars = {k: v[keep] for k, v in chars.items()}
-    summary = sp.summary(rack[keep], chars, s.rack_travel_mm,
+    summary = sp.summary(rack[keep], chars, travel,
                          rack_gain_deg_per_mm(sol.mech, wheels, sol.start_tau[:1]), s.rack_travel_per_rev_mm)
     return SweepResult("steering", rack[keep], chars, {},
                        _block_in_input_frame(design, codes, block, sol.R, sol.t, rack, keep),
@@ -528,11 +467,9 @@ def sweep(design, travel_mm=0.0, rack_mm=0.0, hold="wheel_centre"):
     characteristics (camber, toe, track, wc_x, kpi, caster).
     """
     if hold not in HOLDS:
-        raise DesignError(f"sweep: hold {shown(hold)} is not one of {', '.join(HOLDS)}")
-    travel = _travels("travel_mm", travel_mm)
-    rack = _travels("rack_mm", rack_mm)
-    if np.abs(rack).max() > MAX_RACK_TRAVEL_MM:
-        raise DesignError(f"rack_mm: beyond the limit of +-{MAX_RACK_TRAVEL_MM:g} mm")
+        raise DesignError(f"sweep: hold {quoted(hold)} is not one of {', '.join(HOLDS)}")
+    travel = travels("travel_mm", travel_mm)
+    rack = travels("rack_mm", rack_mm, MAX_RACK_TRAVEL_MM)
     if travel.size > 1 and rack.size > 1:
         raise DesignError("sweep: give an array for only one of travel_mm and rack_mm")
     swept_rack = rack.size > 1 or (travel[0] == 0 and rack[0] != 0)

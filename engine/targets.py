@@ -36,19 +36,20 @@ import numpy as np
 
 from .design import read_json
 from .errors import DesignError, finite_number
-from .sensitivity import (ANTI_PCT, GAIN_TRAVELS_MM, STEERING_TABLE_KEYS, UNITS_AND_LABELS, TravelMotion,
-                          anti_pct_factor, check_coordinate, complex_step_design, gain_rows, moved_design,
-                          steering_derivatives, table_keys)
+from .inputs import travels
+from .gains import ANTI_PCT, GAIN_TRAVELS_MM, anti_pct_factor
+from .sensitivity import (STEERING_TABLE_KEYS, TABLE_OF, UNITS_AND_LABELS, TravelMotion, check_coordinate,
+                          complex_step_design, gains_of, moved_design, steering_derivatives, table_keys)
 
 KINDS = ("design", "gain", "curve", "roll", "steering")
-#: the SensitivityResult table of each kind of target
-_TABLE = {"design": "design", "curve": "design", "gain": "gains", "roll": "roll", "steering": "steering"}
+#: the SensitivityResult table of each kind of target (a curve's values are design values)
+_TABLE = {**TABLE_OF, "curve": "design"}
 TARGET_FIELDS = ("key", "of", "value", "weight", "tolerance", "travel_mm")
 OPTIONS = {"starts": 3, "max_evaluations": 100, "seed": 0}
 DEFAULT_TOLERANCE = 1e-3
-MAX_TARGETS = 100
-MAX_CURVE_POINTS = 101
-MAX_TRAVEL_MM = 500.0
+MAX_TARGET_COUNT = 100           # targets of one problem
+MAX_CURVE_POINTS = 101           # travels of one curve target
+MAX_CURVE_TRAVEL_MM = 500.0      # |travel| of a curve target's point
 _NO_LEVER = 1e-10           # |d value / d coordinate| below this: no lever at all
 
 
@@ -95,7 +96,7 @@ def _parse_target(design, i, raw):
     if of in ("design", "curve", "gain") and key not in table_keys(design, _TABLE[of]):
         raise DesignError(f"{where}: a {design.axle} {design.suspension} design has no {of} {key!r} "
                           f"(it has: {', '.join(table_keys(design, _TABLE[of]))})")
-    if of == "gain" and key in ANTI_PCT and anti_pct_factor(design.settings, *ANTI_PCT[key][1:]) is None:
+    if of == "gain" and key in ANTI_PCT and anti_pct_factor(design.settings, key) is None:
         raise DesignError(f"{where}: gain {key} needs the settings cog_height_mm and {ANTI_PCT[key][1]}")
     if key == "steering_ratio" and design.settings.rack_travel_per_rev_mm is None:
         raise DesignError(f"{where}: steering_ratio needs the setting rack_travel_per_rev_mm")
@@ -111,14 +112,10 @@ def _parse_target(design, i, raw):
         raise DesignError(f"{where}: tolerance {tolerance:g} must be greater than 0")
     travel = None
     if of == "curve":
-        travel = _number_list(raw.get("travel_mm"), f"{where}: travel_mm")
+        travel = travels(f"{where}: travel_mm", raw.get("travel_mm"), MAX_CURVE_TRAVEL_MM, MAX_CURVE_POINTS)
         value = _number_list(raw["value"], f"{where}: value")
         if len(travel) != len(value):
             raise DesignError(f"{where}: travel_mm has {len(travel)} points but value has {len(value)}")
-        if len(travel) > MAX_CURVE_POINTS:
-            raise DesignError(f"{where}: {len(travel)} curve points, at most {MAX_CURVE_POINTS}")
-        if np.abs(travel).max() > MAX_TRAVEL_MM:
-            raise DesignError(f"{where}: travel_mm beyond +-{MAX_TRAVEL_MM:g} mm")
         if len(np.unique(travel)) != len(travel):
             raise DesignError(f"{where}: travel_mm repeats a travel")
     else:
@@ -132,8 +129,8 @@ def parse_targets(design, targets):
     """Checked Target list; DesignError naming the target and field at fault."""
     if not isinstance(targets, (list, tuple)) or not targets:
         raise DesignError("targets must be a non-empty list of tables")
-    if len(targets) > MAX_TARGETS:
-        raise DesignError(f"{len(targets)} targets, at most {MAX_TARGETS}")
+    if len(targets) > MAX_TARGET_COUNT:
+        raise DesignError(f"{len(targets)} targets, at most {MAX_TARGET_COUNT}")
     return [_parse_target(design, i, t) for i, t in enumerate(targets)]
 
 
@@ -208,8 +205,7 @@ def achieved(design, targets, names, travels):
             values, slopes = motion.vertical()
             at = {float(x): i for i, x in enumerate(travels)}
         if "gain" in kinds:
-            tables["gain"] = (gain_rows(design, lambda k, x: values[k][at[x]]),
-                              gain_rows(design, lambda k, x: slopes[k][at[x]]))
+            tables["gain"] = (gains_of(design, values, at), gains_of(design, slopes, at))
         if "roll" in kinds:
             tables["roll"] = motion.roll()
     if "steering" in kinds:
@@ -282,28 +278,42 @@ class _Problem:
         if key not in self._cache:
             if time.perf_counter() > self.deadline:
                 raise _OutOfTime
-            self.evaluations += 1
             try:
                 design = moved_design(self.base, dict(zip(self.names, map(float, x))))
                 rows = achieved(design, self.targets, self.names, self.travels)
             except DesignError:
-                self._cache[key] = None
-            else:
-                value = np.concatenate([r[0] for r in rows])
-                jac = np.concatenate([r[1] for r in rows])
-                residual = self.weights * (value - self.wanted)
-                self._cache[key] = (residual, self.weights[:, None] * jac)
-                cost = 0.5 * float(residual @ residual)
-                if self.best is None or cost < self.best[0]:
-                    self.best = (cost, np.array(x, float))
-            if len(self._cache) > 64:
-                self._cache.pop(next(iter(self._cache)))
-        return self._cache[key]
+                rows = None
+            self.store(x, rows)
+        got = self._cache[key]
+        return None if got is None else got[:2]
+
+    def store(self, x, rows):
+        """Cache one evaluation at offsets x: achieved(...)'s rows, None if unsolvable."""
+        self.evaluations += 1
+        key = np.asarray(x, float).tobytes()
+        if rows is None:
+            self._cache[key] = None
+        else:
+            value = np.concatenate([r[0] for r in rows])
+            jac = np.concatenate([r[1] for r in rows])
+            residual = self.weights * (value - self.wanted)
+            self._cache[key] = (residual, self.weights[:, None] * jac, value)
+            cost = 0.5 * float(residual @ residual)
+            if self.best is None or cost < self.best[0]:
+                self.best = (cost, np.array(x, float))
+        if len(self._cache) > 64:
+            self._cache.pop(next(iter(self._cache)))
 
     def values(self, x):
-        """Achieved values per target (list of (n,)) at offsets x."""
+        """(proposal design, achieved values per target (list of (n,))) at offsets x; from
+        the cache when x was evaluated."""
         design = moved_design(self.base, dict(zip(self.names, map(float, x))))
-        return design, [r[0] for r in achieved(design, self.targets, self.names, self.travels)]
+        got = self._cache.get(np.asarray(x, float).tobytes())
+        if got is not None:
+            value = got[2]
+        else:
+            value = np.concatenate([r[0] for r in achieved(design, self.targets, self.names, self.travels)])
+        return design, np.split(value, np.cumsum([len(t.value) for t in self.targets])[:-1])
 
 
 def _starts(lower, upper, count, seed):
@@ -370,6 +380,9 @@ def solve_targets(design, targets, free, options=None):
         raise DesignError(f"targets: today's design cannot be evaluated: {exc}") from None
     before = [r[0] for r in rows0]
     jac0 = np.concatenate([r[1] for r in rows0])
+    today = np.zeros(len(names))
+    if np.all((lower <= today) & (today <= upper)):
+        problem.store(today, rows0)  # the first start is today's design: solved once
     best = None
     tried = 0
     for x0 in _starts(lower, upper, opts["starts"], opts["seed"]):

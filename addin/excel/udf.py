@@ -39,27 +39,26 @@ point between a run's steps is solved exactly, once.
 
 from __future__ import annotations
 
-import re
 from collections import OrderedDict
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 import xlwings as xw
 
 import engine
 from engine.errors import finite_number, quoted
-from engine.mechanisms import MECHANISMS
+from engine.mechanisms import types_with
+from engine.sensitivity import TABLE_OF
 from addin.errors import WorkbookError
 from addin.sheets.kinds import X_KEYS, quantity
-from addin.sheets.toolbook import (ADDED_LATER, FRAMES, SETTINGS, SETTINGS_ROW, STEER_MODES, design_keys,
+from addin.sheets.toolbook import (ADDED_LATER, SETTINGS, SETTINGS_ROW, design_keys,
                                    rack_positions_iso)
-from addin.templateio.template import DESIGN_KEYS
+from addin.templateio.template import DESIGN_KEYS, axis_columns, is_code
 
 CACHE_SIZE = 64
 ANALYSES = ("vertical", "steering", "roll", "map")
 
-_CODE = re.compile(r"^\s*(hp\d+)\s*$", re.IGNORECASE)
-_AXIS = re.compile(r"^\s*([xyz])(\s*\[.*\])?\s*$", re.IGNORECASE)
 _SETTINGS = {s.key: s for s in SETTINGS}
 _SETTING_KEYS = set(_SETTINGS)
 _NOT_ENGINE = {s.key for s in SETTINGS if not s.engine}
@@ -98,23 +97,22 @@ def _number(value, what: str) -> float:
 
 
 def parse_hardpoints(values) -> tuple[dict[str, list[float]], dict[str, str]]:
-    """(code -> [x, y, z], code -> body) from a hardpoint range."""
+    """(code -> [x, y, z], code -> body) from a hardpoint range: codes and the X / Y / Z
+    header found as the template reader finds them (``addin.templateio.template``)."""
     rows = _rows(values)
-    header = next((i for i, row in enumerate(rows)
-                   if {m.group(1).upper() for v in row if isinstance(v, str) for m in [_AXIS.match(v)] if m}
-                   == {"X", "Y", "Z"}), None)
+    header = next((i for i, row in enumerate(rows) if len(axis_columns(row, start=0)) == 3), None)
     if header is None:
         xyz_cols, body_col, data = (1, 2, 3), None, rows
     else:
         labels = [v.strip().lower() if isinstance(v, str) else "" for v in rows[header]]
-        xyz_cols = tuple(next(i for i, v in enumerate(rows[header]) if isinstance(v, str)
-                              and (m := _AXIS.match(v)) and m.group(1).lower() == axis) for axis in "xyz")
+        found = axis_columns(rows[header], start=0)
+        xyz_cols = tuple(found[axis] for axis in "XYZ")
         body_col = labels.index("body") if "body" in labels else None
         data = rows[header + 1:]
     points: dict[str, list[float]] = {}
     bodies: dict[str, str] = {}
     for row in data:
-        code = next((m.group(1).lower() for v in row if isinstance(v, str) for m in [_CODE.match(v)] if m), None)
+        code = next((v.strip().lower() for v in row if is_code(v)), None)
         if code is None:
             continue
         if header is None and len(row) < 4:
@@ -132,94 +130,100 @@ def parse_hardpoints(values) -> tuple[dict[str, list[float]], dict[str, str]]:
 
 def parse_settings(values) -> tuple[str, dict[str, float | int], str, dict]:
     """(frame, settings for the engine, steering mode, the design's type keys: suspension,
-    axle, steered and the type's options) from a settings range."""
+    axle, steered and the type's options) from a settings range. Each value is read as
+    Input reads it (``toolbook.Setting.parse``, ``design_keys``); a blank optional one or
+    one of the settings added later is left to its default."""
     raw: dict[str, object] = {}
     for row in _rows(values):
         key = next((v.strip() for v in row if isinstance(v, str) and v.strip() in _SETTING_KEYS), None)
         if key is not None:
             raw[key] = row[1] if len(row) > 1 else None
-    frame = str(raw.pop("frame", None) or "cevt").strip().lower()
-    if frame not in FRAMES:
-        raise UdfInputError(f"frame: {quoted(frame)} is not one of {', '.join(FRAMES)}")
-    mode = str(raw.pop("steer_mode", None) or "ground").strip().lower()
-    if mode not in STEER_MODES:
-        raise UdfInputError(f"steer_mode: {quoted(mode)} is not one of {', '.join(STEER_MODES)}")
+    missing = [key for key in _REQUIRED_SETTINGS if key not in raw]
     try:
+        words = {key: None if _blank(v := raw.pop(key, None)) else _SETTINGS[key].parse(v, key)
+                 for key in ("frame", "steer_mode")}
         design = design_keys({key: (raw[key], f"setting {key}") for key in DESIGN_KEYS if key in raw})
+        if missing:
+            raise UdfInputError(f"settings: {', '.join(missing)} not in the range")
+        settings: dict[str, float | int | str | tuple] = {}
+        for key, value in raw.items():
+            if key in _NOT_ENGINE or _blank(value) and key not in _REQUIRED_SETTINGS:
+                continue
+            if _blank(value):
+                raise UdfInputError(f"setting {key} is empty")
+            settings[key] = _SETTINGS[key].parse(value, f"setting {key}", number=_number)
     except WorkbookError as error:
         raise UdfInputError(str(error)) from None
-    missing = [key for key in _REQUIRED_SETTINGS if key not in raw]
-    if missing:
-        raise UdfInputError(f"settings: {', '.join(missing)} not in the range")
-    settings: dict[str, float | int | str | tuple] = {}
-    racks = {}
-    for key, value in raw.items():
-        if key in _NOT_ENGINE:
-            continue
-        if value is None or isinstance(value, str) and not value.strip():
-            if key in _REQUIRED_SETTINGS:
-                raise UdfInputError(f"setting {key} is empty")
-            continue
-        setting = _SETTINGS[key]
-        if setting.choices:
-            word = str(value).strip().lower()
-            if word not in setting.choices:
-                raise UdfInputError(f"setting {key}: {quoted(value)} is not one of {', '.join(setting.choices)}")
-            settings[key] = word
-        elif setting.racks:
-            racks[key] = value
-        else:
-            number = _number(value, f"setting {key}")
-            settings[key] = int(number) if setting.whole and number == int(number) else number
-    for key, value in racks.items():    # typed in the frame of the hardpoints, as on Input
-        settings[key] = rack_positions_iso(value, frame, settings.get("rack_travel_mm"), f"setting {key}")
-    return frame, settings, mode, design
+    frame = words["frame"] or "cevt"
+    for key in [k for k in settings if _SETTINGS[k].racks]:   # typed in the frame of the hardpoints, as on Input
+        settings[key] = rack_positions_iso(settings[key], frame, settings.get("rack_travel_mm"), f"setting {key}")
+    return frame, settings, words["steer_mode"] or "ground", design
+
+
+def _blank(value) -> bool:
+    return value is None or isinstance(value, str) and not value.strip()
 
 
 def _check_type(points: dict, design: dict) -> None:
     """Refuse hardpoints of another suspension type than the settings give, with advice."""
-    own = set(MECHANISMS[design["suspension"]].REQUIRED_CODES)
-    for name, mech in MECHANISMS.items():
-        if name != design["suspension"] and set(mech.REQUIRED_CODES) <= set(points) and not own <= set(points):
-            raise UdfInputError(f"the hardpoints are a {name}'s but the settings give suspension "
-                                f"{design['suspension']}: include Input's suspension rows in the settings "
-                                f"range ({_INPUT_SETTINGS})")
+    fits = types_with(points)
+    if fits and design["suspension"] not in fits:
+        raise UdfInputError(f"the hardpoints are a {fits[0]}'s but the settings give suspension "
+                            f"{design['suspension']}: include Input's suspension rows in the settings "
+                            f"range ({_INPUT_SETTINGS})")
 
 
 # --- solving, with the cache ----------------------------------------------------------
 
+#: The result attribute holding each analysis's x values.
+_X_OF = {"vertical": "travel", "steering": "travel", "roll": "roll_deg", "map": "travel_mm"}
+
+
 @dataclass
 class Solved:
-    """One solved run, its design, and what the functions need from it (ISO signs, as the
-    engine gives them).
-
-    ``travel``: the x values (wheel travel, rack travel or roll angle); ``characteristics``:
-    key -> values per x (the map: [rack][travel], at ``racks``); ``gains``: the run's
-    single values (the vertical gains, the roll coefficients, the steering package);
-    ``mode``: the steering mode (steering points between steps are solved in it).
-    """
+    """One solved run: the engine's ``result`` of ``analysis`` for ``design`` (ISO signs,
+    as the engine gives them), what the functions read from it, and the points between
+    its steps solved so far (``between``: (x, rack) -> characteristics). ``mode``: the
+    steering mode (steering points between steps are solved in it)."""
 
     analysis: str
     design: engine.Design
-    travel: np.ndarray
-    characteristics: dict[str, np.ndarray]
-    gains: dict[str, float | None]
-    stopped: dict | None
-    sweep: engine.SweepResult | None = None
-    between: dict[float, engine.SweepResult] = field(default_factory=dict)
-    racks: np.ndarray | None = None
+    result: object
     mode: str = "ground"
+    between: dict[tuple, dict[str, float]] = field(default_factory=dict)
 
-    def at(self, travel: float) -> engine.SweepResult:
-        """The vertical solution at a wheel travel between the sweep's steps, solved once
-        from the nearest solved step's pose (engine.vertical_near: no second sweep)."""
-        if travel not in self.between:
-            self.between[travel] = engine.vertical_near(self.design, self.sweep, [travel])
-        return self.between[travel]
+    @cached_property
+    def travel(self) -> np.ndarray:
+        """The x values: wheel travel (vertical, map), rack travel (steering) or roll angle."""
+        return np.asarray(getattr(self.result, _X_OF[self.analysis]), dtype=float)
+
+    @cached_property
+    def characteristics(self) -> dict[str, np.ndarray]:
+        """key -> values per x (the map: [rack][travel], at ``racks``; roll: the wheel travels too)."""
+        return _characteristics(self.analysis, self.result)
+
+    @property
+    def gains(self) -> dict[str, float | None]:
+        """The run's single values: the vertical gains, the roll coefficients, the steering
+        package; the map has none here (its gains are per rack position)."""
+        if self.analysis == "map":
+            return {}
+        return self.result.summary if self.analysis == "steering" else self.result.gains
+
+    @property
+    def stopped(self) -> dict | None:
+        return self.result.stopped
+
+    @cached_property
+    def racks(self) -> np.ndarray | None:
+        """The map's rack positions (ISO), None for the other runs."""
+        return np.asarray(self.result.rack_mm, dtype=float) if self.analysis == "map" else None
 
     def between_steps(self, x: float, rack: float | None = None) -> dict[str, float]:
         """Every characteristic at ``x`` (ISO) between the run's steps, solved exactly once:
-        a steering or roll run over -|x|..+|x| in one step, the map at that one grid point."""
+        the vertical run from its nearest solved step (engine.vertical_near: no second
+        sweep), a steering or roll run over -|x|..+|x| in one step, the map at that one
+        grid point."""
         key = (x, rack)
         if key not in self.between:
             self.between[key] = _solve_at(self, x, rack)
@@ -228,7 +232,7 @@ class Solved:
 
 def _solve_at(sweep: Solved, x: float, rack: float | None) -> dict[str, float]:
     if sweep.analysis == "vertical":
-        res = sweep.at(x)
+        res = engine.vertical_near(sweep.design, sweep.result, [x])
         return {k: v[0] for k, v in res.characteristics.items()} if len(res.travel) else {}
     if sweep.analysis == "map":
         res = engine.bump_steer_map(sweep.design, travel_mm=[x], rack_mm=[rack])
@@ -236,10 +240,8 @@ def _solve_at(sweep: Solved, x: float, rack: float | None) -> dict[str, float]:
     if sweep.analysis == "roll":
         res = engine.roll(sweep.design, roll_deg=abs(x), steps=1)
         xs = np.asarray(res.roll_deg)
-    else:   # steering: the same design with the rack travel |x|, one step each way
-        design = sweep.design.to_dict()
-        narrow = {**design, "settings": {**design["settings"], "rack_travel_mm": abs(x), "steps": 1}}
-        res = engine.steering(engine.load_design(narrow), mode=sweep.mode)
+    else:   # steering: over the rack travel |x|, one step each way
+        res = engine.steering(sweep.design, mode=sweep.mode, rack_travel_mm=abs(x), steps=1)
         xs = np.asarray(res.travel)
     row = np.flatnonzero(np.isclose(xs, x, rtol=0, atol=1e-9))
     chars = _characteristics(sweep.analysis, res)
@@ -255,27 +257,30 @@ def _characteristics(analysis: str, res) -> dict[str, np.ndarray]:
     return chars
 
 
-def _solve(analysis: str, design: engine.Design, mode: str) -> Solved:
-    """Solve ``analysis`` of ``design`` and keep what the functions read."""
-    if analysis == "vertical":
-        res = engine.vertical(design)
-        return Solved(analysis, design, np.asarray(res.travel, dtype=float), _characteristics(analysis, res),
-                      dict(res.gains), res.stopped, sweep=res, mode=mode)
-    if analysis == "steering":
-        res = engine.steering(design, mode=mode)
-        return Solved(analysis, design, np.asarray(res.travel, dtype=float), _characteristics(analysis, res),
-                      dict(res.summary), res.stopped, mode=mode)
-    if analysis == "roll":
-        res = engine.roll(design)
-        return Solved(analysis, design, np.asarray(res.roll_deg, dtype=float), _characteristics(analysis, res),
-                      dict(res.gains), res.stopped, mode=mode)
-    res = engine.bump_steer_map(design)
-    return Solved(analysis, design, np.asarray(res.travel_mm, dtype=float), _characteristics(analysis, res),
-                  {}, res.stopped, racks=np.asarray(res.rack_mm, dtype=float), mode=mode)
+#: How each analysis is solved: f(design, steering mode) -> the engine's result.
+_SOLVERS = {"vertical": lambda design, mode: engine.vertical(design),
+            "steering": lambda design, mode: engine.steering(design, mode=mode),
+            "roll": lambda design, mode: engine.roll(design),
+            "map": lambda design, mode: engine.bump_steer_map(design)}
 
 
-_cache: OrderedDict[tuple, Solved] = OrderedDict()
-_sensitivity_cache: OrderedDict[tuple, engine.SensitivityResult] = OrderedDict()
+class _Recent(OrderedDict):
+    """The results of the last CACHE_SIZE distinct inputs, by key (the least recently used
+    one is forgotten first)."""
+
+    def get_or_make(self, key, make):
+        """The entry of ``key``, made by ``make()`` (and kept) when there is none."""
+        if key in self:
+            self.move_to_end(key)
+            return self[key]
+        entry = self[key] = make()
+        if len(self) > CACHE_SIZE:
+            self.popitem(last=False)
+        return entry
+
+
+_cache = _Recent()
+_sensitivity_cache = _Recent()
 
 
 def _frozen(values) -> tuple:
@@ -304,31 +309,18 @@ def analysis_of(analysis) -> str:
 def solved(hardpoints, settings, analysis: str = "vertical") -> Solved:
     """The run for these ranges, solved once and then served from the cache."""
     analysis = analysis_of(analysis)
-    key = (analysis, _frozen(hardpoints), _frozen(settings))
-    hit = _cache.get(key)
-    if hit is not None:
-        _cache.move_to_end(key)
-        return hit
-    entry = _solve(analysis, *design_of(hardpoints, settings))
-    _cache[key] = entry
-    if len(_cache) > CACHE_SIZE:
-        _cache.popitem(last=False)
-    return entry
+
+    def solve() -> Solved:
+        design, mode = design_of(hardpoints, settings)
+        return Solved(analysis, design, _SOLVERS[analysis](design, mode), mode)
+    return _cache.get_or_make((analysis, _frozen(hardpoints), _frozen(settings)), solve)
 
 
 def sensitivity_of(hardpoints, settings) -> engine.SensitivityResult:
     """The sensitivity table of these ranges' design, computed once and then served from
     the cache."""
-    key = (_frozen(hardpoints), _frozen(settings))
-    hit = _sensitivity_cache.get(key)
-    if hit is not None:
-        _sensitivity_cache.move_to_end(key)
-        return hit
-    design, mode = design_of(hardpoints, settings)
-    result = _sensitivity_cache[key] = engine.sensitivity(design, mode)
-    if len(_sensitivity_cache) > CACHE_SIZE:
-        _sensitivity_cache.popitem(last=False)
-    return result
+    return _sensitivity_cache.get_or_make((_frozen(hardpoints), _frozen(settings)),
+                                          lambda: engine.sensitivity(*design_of(hardpoints, settings)))
 
 
 def clear_cache() -> None:
@@ -422,7 +414,7 @@ def sweep_table(sweep: Solved, keys) -> list[list]:
     else:
         columns = [(x_key, sweep.travel)] + [(k, sweep.characteristics[k]) for k in wanted]
     q = {k: quantity(k) for k, _ in columns}
-    sign = np.array([-1.0 if q[k].in_frame(1.0, frame) == -1.0 else 1.0 for k, _ in columns])
+    sign = np.array([q[k].sign_in(frame) for k, _ in columns])
     table = np.column_stack([v for _, v in columns]) * sign + 0.0
     order = np.lexsort(tuple(table[:, i] for i in range(2 if sweep.analysis == "map" else 1))[::-1])
     table = table[order]
@@ -431,14 +423,11 @@ def sweep_table(sweep: Solved, keys) -> list[list]:
     return [[k for k, _ in columns], *body.tolist()]
 
 
-SENSITIVITY_TABLES = {"design": "design", "gain": "gains", "gains": "gains", "roll": "roll", "steering": "steering"}
-
-
 def sensitivity_entry(res: engine.SensitivityResult, key, coordinate, of="design") -> float:
     """d(key)/d(coordinate) as the Sensitivity sheet shows it: per mm of the coordinate in
     the design's frame (per deg for static_camber_deg / static_toe_deg), a value along X
     or Y in that frame's sign. ``of``: design (value at design), gain, roll or steering."""
-    table = SENSITIVITY_TABLES.get(str(of or "design").strip().lower())
+    table = TABLE_OF.get(str(of or "design").strip().lower())
     if table is None:
         raise UdfInputError(f"of {quoted(of)} is not one of design, gain, roll, steering")
     if not res.tables[table] and not res.success:
@@ -447,7 +436,7 @@ def sensitivity_entry(res: engine.SensitivityResult, key, coordinate, of="design
     value = res.derivative(key, coordinate, table)
     if not np.isfinite(value):
         raise NotAvailable(f"d {key} / d {coordinate} is not defined for this design")
-    return 0.0 + quantity(key).in_frame(1.0, res.frame) * value
+    return 0.0 + quantity(key).sign_in(res.frame) * value
 
 
 def _excel(compute):

@@ -22,10 +22,10 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 import engine
+from engine.frames import FRAMES
 
 from addin.sheets.steps import CHANGES, at_rack, map_steps, rack_of, roll_steps, steering_steps
 
-FRAMES = ("cevt", "iso")
 FRAME_NAMES = {"cevt": "CEVT design axes: X rearward, Y right, Z up",
                "iso": "ISO 8855: X forward, Y left, Z up"}
 #: Number format of a quantity by its unit (Excel number format codes).
@@ -65,6 +65,12 @@ class Quantity:
 
     def short_in(self, frame: str) -> str:
         return self.short.get(frame, "") if isinstance(self.short, Mapping) else self.short
+
+    def sign_in(self, frame: str, source: str = "iso") -> float:
+        """-1.0 when a value of this quantity changes sign from the frame ``source``
+        (default: the engine's ISO) to ``frame`` (an X or Y component between cevt and
+        iso), else 1.0: the factor of its values, and of its derivatives."""
+        return -1.0 if self.axis in ("x", "y") and frame != source else 1.0
 
     def in_frame(self, value: float | None, frame: str, source: str = "iso") -> float | None:
         """A value of this quantity given in the frame ``source`` (default: the engine's
@@ -177,18 +183,6 @@ MISSING = {"anti_dive_pct": "needs CoG, brake",
            "turning_radius_mm": "straight ahead",
            "kerb_diameter_mm": "straight ahead",
            "steering_ratio": "needs rack per rev"}
-
-#: Quantities of one axle only: key -> axle. The anti-dive / anti-lift definitions (signs)
-#: are a front axle's; a rear axle shows anti-squat instead (the engine also reports the
-#: front-axle slopes for a rear axle: the sheets leave them out there).
-AXLE_ONLY = {**dict.fromkeys(("anti_dive_tan", "anti_lift_tan", "anti_dive_pct", "anti_lift_pct"), "front"),
-             **dict.fromkeys(("anti_squat_tan", "anti_squat_pct"), "rear")}
-
-
-def for_axles(key: str, axles) -> bool:
-    """Whether ``key`` is shown for runs of ``axles`` (an iterable of "front" / "rear")."""
-    return key not in AXLE_ONLY or AXLE_ONLY[key] in set(axles)
-
 
 def quantity(key: str) -> Quantity:
     """The quantity of ``key``; a solved hardpoint coordinate ``hp9_x`` is one too, a key
@@ -505,6 +499,3 @@ KINDS = tuple(RUN_KINDS)
 FIGURE_SHEETS = {k.name: k.figure_sheet for k in RUN_KINDS.values()}
 X_KEYS = {k.name: k.x_key for k in RUN_KINDS.values()}
 
-
-def kind_of_letter(letter: str) -> RunKind | None:
-    return next((k for k in RUN_KINDS.values() if k.letter == letter), None)

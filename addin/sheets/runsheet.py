@@ -24,9 +24,9 @@ Layout (rows 1-6 stay in view; the markers of ``addin.sheets.tables`` find it ag
 
 Every number on the sheet is in the frame of the hardpoints (``Run.frame``): a
 characteristic that is a component along X or Y (wheel-centre X, rack travel) is turned
-from the engine's ISO value into that frame (``addin.sheets.kinds``). Quantities of one
-axle only (``kinds.AXLE_ONLY``: anti-dive / anti-lift front, anti-squat rear) are left out
-of the other axle's tables. Printing: the title
+from the engine's ISO value into that frame (``addin.sheets.kinds``). The tables hold
+the keys the engine gives the run's design (engine.vertical_keys: anti-dive / anti-lift
+for a front axle, anti-squat for a rear one). Printing: the title
 and charts on one landscape page; the design values, the settings and the per-step
 table's charted characteristics and residual on a second.
 """
@@ -37,9 +37,11 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from datetime import datetime
 
+from engine.mechanisms import MECHANISMS
+
 from addin.sheets import suspension as types
 from addin.sheets.charts import RUN_GRID, chart_specs
-from addin.sheets.kinds import (FRAME_NAMES, MISSING, RUN_KINDS, WHOLE_RUN, RunKind, for_axles, gain_format,
+from addin.sheets.kinds import (FRAME_NAMES, MISSING, RUN_KINDS, WHOLE_RUN, RunKind, gain_format,
                                 key_in_frame, matching, quantity)
 from addin.sheets.layout import fit
 from addin.sheets.spec import Block, SheetSpec, Value, cell, column_letter
@@ -47,8 +49,9 @@ from addin.sheets.steps import rack_of
 from addin.sheets.tables import (CHARTS_MARKER, DESIGN_MARKER, DataTable, Grid, KeyedTable,
                                  read_data_tables)
 
-DERIVED_NAMES = {"hp20": "Spindle axis point (derived)", "hp21": "Tyre contact point (derived)",
-                 "hp46": "Auxiliary point (derived)"}
+#: The names of the points the engine derives (every suspension type's DERIVED_CODES).
+DERIVED_NAMES = {code: f"{m.HARDPOINT_NAMES[code].capitalize()} (derived)"
+                 for m in MECHANISMS.values() for code in m.DERIVED_CODES}
 SETTINGS_MARKER = "Settings"
 HARDPOINTS_MARKER = "Input hardpoints"
 CHANGES_MARKER = "Changes since the previous run"
@@ -85,11 +88,6 @@ class Run:
     changes: list[str] = field(default_factory=list)
     setup: str = ""
     setup_text: str = ""
-
-    @property
-    def axle(self) -> str:
-        found = types.parse_tag(self.setup)
-        return found[1] if found else "front"
 
     @property
     def setting(self) -> dict[str, Value]:
@@ -133,8 +131,7 @@ def results_table(run: Run) -> DataTable:
     (the part that is printed), the other charted ones, the other characteristics, every
     solved point; rows in increasing x."""
     res, kind = run.steps, RUN_KINDS[run.kind]
-    chars = _in_rack_order({key_in_frame(k, run.frame): v for k, v in res["characteristics"].items()
-                            if for_axles(k, [run.axle])})
+    chars = _in_rack_order({key_in_frame(k, run.frame): v for k, v in res["characteristics"].items()})
     printed = kind.printed_keys(list(chars))
     charted = [k for k in kind.graph_keys(list(chars)) if k not in printed]
     columns = [(kind.x_key, res[kind.x_key])]         # ISO signs: turned into the frame
@@ -182,7 +179,7 @@ def design_table(run: Run, table: DataTable) -> tuple[KeyedTable, dict, dict[str
     keys = [k for pattern in kind.summary_keys
             for k in (matching(pattern, table.keys + list(gains)) if pattern.endswith("*") else [pattern])]
     for key in dict.fromkeys(keys):
-        if key not in table.keys and key not in gains and key not in once or not for_axles(key, [run.axle]):
+        if key not in table.keys and key not in gains and key not in once:
             continue
         q = quantity(key)
         if key in once:                       # one value of the whole run
