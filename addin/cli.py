@@ -1,4 +1,5 @@
-"""``suskin``: the command line (entry point ``addin.cli:run``, which calls ``main``).
+"""``suskin``: the command line (entry point ``addin.launch:main``, which calls ``run``,
+which calls ``main``).
 
     suskin run [TEMPLATE] -o RESULTS.xlsx [--sheet NAME] [--comment TEXT] [--steer-mode ground|thesis]
     suskin read TEMPLATE TOOL [--sheet NAME]
@@ -22,6 +23,11 @@ its JSON on stdout (targets that cannot all be met are a result, not an error: e
 
 from __future__ import annotations
 
+import gc
+
+if __name__ == "__main__":   # python -m addin.cli: start as the suskin command does (addin.launch)
+    gc.disable()
+
 import argparse
 import json
 import os
@@ -34,6 +40,7 @@ from pathlib import Path
 import numpy as np
 
 import engine
+from engine.results import collector_paused
 from addin import commands
 from addin.errors import WorkbookError
 from addin.sheets.kinds import FIGURE_SHEETS as FIGURE_KINDS
@@ -247,7 +254,11 @@ def main(argv: list[str] | None = None) -> int:
         # a terminated command unwinds (its temporary file is removed) instead of vanishing
         previous = signal.signal(signal.SIGTERM, _terminated)
     try:
-        args.func(args)
+        # a command makes ~10^5 objects (openpyxl's cells point to their sheet and back);
+        # the cyclic collector would rescan the loaded workbook again and again (~10 % of
+        # a click); what a command leaves is collected after it, or freed at exit
+        with collector_paused():
+            args.func(args)
     except WorkbookError as exc:
         _say(f"suskin {args.command}: error: {' '.join(str(exc).splitlines())}")
         return EXIT_BAD_INPUT
@@ -267,7 +278,12 @@ def run() -> None:
     Every file is written and closed when main() returns; tearing the interpreter down
     (freeing the loaded workbook's objects and every module one by one) would add tens
     of ms to each command, so the process exits without it (os._exit, after flushing the
-    output), as other command-line tools do for the same reason."""
+    output), as other command-line tools do for the same reason.
+
+    The modules loaded so far are moved out of the cyclic collector's scans (they stay
+    to the end) and the collector is on again (addin.launch pauses it while they load)."""
+    gc.freeze()
+    gc.enable()
     status = main()
     sys.stdout.flush()
     sys.stderr.flush()

@@ -54,12 +54,14 @@ class _Lanes:
     """
 
     def __init__(self, v):
-        self.up = distinct(v[v > 0])
-        below = distinct(v[v < 0])
-        self.down = below[::-1]
-        self.side = np.where(v > 0, 0, np.where(v < 0, 1, -1))
-        self.index = np.where(v > 0, np.searchsorted(self.up, v),
-                              np.where(v < 0, len(below) - 1 - np.searchsorted(below, v), 0))
+        values = distinct(v)                              # ascending
+        first_up = int(np.searchsorted(values, 0.0, side="right"))
+        below = int(np.searchsorted(values, 0.0))         # how many are < 0
+        self.up, self.down = values[first_up:], values[below - 1::-1] if below else values[:0]
+        at = np.searchsorted(values, v)                   # each value's place among them
+        up, down = v > 0, v < 0
+        self.side = np.where(up, 0, np.where(down, 1, -1))
+        self.index = np.where(up, at - first_up, np.where(down, below - 1 - at, 0))
 
 
 def _plan(values):
@@ -275,10 +277,12 @@ def sweep_grid(lo, hi, steps):
     is not a grid point (then the sweep has steps + 2 rows), and a grid point within
     1e-9 of the range's span from 0 is snapped to exactly 0.
     """
-    grid = np.linspace(lo, hi, steps + 1)
+    grid = np.arange(steps + 1.0) * ((hi - lo) / steps) + lo   # np.linspace(lo, hi, steps + 1)
+    grid[-1] = hi
     grid[np.abs(grid) <= 1e-9 * max(hi - lo, 1.0)] = 0.0
-    if not np.any(grid == 0.0):
-        grid = np.insert(grid, np.searchsorted(grid, 0.0), 0.0)
+    at = int(np.searchsorted(grid, 0.0))
+    if at == grid.size or grid[at] != 0.0:
+        grid = np.concatenate((grid[:at], [0.0], grid[at:]))
     return grid
 
 
@@ -319,14 +323,14 @@ def _vertical_results(designs, grids, sol, rack_mm, gains):
     core = {c: block[:, j] for j, c in enumerate(codes)}
     chars = ch.vertical_characteristics(wheels, core, axis, t, sol.filled_tau())
     names = list(chars)
-    table = np.stack([chars[k] for k in names])          # (keys, m)
+    table = np.array([chars[k] for k in names])          # (keys, m)
     results = []
     for i, (d, g) in enumerate(zip(designs, grids)):
         rows = sol.rows(i)
         m = len(g)
         ok = sol.ok[rows]
         c = table[:, rows]
-        keep = np.flatnonzero(ok[:m]) if not ok.all() else np.arange(m)
+        keep = slice(0, m) if ok[:m].all() else np.flatnonzero(ok[:m])
         keys = vertical_keys(d)  # a front design batched with rear ones has no anti-squat
         picked = [j for j, k in enumerate(names) if k in keys]
         c = c[picked]
@@ -341,10 +345,11 @@ def _vertical_results(designs, grids, sol, rack_mm, gains):
 
 def _vertical_gains(d, names, c, ok, m):
     """The value table of one design (engine.gains.vertical_gains): c (keys ``names``,
-    rows), rows m, m+1, m+2 at -10, 0 and +10 mm."""
-    row = {-GAIN_TRAVEL_MM: m, 0.0: m + 1, GAIN_TRAVEL_MM: m + 2}
+    rows), rows m, m+1, m+2 at -10, 0 and +10 mm (read as one list)."""
+    column = {-GAIN_TRAVEL_MM: 0, 0.0: 1, GAIN_TRAVEL_MM: 2}
+    rows = c[:, m:m + 3].tolist()
     at = {k: i for i, k in enumerate(names)}
-    return vertical_gains(d, lambda k, x: float(c[at[k], row[x]]), secants=bool(ok[m] and ok[m + 2]))
+    return vertical_gains(d, lambda k, x: rows[at[k]][column[x]], secants=bool(ok[m] and ok[m + 2]))
 
 
 def vertical(design, rack_mm=0.0, travel_mm=None):
