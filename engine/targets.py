@@ -425,7 +425,8 @@ def solve_targets(design, targets, free, options=None):
                             design, rows, None, problem.evaluations, 0)
     fit, proposal, after, (rows, met, missed, at_bound) = best
     success = all(met)
-    stop = fit.message.rstrip(".")
+    # the search was cut short: say so, whichever start gave the best design
+    stop = "max time reached (setting max_time_s)" if out_of_time else fit.message.rstrip(".")
     if success:
         met_text = "the target is met" if len(targets) == 1 else f"all {len(targets)} targets met"
         message = f"{met_text} (solver: {stop})"

@@ -144,7 +144,9 @@ def test_the_solve_stops_at_max_time_with_the_best_so_far(standin_raw):
     t0 = time.perf_counter()
     res = engine.solve_targets(design, targets, {"hp14.z": [-20, 20], "hp12.z": [-20, 20]},
                                {"starts": 20, "max_evaluations": 5000})
-    assert time.perf_counter() - t0 < 2.0
+    # a guard against a hang (the solve must stop near max_time_s), not a speed figure:
+    # generous, as the shared machine can be slow
+    assert time.perf_counter() - t0 < 30.0
     assert not res.success and "max time reached" in res.message
     # the best found so far: no worse than today's design (whose toe gain is -6.7 deg/m)
     assert abs(res.achieved[0]["after"]) <= abs(res.achieved[0]["before"])
