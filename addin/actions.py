@@ -10,6 +10,10 @@ before Excel is changed at all.
 
 The layouts are the headless ones (``addin.sheets.toolbook``, ``addin.sheets.runsheet``,
 ``addin.sheets.figures``), so a run made in Excel and one made by ``suskin`` look the same.
+
+Every click starts a fresh Python, so the layouts of the design assistance (Sensitivity,
+Targets, proposals) and of the template export are imported inside
+the functions that use them: a run, plot or read click does not load them.
 """
 
 from __future__ import annotations
@@ -24,22 +28,12 @@ from engine.frames import from_iso, to_iso
 from engine.sensitivity import SETTING_PARAMETERS, default_tolerance
 from addin.errors import WorkbookError
 from addin.sheets import suspension as types
-from addin.templateio.export import check_complete, hardpoint_columns
 from addin.sheets.figures import (FIGURE_SHEETS, PLOT_COL, RUNS_ROW, Figure, RunEntry, figure_spec,
                                   plotted_copy, read_figure, run_summary)
 from addin.sheets.runsheet import (DERIVED_NAMES, Run, describe_changes, previous_run, read_run_inputs,
                                    run_sheet_name, run_sheet_spec)
-from addin.sheets.proposal import HARDPOINTS_MARKER as PROPOSAL_HARDPOINTS
-from addin.sheets.proposal import Proposal, headline, proposal_name, proposal_spec, read_proposal
-from addin.sheets.sensitivity import SHEET as SENSITIVITY_SHEET
-from addin.sheets.sensitivity import Sensitivity, read_tolerances, sensitivity_spec
-from addin.sheets.sensitivity import empty_spec as empty_sensitivity_spec
-from addin.sheets.sensitivity import columns as sensitivity_columns
-from addin.sheets.sensitivity import listed
 from addin.sheets.spec import SheetSpec, cell, parse_cell
 from addin.sheets.tables import Grid, find_marker, read_data_tables
-from addin.sheets.targets import SHEET as TARGETS_SHEET
-from addin.sheets.targets import read_problem, targets_spec
 from addin.templateio.template import HardpointTable, cell_text, hardpoints_from_grid
 from addin.sheets.toolbook import (INPUT, SETTINGS, InputData, cover_design, cover_spec, input_spec, raw_settings,
                                    read_input, template_settings)
@@ -114,6 +108,8 @@ def read_specs(table: HardpointTable, cells: Cells, source: str) -> list[SheetSp
 def blank_sheets() -> list[SheetSpec]:
     """The tool's sheets after Input as a new tool workbook holds them: the figure sheets
     without runs, Sensitivity before its first computation, Targets with the example."""
+    from addin.sheets.sensitivity import empty_spec as empty_sensitivity_spec
+    from addin.sheets.targets import targets_spec
     return ([figure_spec(Figure(kind, [], [])) for kind in FIGURE_SHEETS]
             + [empty_sensitivity_spec(), targets_spec()])
 
@@ -299,6 +295,7 @@ def export_cells(cells: Cells, template_sheet: str, template_grid: Grid, used_co
     the export goes one blank column to its right. Input's hardpoints must be exactly the
     template's codes, so an export is a complete hardpoint set.
     """
+    from addin.templateio.export import check_complete, hardpoint_columns
     data = read_input(cells.grid(INPUT))
     table = hardpoints_from_grid(template_grid, template_sheet)
     points = cevt_points(data)
@@ -320,6 +317,9 @@ def _coordinates(data: InputData) -> tuple[list[str], dict[str, str], dict[str, 
 def sensitivity_outcome(cells: Cells, finished: datetime) -> tuple[SheetSpec, str]:
     """Sensitivity: the Sensitivity sheet for Input's design (the tolerances typed on the
     present sheet kept), and a one-line summary."""
+    from addin.sheets.sensitivity import SHEET as SENSITIVITY_SHEET
+    from addin.sheets.sensitivity import Sensitivity, listed, read_tolerances, sensitivity_spec
+    from addin.sheets.sensitivity import columns as sensitivity_columns
     data, design = input_design(cells)
     typed = read_tolerances(cells.grids.get(SENSITIVITY_SHEET, []))
     try:
@@ -353,6 +353,9 @@ class ProposalOutcome:
 def targets_outcome(comment: str, cells: Cells, finished: datetime) -> ProposalOutcome:
     """Solve targets: the targets and free coordinates of the Targets sheet for Input's
     design; a new proposal sheet. Input is not changed."""
+    from addin.sheets.proposal import Proposal, headline, proposal_name, proposal_spec
+    from addin.sheets.targets import SHEET as TARGETS_SHEET
+    from addin.sheets.targets import read_problem
     cell_text(comment, "comment")
     data, design = input_design(cells)
     targets, free, options = read_problem(cells.grid(TARGETS_SHEET), design)
@@ -371,6 +374,7 @@ def targets_outcome(comment: str, cells: Cells, finished: datetime) -> ProposalO
 
 def latest_proposal(cells: Cells) -> str:
     """The last proposal sheet of the workbook (sheet order); WorkbookError if there is none."""
+    from addin.sheets.proposal import HARDPOINTS_MARKER as PROPOSAL_HARDPOINTS
     for name in reversed(cells.names):
         if find_marker(cells.grids[name], PROPOSAL_HARDPOINTS):
             return name
@@ -382,6 +386,7 @@ def apply_cells(name: str, cells: Cells) -> tuple[str, dict[tuple[int, int], flo
     changes, the changes in words "hp14 z 271.5 -> 277.632") for the proposal ``name``
     (blank: the last one): its coordinates and static settings. Only differing cells
     are written."""
+    from addin.sheets.proposal import read_proposal
     name = name.strip() or latest_proposal(cells)
     sheet = next((n for n in cells.names if n.strip().casefold() == name.casefold()), name)
     proposal = read_proposal(sheet, cells.grids.get(sheet))

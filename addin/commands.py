@@ -32,6 +32,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import openpyxl
 from openpyxl.workbook import Workbook
@@ -41,11 +42,13 @@ import engine
 from addin import actions, safe_write
 from addin.sheets import suspension as types
 from addin.errors import WorkbookError
-from addin.templateio.export import ExportResult, export_hardpoints
 from addin.sheets.figures import FIGURE_SHEETS, read_figure
 from addin.sheets.render_openpyxl import render_sheet, restore_charts
 from addin.templateio.template import HardpointTable, not_readable, read_template, sheet_grid
 from addin.sheets.toolbook import INPUT, cover_design, cover_spec, input_spec, read_input
+
+if TYPE_CHECKING:   # export_command imports it: no other command needs the export module
+    from addin.templateio.export import ExportResult
 
 TEMPLATES = Path(__file__).resolve().parent.parent / "templates"
 EXAMPLE_TEMPLATE = TEMPLATES / "example_template.xlsx"
@@ -160,11 +163,13 @@ def add_run(wb: Workbook, kind: str, comment: str = "", mode: str | None = None,
     and list it on its figure sheet - the same layouts as the buttons of that name draw.
     ``mode``: steering mode (default: Input's steer_mode setting). ``cells``: the
     workbook's ``snapshot`` when the caller has one (runs in a row); the sheets drawn are
-    put into it, so it stays the workbook's values."""
-    cells = cells or snapshot(wb)
-    outcome = actions.run_outcome(kind, comment, cells, clock(), mode)
+    put into it, so it stays the workbook's values (without one, the new sheets are not
+    read back: nothing reads them)."""
+    outcome = actions.run_outcome(kind, comment, cells or snapshot(wb), clock(), mode)
     for spec in outcome.specs:
-        cells.grids[spec.name] = sheet_grid(render_sheet(wb, spec))
+        ws = render_sheet(wb, spec)
+        if cells is not None:
+            cells.grids[spec.name] = sheet_grid(ws)
     return RunResult(outcome.name, kind, outcome.seconds, outcome.steps, outcome.stopped)
 
 
@@ -263,6 +268,7 @@ def export_command(tool: Path, template: Path, comment: str = "",
     """``suskin export``: Input's hardpoints into the template's next free columns, on
     ``sheet`` (default: Input's template_sheet, else the sheet of Input's suspension type,
     else found as Read finds it)."""
+    from addin.templateio.export import export_hardpoints
     wb = load_tool_workbook(tool, charts=False)     # Input is all it reads
     data = read_input(sheet_grid(wb[INPUT]))
     return export_hardpoints(Path(template), actions.cevt_points(data), comment, clock(), sheet,
