@@ -149,9 +149,12 @@ def results_table(run: Run) -> DataTable:
     quantities = [quantity(k) for k in keys]
     labels = [q.heading for q in quantities]
     n = len(res[kind.x_key])
-    rows = [[q.in_frame(_float(col[i]) if i < len(col) else None, run.frame if j < iso else "iso")
-             for j, (q, (_, col)) in enumerate(zip(quantities, columns))] for i in range(n)]
-    rows.sort(key=lambda r: r[0])
+    shown = []                                        # column by column, in the sheet's frame
+    for j, (q, (_, col)) in enumerate(zip(quantities, columns)):
+        values = [_float(v) for v in col[:n]] + [None] * (n - len(col))
+        frame = run.frame if j < iso else "iso"
+        shown.append([q.in_frame(v, frame) for v in values] if q.sign_in(frame) < 0 else values)
+    rows = sorted((list(r) for r in zip(*shown)), key=lambda r: r[0])
     return DataTable(run.name, run.kind, run.comment, keys, labels, rows, run.frame, run.side,
                      x_range(kind, run.setting, run.frame), run.setup)
 
