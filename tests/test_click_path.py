@@ -5,7 +5,10 @@ The commands read, vertical, steering, plot and export (and solve) run, one afte
 other, in one fresh interpreter; after each, the modules it loaded are checked: no scipy
 (it belongs to the optimisation and cross-check code, engine/global_coordinates.py), no
 xlwings for the headless commands, and numpy.ma (which np.unique drags in) not either.
-The timing itself is a benchmark (benchmarks/bench_click.py), not a test.
+The layouts of the design assistance (addin.sheets.sensitivity, .targets, .proposal)
+are for their own buttons only, and the template export module for Export: a vertical,
+steering, roll, map or plot click (a fresh Python each, in the CLI and in Excel) does
+not load them. The timing itself is a benchmark (benchmarks/bench_click.py), not a test.
 """
 import json
 import shutil
@@ -53,3 +56,51 @@ def test_button_entry_points_import_no_scipy():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "[]"
+
+
+#: modules of one button each: not on the path of a run or plot click
+ASSIST_MODULES = ("addin.sheets.sensitivity", "addin.sheets.targets", "addin.sheets.proposal")
+EXPORT_MODULE = "addin.templateio.export"
+
+_LOADED = """
+import json, sys
+from addin import cli
+loaded = {}
+for argv in json.loads(sys.argv[1]):
+    assert cli.main(argv) == 0, argv
+    loaded[argv[0]] = sorted(m for m in sys.modules if m.startswith("addin"))
+print(json.dumps(loaded))
+"""
+
+
+def test_run_and_plot_clicks_do_not_load_other_buttons_modules(tmp_path):
+    """A fresh Python per click: the CLI's vertical, steering, roll, map and plot load
+    neither the design-assistance layouts nor the export; Export loads the export
+    module (it is the one that needs it) and Sensitivity its own layout."""
+    tool, template = tmp_path / "tool.xlsx", tmp_path / "template.xlsx"
+    shutil.copy(EXAMPLE, template)
+    prepared = subprocess.run([sys.executable, "-m", "addin.cli", "read", str(template), str(tool)],
+                              capture_output=True, text=True, cwd=tmp_path, timeout=120)
+    assert prepared.returncode == 0, prepared.stderr
+    for argv in (["vertical"], ["steering"], ["roll"], ["map"], ["plot"], ["export", str(template)],
+                 ["sensitivity"]):
+        command = [argv[0], str(tool), *argv[1:]]
+        out = subprocess.run([sys.executable, "-c", _LOADED, json.dumps([command])], capture_output=True,
+                             text=True, cwd=tmp_path, timeout=120)
+        assert out.returncode == 0, out.stderr
+        loaded = json.loads(out.stdout.strip().splitlines()[-1])[argv[0]]
+        assert "addin.sheets.runsheet" in loaded      # the check sees what a click loads
+        expected = {"export": {EXPORT_MODULE}, "sensitivity": {"addin.sheets.sensitivity"}}.get(argv[0], set())
+        assert set(loaded) & {*ASSIST_MODULES, EXPORT_MODULE} == expected, (argv[0], loaded)
+
+
+def test_button_entry_points_do_not_load_other_buttons_modules():
+    """What RunPython imports for every button (addin.excel.entry) leaves the
+    design-assistance layouts and the export to the buttons that use them."""
+    code = ("import sys, addin.excel.entry; "
+            "print(sorted(m for m in sys.modules if m.startswith('addin')))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    loaded = set(json.loads(out.stdout.strip().replace("'", '"')))
+    assert "addin.actions" in loaded
+    assert loaded & {*ASSIST_MODULES, EXPORT_MODULE} == set(), loaded

@@ -28,6 +28,7 @@ from addin.sheets.sensitivity import FIRST_COL, FIRST_ROW, SHEET as SENSITIVITY,
 from addin.sheets.sensitivity import table_values
 from addin.sheets.tables import DESIGN_MARKER, read_keyed_table
 from addin.sheets.targets import SHEET as TARGETS
+from addin.sheets.targets import read_problem
 from addin.sheets.toolbook import INPUT, input_spec, read_input
 from addin.templateio.template import TEMPLATE_SHEET, HardpointRow, read_template, sheet_grid
 from test_runsheets import set_input
@@ -345,7 +346,7 @@ def test_targets_are_typed_in_the_frame_of_input():
     assert achieved.values["before"][rack] == pytest.approx(0.3964, abs=1e-4)
     _targets(wb, [("toe_deg", "curve", "0.1", 1, 0.01, "-30; 30")])
     design = engine.load_design(read_input(sheet_grid(wb[INPUT])).design_dict())
-    [curve] = actions.read_problem(sheet_grid(wb[TARGETS]), design)[0]
+    [curve] = read_problem(sheet_grid(wb[TARGETS]), design)[0]
     assert curve == {"key": "toe_deg", "of": "curve", "weight": 1, "tolerance": 0.01,
                      "travel_mm": [-30.0, 30.0], "value": [0.1, 0.1]}
 

@@ -163,6 +163,7 @@ def fit(spec: SheetSpec, minimum: float = 4.0) -> SheetSpec:
     widest of the column (it has the most integer digits, and the sign where there is one).
     """
     ranges = _format_ranges(spec)
+    fixed = {fmt: _fixed_decimals(fmt) for fmt in [None, *spec.number_formats.values()]}
     need: dict[int, float] = {}
     headers: list[tuple[int, int, str, bool]] = []
     for block in spec.blocks:
@@ -179,7 +180,7 @@ def fit(spec: SheetSpec, minimum: float = 4.0) -> SheetSpec:
                     continue
                 c = col0 + dc
                 fmt = _format_at(ranges.get(c), r)
-                if (plain and type(value) in (float, int) and _fixed_decimals(fmt) and math.isfinite(value)):
+                if plain and type(value) in (float, int) and fixed[fmt] and math.isfinite(value):
                     known = extremes.get((c, fmt))
                     if known is None:
                         extremes[(c, fmt)] = [value, value]
