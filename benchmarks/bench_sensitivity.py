@@ -85,7 +85,7 @@ def perturbed(raw, names, h):
 def central_differences(results, h):
     plus, minus = results[0::2], results[1::2]
     return {k: np.array([(a.gains[k] - b.gains[k]) / (2 * h) for a, b in zip(plus, minus)])
-            for k in engine.results.GAIN_KEYS}
+            for k in engine.results.GAIN_KEYS if k in plus[0].gains}  # the type's own gains
 
 
 def largest_relative_difference(exact, fd, rows):
