@@ -157,7 +157,8 @@ class SheetGrids(MutableMapping):
     values are read on first use. A run reads Input, its figure sheet and its previous
     run, not every run sheet of a long-used tool workbook. The sheets are those of this
     moment: a sheet drawn anew later (``render_sheet`` makes a new worksheet) does not
-    change what this mapping gives; a grid put in (``grids[name] = grid``) is kept."""
+    change what this mapping gives; a grid put in (``grids[name] = grid``) is kept. A
+    sheet whose cells are changed in place (Apply writes Input's) is read before that."""
 
     def __init__(self, wb: Workbook):
         self._sheets = {ws.title: ws for ws in wb.worksheets}

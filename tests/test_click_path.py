@@ -104,3 +104,24 @@ def test_button_entry_points_do_not_load_other_buttons_modules():
     loaded = set(json.loads(out.stdout.strip().replace("'", '"')))
     assert "addin.actions" in loaded
     assert loaded & {*ASSIST_MODULES, EXPORT_MODULE} == set(), loaded
+
+
+def test_a_run_reads_only_the_sheets_it_needs(tmp_path):
+    """A command's snapshot (commands.snapshot) lists every sheet in order but reads a
+    sheet's values only when asked: a vertical run looks back for its previous run and
+    stops there - the earlier vertical run sheet is not read."""
+    from addin import actions, commands
+    from addin.templateio.template import sheet_grid
+    tool = tmp_path / "tool.xlsx"
+    commands.read_command(EXAMPLE, tool)
+    first = commands.vertical_command(tool, clock=lambda: commands.datetime(2026, 5, 13, 10, 0, 0)).name
+    last = commands.vertical_command(tool, clock=lambda: commands.datetime(2026, 5, 13, 10, 0, 1)).name
+    wb = commands.load_tool_workbook(tool)
+    cells = commands.snapshot(wb)
+    assert cells.names == wb.sheetnames and "Input" in cells.grids and "Nothing" not in cells.grids
+    assert cells.grids._grids == {}                              # nothing read yet
+    outcome = actions.run_outcome("vertical", "", cells, commands.datetime(2026, 5, 13, 10, 0, 2), None)
+    assert outcome.specs[0].name not in cells.grids              # the new sheet: not in this snapshot
+    read = set(cells.grids._grids)
+    assert {"Input", "Vertical figure", last} <= read and first not in read, read
+    assert cells.grids[first] == sheet_grid(wb[first])           # read when asked
