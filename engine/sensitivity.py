@@ -35,12 +35,12 @@ bundled example design against central differences of full runs.
 Cost: one continuation of the design to the travels (gains and roll) and one to the rack
 ends, then two vectorised evaluations of all (pose x parameter) rows - no perturbed runs.
 """
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
 from . import characteristics as ch
-from .design import derive_points, load_design
+from .design import SPINDLE_OFFSET_MM, load_design, lowest_direction, spin_axis_outboard
 from .errors import DesignError, finite_number
 from .frames import to_iso
 from .gains import GAIN_TRAVELS_MM, anti_pct_keys, vertical_gains
@@ -125,24 +125,43 @@ def moved_design(design, changes):
 def complex_step_design(design, name):
     """The design with parameter ``name`` moved by i * STEP (complex points), derived
     points re-derived: evaluating anything of it gives f + i * STEP * df/d(name)."""
-    mech = design.mechanism
-    p = {c: v + 0j for c, v in design.points_iso.items() if c not in mech.DERIVED_CODES}
-    settings = design.settings
-    if name in SETTING_PARAMETERS:
-        settings = replace(settings, **{name: getattr(settings, name) + 1j * STEP})
-    else:
-        code, axis = name.split(".")
-        step = np.zeros(3)
-        step[AXES.index(axis)] = STEP
-        p[code] = p[code] + 1j * to_iso(step, design.frame)
-    derive_points(p, settings, design.side, mech)
-    return replace(design, points_iso=p, settings=settings)
+    return complex_step_designs(design, [name])[0]
+
+
+def complex_step_designs(design, names):
+    """complex_step_design of each parameter in ``names``, all built in one pass: the
+    given points stacked (P, codes, 3), each row moved by i * STEP along its own
+    coordinate, and the derived points re-derived for all rows at once as
+    engine.design.derive_points does (hp20, hp21 from hp9 and the static camber/toe, then
+    the type's own)."""
+    mech, s = design.mechanism, design.settings
+    codes = [c for c in design.points_iso if c not in mech.DERIVED_CODES]
+    n = len(names)
+    block = np.repeat(np.array([design.points_iso[c] for c in codes], complex)[None], n, 0)
+    angles = np.repeat(np.array([[s.static_camber_deg, s.static_toe_deg]], complex), n, 0)
+    unit = to_iso(np.eye(3), design.frame)                 # the design frame's axes in ISO
+    for j, name in enumerate(names):
+        if name in SETTING_PARAMETERS:
+            angles[j, SETTING_PARAMETERS.index(name)] += 1j * STEP
+        else:
+            code, axis = name.split(".")
+            block[j, codes.index(code)] += 1j * STEP * unit[AXES.index(axis)]
+    p = {c: block[:, i] for i, c in enumerate(codes)}
+    a = spin_axis_outboard(angles[:, 0], angles[:, 1], design.side).T   # (P, 3)
+    p["hp20"] = p["hp9"] - SPINDLE_OFFSET_MM * a
+    p["hp21"] = p["hp9"] + s.tyre_loaded_radius_mm * lowest_direction(a)
+    mech.derive(p)
+    out = []
+    for j, name in enumerate(names):
+        moved = replace(s, **{name: angles[j, SETTING_PARAMETERS.index(name)]}) if name in SETTING_PARAMETERS else s
+        out.append(replace(design, points_iso={c: v[j] for c, v in p.items()}, settings=moved))
+    return out
 
 
 def _poses(designs, hold, swept, values, what):
     """Solved poses R (m, 3, 3), t (m, 3) of designs at their values of the swept parameter
     (engine.sweeps.solve_poses, stacked design after design); DesignError if one is out of reach."""
-    sol = solve_poses(designs, hold, swept, values)
+    sol = solve_poses(designs, hold, swept, values, exact_tangents=False)   # complex_motion makes the tangents
     if not sol.ok.all():
         stops = [st for pair in sol.stops for st in pair if st]
         reason = stops[0]["reason"] if stops else "no convergence"
@@ -150,23 +169,35 @@ def _poses(designs, hold, swept, values, what):
     return sol.R, sol.t
 
 
-def complex_motion(designs, lane, hold, swept, s, R, t):
-    """The exact first-order motion of solved poses (R, t) (m rows) when the parameters
-    move: designs are complex-step designs (complex_step_design), lane (m,) the design of
-    each row, s the driver values (complex where they depend on a parameter, e.g. a roll
-    travel on the track).
+def complex_motion(designs, hold, swept, s, R, t):
+    """The exact first-order motion of solved poses R (K, 3, 3), t (K, 3) when the
+    parameters move: designs (P) are complex-step designs (complex_step_designs), s (K, P)
+    the driver value of each (pose, parameter) (complex where it depends on a parameter,
+    e.g. a roll travel on the track).
 
     dq = -J_q^-1 (J_p + dF/ds ds/dp) from Im F / h at the real poses; returns the complex
-    poses Rc = (I + i h [dq_w]x) R, tc = t + i h dq_t and the instant screw there,
-    tau = -J^-1 dF/ds (complex: tau + i h dtau/dp, its derivative along that motion).
+    poses Rc = (I + i h [dq_w]x) R, tc = t + i h dq_t (K, P, 3, 3), (K, P, 3) and the
+    instant screw there (K, P, 6), tau = -J^-1 dF/ds (complex: tau + i h dtau/dp, its
+    derivative along that motion). J_q is the design's at each pose, whatever the
+    parameter (the step moves it by O(h^2)): one factorisation per pose, and the complex
+    screw by its first-order expansion, dtau = -J_q^-1 (Im J / h tau + Im dF/ds / h).
     """
+    k, n = s.shape
     mech = designs[0].mechanism.Mechanism(designs, hold, swept)
-    F, J, _ = mech.evaluate(R, t, s, lane)
-    dq = -np.linalg.solve(J.real, F.imag[..., None] / STEP)[..., 0]
-    Rc = R + 1j * STEP * np.cross(dq[:, None, :3], R.transpose(0, 2, 1)).transpose(0, 2, 1)
-    tc = t + 1j * STEP * dq[:, 3:]
-    _, Jc, dFds = mech.evaluate(Rc, tc, s, lane)
-    return Rc, tc, np.linalg.solve(Jc, -dFds[..., None])[..., 0]
+    lane, s = np.tile(np.arange(n), k), s.ravel()
+    Rr, tr = np.repeat(R, n, 0), np.repeat(t, n, 0)
+    F, J, dFds = mech.evaluate(Rr, tr, s, lane)
+    Jq = J.real[::n]                                                   # (K, 6, 6)
+    columns = lambda x: x.reshape(k, n, 6).transpose(0, 2, 1)         # noqa: E731  (K, 6, P)
+    x = np.linalg.solve(Jq, np.concatenate((columns(F.imag / STEP), -dFds.real[::n, :, None]), axis=2))
+    dq = -x[..., :n].transpose(0, 2, 1).reshape(-1, 6)
+    tau0 = np.repeat(x[..., n], n, 0)
+    Rc = Rr + 1j * STEP * np.cross(dq[:, None, :3], Rr.transpose(0, 2, 1)).transpose(0, 2, 1)
+    tc = tr + 1j * STEP * dq[:, 3:]
+    _, Jc, dFc = mech.evaluate(Rc, tc, s, lane)
+    g = (np.einsum("mij,mj->mi", Jc.imag, tau0) + dFc.imag) / STEP
+    dtau = np.linalg.solve(Jq, -columns(g)).transpose(0, 2, 1).reshape(-1, 6)
+    return Rc.reshape(k, n, 3, 3), tc.reshape(k, n, 3), (tau0 + 1j * STEP * dtau).reshape(k, n, 6)
 
 
 def _split(chars, k, n):
@@ -176,6 +207,20 @@ def _split(chars, k, n):
 
 
 _MIRROR = np.array([1.0, -1.0, 1.0])
+_SCREW_MIRROR = np.array([-1.0, 1.0, -1.0, 1.0, -1.0, 1.0])   # (w, t) of a screw, mirrored in y = 0
+
+
+def _wheel_rows(wheels, rows, mirror=None):
+    """characteristics.Wheels of the given rows of ``wheels``; those where ``mirror`` (bool
+    per row) is True are the mirror image in y = 0 (the wheel of the mirrored design)."""
+    out = {f.name: getattr(wheels, f.name) for f in fields(wheels)}
+    out = {k: v[rows] if isinstance(v, np.ndarray) else v for k, v in out.items()}
+    out["carriers"] = {k: v[rows] for k, v in wheels.carriers.items()}
+    if mirror is not None:
+        out["side"] = np.where(mirror, -out["side"], out["side"])
+        for k in ("wc0", "spin0", "contact0"):
+            out[k] = np.where(mirror[:, None], out[k] * _MIRROR, out[k])
+    return ch.Wheels(**out)
 
 
 class TravelMotion:
@@ -185,55 +230,69 @@ class TravelMotion:
     names: the parameters (P); travels (k,) mm, measured where the setting travel_at says
     (as engine.vertical); roll: also the axle at -1, 0, +1 deg of roll (as engine.roll:
     the design and its mirror, the travel (T/2) tan(phi) following the design's
-    contact-centre track T; the mirror's poses are the design's, mirrored). moved: the
-    complex-step designs of names, if already built. DesignError if a travel is out of reach.
+    contact-centre track T). Only the design wheel is solved and differentiated: the
+    other wheel of the axle at roll phi is the mirror image of the design wheel at -phi
+    (its travel, the design's contact track and every parameter's motion mirrored), and
+    the design wheel at roll 0 is its pose at travel 0. moved: the complex-step designs of
+    names, if already built. DesignError if a travel is out of reach.
     """
 
     def __init__(self, design, names, travels, roll=False, moved=None):
         self.travels = np.asarray(travels, float)
         self.n = n = len(names)
-        moved = moved or [complex_step_design(design, name) for name in names]
+        self.side = design.side
+        moved = moved or complex_step_designs(design, names)
         hold = travel_hold([design])
         angles = np.array(ROLL_ANGLES_DEG if roll else ())
         z = roll_travel(design, angles)                                   # the right wheel's
         wanted = np.union1d(self.travels, np.r_[z, -z])
         R, t = _poses([design], hold, "travel", [wanted], "wheel travel")
-        at = lambda x: int(np.searchsorted(wanted, x))  # noqa: E731
-        designs = moved + ([d.mirrored() for d in moved] if roll else [])
-        own, other = np.arange(n), np.arange(n, 2 * n)
-        lane = [own] * len(self.travels)                                  # row i * n + j
-        rows = [at(x) for x in self.travels for _ in range(n)]
-        s, Rl, tl = list(np.repeat(self.travels, n)), [R[i] for i in rows], [t[i] for i in rows]
-        if roll:
-            for wheel in (-1.0, 1.0):                                     # left wheel (-z), right (+z)
-                mine = wheel * design.side < 0                            # the design's own side
-                for x, phi in zip(wheel * z, angles):
-                    i = at(x)
-                    lane.append(own if mine else other)
-                    s += [wheel * roll_travel(d, phi) for d in moved]     # complex: T/2 moves
-                    Rl += [R[i] if mine else _MIRROR[:, None] * R[i] * _MIRROR] * n
-                    tl += [t[i] if mine else _MIRROR * t[i]] * n
-        self.lanes = [designs[j] for j in np.concatenate(lane)]
-        self.Rc, self.tc, self.tau = complex_motion(designs, np.concatenate(lane), hold, "travel", np.array(s),
-                                                    np.array(Rl), np.array(tl))
+        # the design wheel's poses (K): the travels, then its roll travels that are not one
+        # (it is the left wheel, travelling -(T/2) tan(phi), when it is a left wheel)
+        own = -design.side
+        x, s = list(self.travels), [np.full(n, v, complex) for v in self.travels]
+        moved_z = np.array([roll_travel(d, angles) for d in moved]).T      # (angles, P), complex: T/2 moves
+        self.roll_poses = []
+        for phi, zi, zj in zip(angles, z, moved_z):
+            if phi == 0 and 0.0 in x:
+                self.roll_poses.append(x.index(0.0))
+                continue
+            self.roll_poses.append(len(x))
+            x.append(own * zi)
+            s.append(own * zj)
+        self.K = K = len(x)
+        pose = np.searchsorted(wanted, x)
+        motion = complex_motion(moved, hold, "travel", np.array(s), R[pose], t[pose])
+        # row j * K + i: parameter j at pose i (mechanism_points takes the rows design by design)
+        self.Rc, self.tc, self.tau = (m.swapaxes(0, 1).reshape(n * K, *m.shape[2:]) for m in motion)
+        self.points, self.axis, self.wheels = mechanism_points(moved, [K] * n, self.Rc, self.tc, np.zeros(n * K))
 
-    def _points(self, rows):
-        lanes = self.lanes[rows]
-        return mechanism_points(lanes, [1] * len(lanes), self.Rc[rows], self.tc[rows], np.zeros(len(lanes)))
+    def _rows(self, poses):
+        """Row indices of the given poses, pose after pose (row i * P + j of pose i, parameter j)."""
+        return (np.asarray(poses, int)[:, None] + self.K * np.arange(self.n)).ravel()
 
     def vertical(self):
         """(values {key: (k,)}, slopes {key: (k, P)}) of the vertical characteristics."""
         k, n = len(self.travels), self.n
-        rows = slice(0, k * n)
-        points, axis, wheels = self._points(rows)
-        return _split(ch.vertical_characteristics(wheels, points, axis, self.tc[rows], self.tau[rows]), k, n)
+        rows = self._rows(np.arange(k))
+        points = {c: v[rows] for c, v in self.points.items()}
+        chars = ch.vertical_characteristics(_wheel_rows(self.wheels, rows), points, self.axis[rows],
+                                            self.tc[rows], self.tau[rows])
+        return _split(chars, k, n)
 
     def roll(self):
         """(values {key: float}, slopes {key: (P,)}) of the roll coefficients (ROLL_GAINS)."""
         k, n = len(ROLL_ANGLES_DEG), self.n
-        rows = slice(len(self.travels) * n, None)
-        core, axis, wheels = self._points(rows)
-        values, slopes = _split(axle_characteristics(wheels, core, axis, self.tc[rows], self.tau[rows], k * n), k, n)
+        own, other = self._rows(self.roll_poses), self._rows(self.roll_poses[::-1])   # other at phi: own at -phi
+        left, right = (own, other) if self.side > 0 else (other, own)
+        rows = np.concatenate((left, right))
+        mirror = np.repeat([self.side < 0, self.side > 0], k * n)
+        flip = np.where(mirror[:, None], _MIRROR, 1.0)
+        core = {c: v[rows] * flip for c, v in self.points.items()}
+        tau = self.tau[rows] * np.where(mirror[:, None], _SCREW_MIRROR, 1.0)
+        chars = axle_characteristics(_wheel_rows(self.wheels, rows, mirror), core, self.axis[rows] * flip,
+                                     self.tc[rows] * flip, tau, k * n)
+        values, slopes = _split(chars, k, n)
         ok, at = [True] * k, [ROLL_ANGLES_DEG.index(x) for x in (-ROLL_GAIN_DEG, 0.0, ROLL_GAIN_DEG)]
         return ({key: float(v) for key, v in roll_coefficients(values, ok, *at).items()},
                 roll_coefficients(slopes, ok, *at))
@@ -261,26 +320,26 @@ def steering_derivatives(design, names, mode="ground", moved=None):
     hold, n = STEER_MODES[mode], len(names)
     racks = np.array([0.0, -s.rack_travel_mm, s.rack_travel_mm]) if s.rack_travel_mm > 0 else np.zeros(1)
     R, t = _poses([design], hold, "rack", [racks], "rack travel")
-    moved = moved or [complex_step_design(design, name) for name in names]
-    Rc, _, tau = complex_motion(moved, np.tile(np.arange(n), len(racks)), hold, "rack", np.repeat(racks, n),
-                                np.repeat(R, n, 0), np.repeat(t, n, 0))
-    wheels = ch.Wheels.of(moved * len(racks), [1] * (n * len(racks)))
-    gain = degrees(ch.heading_rate(wheels.spin0[:n], tau[:n, :3]))
+    moved = moved or complex_step_designs(design, names)
+    Rc, _, tau = complex_motion(moved, hold, "rack", np.repeat(racks[:, None], n, 1), R, t)
+    wheels = ch.Wheels.of(moved, [1] * n)                        # row j: parameter j
+    gain = degrees(ch.heading_rate(wheels.spin0, tau[0, :, :3]))
     out = {"rack_gain_deg_per_mm": gain}
     if s.rack_travel_per_rev_mm is not None:
         out["steering_ratio"] = steering_ratio(gain, s.rack_travel_per_rev_mm)
     if len(racks) > 1 and gain[0].real != 0:
-        axis = np.einsum("nij,nj->ni", Rc[n:], wheels.spin0[n:])
-        steer = degrees(ch.heading(wheels.side[n:], axis) - ch.heading(wheels.side[n:], wheels.spin0[n:]))
+        spin0, side = np.tile(wheels.spin0, (2, 1)), np.tile(wheels.side, 2)
+        axis = np.einsum("nij,nj->ni", Rc[1:].reshape(-1, 3, 3), spin0)
+        steer = degrees(ch.heading(side, axis) - ch.heading(side, spin0))
         at = dict(zip(racks[1:], steer.reshape(2, n)))            # the design wheel at -T, +T
-        track, base = 2 * design.side * wheels.contact0[:n, 1], wheels.wheelbase[:n]
+        track, base = 2 * design.side * wheels.contact0[:, 1], wheels.wheelbase
         for turn, end in lock_ends(s.rack_travel_mm, gain[0].real).items():
             own, mirror = at[end], -at[-end]                          # the other wheel: the mirror at -rack
             inner, outer = ch.inner_outer(*((own, mirror) if design.side > 0 else (mirror, own)))
             radius = turning_radius_mm(inner, outer, base)
             out.update({f"{turn}_lock_inner_deg": inner, f"{turn}_lock_outer_deg": outer,
                         f"{turn}_lock_radius_mm": radius,
-                        f"{turn}_lock_kerb_diameter_mm": kerb_diameter_mm(radius, base, track, wheels.tyre_width[:n])})
+                        f"{turn}_lock_kerb_diameter_mm": kerb_diameter_mm(radius, base, track, wheels.tyre_width)})
     return {k: float(v[0].real) for k, v in out.items()}, {k: v.imag / STEP for k, v in out.items()}
 
 
@@ -482,7 +541,7 @@ def sensitivity(design, steer_mode="ground"):
     if steer_mode not in STEER_MODES:
         raise DesignError(f"steering mode {steer_mode!r} is not one of {', '.join(STEER_MODES)}")
     names = coordinates(design)
-    moved = [complex_step_design(design, name) for name in names]
+    moved = complex_step_designs(design, names)
     missing = []
     try:
         try:
