@@ -139,22 +139,24 @@ def complex_step_designs(design, names):
     n = len(names)
     block = np.repeat(np.array([design.points_iso[c] for c in codes], complex)[None], n, 0)
     angles = np.repeat(np.array([[s.static_camber_deg, s.static_toe_deg]], complex), n, 0)
-    unit = to_iso(np.eye(3), design.frame)                 # the design frame's axes in ISO
-    for j, name in enumerate(names):
-        if name in SETTING_PARAMETERS:
-            angles[j, SETTING_PARAMETERS.index(name)] += 1j * STEP
-        else:
-            code, axis = name.split(".")
-            block[j, codes.index(code)] += 1j * STEP * unit[AXES.index(axis)]
+    moved = [(j, name.split(".")) for j, name in enumerate(names) if name not in SETTING_PARAMETERS]
+    if moved:
+        rows, at = zip(*moved)
+        cols = [codes.index(code) for code, _ in at]
+        axes = [AXES.index(axis) for _, axis in at]
+        block[rows, cols] += 1j * STEP * to_iso(np.eye(3), design.frame)[axes]   # the design frame's axes
+    settings = [(j, SETTING_PARAMETERS.index(name)) for j, name in enumerate(names) if name in SETTING_PARAMETERS]
+    for j, k in settings:
+        angles[j, k] += 1j * STEP
     p = {c: block[:, i] for i, c in enumerate(codes)}
     a = spin_axis_outboard(angles[:, 0], angles[:, 1], design.side).T   # (P, 3)
     p["hp20"] = p["hp9"] - SPINDLE_OFFSET_MM * a
     p["hp21"] = p["hp9"] + s.tyre_loaded_radius_mm * lowest_direction(a)
     mech.derive(p)
-    out = []
-    for j, name in enumerate(names):
-        moved = replace(s, **{name: angles[j, SETTING_PARAMETERS.index(name)]}) if name in SETTING_PARAMETERS else s
-        out.append(replace(design, points_iso={c: v[j] for c, v in p.items()}, settings=moved))
+    keys, full = list(p), np.stack(list(p.values()), axis=1)          # (P, codes, 3)
+    out = [replace(design, points_iso=dict(zip(keys, row))) for row in full]
+    for j, k in settings:
+        out[j].settings = replace(s, **{SETTING_PARAMETERS[k]: angles[j, k]})
     return out
 
 
@@ -169,35 +171,55 @@ def _poses(designs, hold, swept, values, what):
     return sol.R, sol.t
 
 
-def complex_motion(designs, hold, swept, s, R, t):
-    """The exact first-order motion of solved poses R (K, 3, 3), t (K, 3) when the
-    parameters move: designs (P) are complex-step designs (complex_step_designs), s (K, P)
-    the driver value of each (pose, parameter) (complex where it depends on a parameter,
-    e.g. a roll travel on the track).
+def complex_motion(design, moved, hold, swept, s, R, t, screws=True):
+    """The exact first-order motion of the design's solved poses R (K, 3, 3), t (K, 3)
+    when the parameters move: moved (P) are its complex-step designs
+    (complex_step_designs), s (K, P) the driver value of each (pose, parameter) (complex
+    where it depends on a parameter, e.g. a roll travel on the track).
 
     dq = -J_q^-1 (J_p + dF/ds ds/dp) from Im F / h at the real poses; returns the complex
     poses Rc = (I + i h [dq_w]x) R, tc = t + i h dq_t (K, P, 3, 3), (K, P, 3) and the
     instant screw there (K, P, 6), tau = -J^-1 dF/ds (complex: tau + i h dtau/dp, its
-    derivative along that motion). J_q is the design's at each pose, whatever the
-    parameter (the step moves it by O(h^2)): one factorisation per pose, and the complex
-    screw by its first-order expansion, dtau = -J_q^-1 (Im J / h tau + Im dF/ds / h).
+    derivative along that motion), by its first-order expansion dtau = -J_q^-1 (J' tau +
+    (dF/ds)'), ' the derivative along (dq, dp). J_q is the design's at each pose, whatever
+    the parameter (the step moves it by O(h^2)): one factorisation per pose. The
+    derivatives along (dq, dp) are linear in the direction, so they come from the same
+    one evaluation of the equations as J_p: the rows of the complex-step designs at the
+    real poses give their dp (and ds) part, six rows per pose of the real design stepped
+    along each pose unknown give the dq part. screws=False: the screw at pose 0 alone
+    (1, P, 6), which must be the design position (travel or rack 0, R = I, t = 0 whatever
+    the parameters: no motion there).
     """
     k, n = s.shape
-    mech = designs[0].mechanism.Mechanism(designs, hold, swept)
+    m = k * n
     lane, s = np.tile(np.arange(n), k), s.ravel()
     Rr, tr = np.repeat(R, n, 0), np.repeat(t, n, 0)
+    designs = moved
+    if screws:   # + rows of the design at each pose stepped along w_x, w_y, w_z, t_x, t_y, t_z
+        steps = 1j * STEP * np.tile(np.eye(6), (k, 1))
+        R6 = np.repeat(R, 6, 0)
+        Rr = np.concatenate((Rr, R6 + np.cross(steps[:, None, :3], R6.transpose(0, 2, 1)).transpose(0, 2, 1)))
+        tr = np.concatenate((tr, np.repeat(t, 6, 0) + steps[:, 3:]))
+        s = np.concatenate((s, np.repeat(s.real[::n], 6)))
+        lane, designs = np.concatenate((lane, np.full(6 * k, n))), moved + [design]
+    mech = design.mechanism.Mechanism(designs, hold, swept)
     F, J, dFds = mech.evaluate(Rr, tr, s, lane)
-    Jq = J.real[::n]                                                   # (K, 6, 6)
-    columns = lambda x: x.reshape(k, n, 6).transpose(0, 2, 1)         # noqa: E731  (K, 6, P)
-    x = np.linalg.solve(Jq, np.concatenate((columns(F.imag / STEP), -dFds.real[::n, :, None]), axis=2))
-    dq = -x[..., :n].transpose(0, 2, 1).reshape(-1, 6)
-    tau0 = np.repeat(x[..., n], n, 0)
+    Jq = J.real[:m:n]                                                  # (K, 6, 6)
+    columns = lambda x: x.reshape(-1, n, 6).transpose(0, 2, 1)        # noqa: E731  (K, 6, P)
+    x = np.linalg.solve(Jq, np.concatenate((columns(F.imag[:m] / STEP), -dFds.real[:m:n, :, None]), axis=2))
+    dq = -x[..., :n].transpose(0, 2, 1)                                # (K, P, 6)
+    tau0 = x[..., n]                                                   # (K, 6)
+    g = (np.einsum("kjab,kb->kja", J.imag[:m].reshape(k, n, 6, 6), tau0) + dFds.imag[:m].reshape(k, n, 6)) / STEP
+    if screws:   # along dq: the step rows' derivatives of J tau0 + dF/ds, per unknown (K, 6, 6)
+        along = (np.einsum("kdab,kb->kda", J.imag[m:].reshape(k, 6, 6, 6), tau0) + dFds.imag[m:].reshape(k, 6, 6)) / STEP
+        g = g + np.einsum("kjd,kda->kja", dq, along)
+    else:
+        g, tau0, Jq = g[:1], tau0[:1], Jq[:1]
+    dtau = np.linalg.solve(Jq, -g.transpose(0, 2, 1)).transpose(0, 2, 1)
+    dq, Rr, tr = dq.reshape(-1, 6), Rr[:m], tr[:m]
     Rc = Rr + 1j * STEP * np.cross(dq[:, None, :3], Rr.transpose(0, 2, 1)).transpose(0, 2, 1)
     tc = tr + 1j * STEP * dq[:, 3:]
-    _, Jc, dFc = mech.evaluate(Rc, tc, s, lane)
-    g = (np.einsum("mij,mj->mi", Jc.imag, tau0) + dFc.imag) / STEP
-    dtau = np.linalg.solve(Jq, -columns(g)).transpose(0, 2, 1).reshape(-1, 6)
-    return Rc.reshape(k, n, 3, 3), tc.reshape(k, n, 3), (tau0 + 1j * STEP * dtau).reshape(k, n, 6)
+    return Rc.reshape(k, n, 3, 3), tc.reshape(k, n, 3), tau0[:, None] + 1j * STEP * dtau
 
 
 def _split(chars, k, n):
@@ -262,7 +284,7 @@ class TravelMotion:
             s.append(own * zj)
         self.K = K = len(x)
         pose = np.searchsorted(wanted, x)
-        motion = complex_motion(moved, hold, "travel", np.array(s), R[pose], t[pose])
+        motion = complex_motion(design, moved, hold, "travel", np.array(s), R[pose], t[pose])
         # row j * K + i: parameter j at pose i (mechanism_points takes the rows design by design)
         self.Rc, self.tc, self.tau = (m.swapaxes(0, 1).reshape(n * K, *m.shape[2:]) for m in motion)
         self.points, self.axis, self.wheels = mechanism_points(moved, [K] * n, self.Rc, self.tc, np.zeros(n * K))
@@ -321,7 +343,7 @@ def steering_derivatives(design, names, mode="ground", moved=None):
     racks = np.array([0.0, -s.rack_travel_mm, s.rack_travel_mm]) if s.rack_travel_mm > 0 else np.zeros(1)
     R, t = _poses([design], hold, "rack", [racks], "rack travel")
     moved = moved or complex_step_designs(design, names)
-    Rc, _, tau = complex_motion(moved, hold, "rack", np.repeat(racks[:, None], n, 1), R, t)
+    Rc, _, tau = complex_motion(design, moved, hold, "rack", np.repeat(racks[:, None], n, 1), R, t, screws=False)
     wheels = ch.Wheels.of(moved, [1] * n)                        # row j: parameter j
     gain = degrees(ch.heading_rate(wheels.spin0, tau[0, :, :3]))
     out = {"rack_gain_deg_per_mm": gain}
