@@ -33,7 +33,12 @@ and degrees, complex-preserving dtypes in the mechanisms' evaluate); tests check
 bundled example design against central differences of full runs.
 
 Cost: one continuation of the design to the travels (gains and roll) and one to the rack
-ends, then two vectorised evaluations of all (pose x parameter) rows - no perturbed runs.
+ends; then one vectorised evaluation of the equations per motion (every (pose x
+parameter) row, and six rows per pose of the design stepped along each pose unknown for
+the screw's derivative), one factorisation of J_q per pose, and the characteristics of
+the design wheel's rows - in roll the other wheel is the design wheel's mirror image at
+the opposite roll angle, and the design wheel at roll 0 its pose at travel 0. No
+perturbed runs.
 """
 from dataclasses import dataclass, fields, replace
 
@@ -224,24 +229,24 @@ def complex_motion(design, moved, hold, swept, s, R, t, screws=True):
 
 def _split(chars, k, n):
     """(values (k,), slopes (k, n)) of complex rows ordered lane = i * n + j."""
-    return ({key: v.real.reshape(k, n)[:, 0] for key, v in chars.items()},
-            {key: v.imag.reshape(k, n) / STEP for key, v in chars.items()})
+    rows = np.array(list(chars.values()), complex).reshape(len(chars), k, n)
+    values, slopes = rows[:, :, 0].real, rows.imag / STEP
+    return dict(zip(chars, values)), dict(zip(chars, slopes))
 
 
 _MIRROR = np.array([1.0, -1.0, 1.0])
 _SCREW_MIRROR = np.array([-1.0, 1.0, -1.0, 1.0, -1.0, 1.0])   # (w, t) of a screw, mirrored in y = 0
 
 
-def _wheel_rows(wheels, rows, mirror=None):
-    """characteristics.Wheels of the given rows of ``wheels``; those where ``mirror`` (bool
-    per row) is True are the mirror image in y = 0 (the wheel of the mirrored design)."""
+def _wheel_rows(wheels, rows, mirror=slice(0)):
+    """characteristics.Wheels of the given rows of ``wheels``; the rows ``mirror`` (a slice
+    of them) are the mirror image in y = 0 (the wheel of the mirrored design)."""
     out = {f.name: getattr(wheels, f.name) for f in fields(wheels)}
     out = {k: v[rows] if isinstance(v, np.ndarray) else v for k, v in out.items()}
     out["carriers"] = {k: v[rows] for k, v in wheels.carriers.items()}
-    if mirror is not None:
-        out["side"] = np.where(mirror, -out["side"], out["side"])
-        for k in ("wc0", "spin0", "contact0"):
-            out[k] = np.where(mirror[:, None], out[k] * _MIRROR, out[k])
+    out["side"][mirror] *= -1
+    for k in ("wc0", "spin0", "contact0"):
+        out[k][mirror] *= _MIRROR
     return ch.Wheels(**out)
 
 
@@ -273,7 +278,7 @@ class TravelMotion:
         # (it is the left wheel, travelling -(T/2) tan(phi), when it is a left wheel)
         own = -design.side
         x, s = list(self.travels), [np.full(n, v, complex) for v in self.travels]
-        moved_z = np.array([roll_travel(d, angles) for d in moved]).T      # (angles, P), complex: T/2 moves
+        moved_z = np.array([roll_travel(d, angles) for d in moved]).T if roll else ()   # (angles, P), complex: T/2 moves
         self.roll_poses = []
         for phi, zi, zj in zip(angles, z, moved_z):
             if phi == 0 and 0.0 in x:
@@ -306,14 +311,14 @@ class TravelMotion:
         """(values {key: float}, slopes {key: (P,)}) of the roll coefficients (ROLL_GAINS)."""
         k, n = len(ROLL_ANGLES_DEG), self.n
         own, other = self._rows(self.roll_poses), self._rows(self.roll_poses[::-1])   # other at phi: own at -phi
-        left, right = (own, other) if self.side > 0 else (other, own)
-        rows = np.concatenate((left, right))
-        mirror = np.repeat([self.side < 0, self.side > 0], k * n)
-        flip = np.where(mirror[:, None], _MIRROR, 1.0)
-        core = {c: v[rows] * flip for c, v in self.points.items()}
-        tau = self.tau[rows] * np.where(mirror[:, None], _SCREW_MIRROR, 1.0)
-        chars = axle_characteristics(_wheel_rows(self.wheels, rows, mirror), core, self.axis[rows] * flip,
-                                     self.tc[rows] * flip, tau, k * n)
+        rows = np.concatenate((own, other) if self.side > 0 else (other, own))            # left, then right
+        mirror = slice(k * n, None) if self.side > 0 else slice(0, k * n)                 # the other wheel's
+        core = {c: v[rows] for c, v in self.points.items()}
+        axis, t, tau = self.axis[rows], self.tc[rows], self.tau[rows]
+        for x in (*core.values(), axis, t):
+            x[mirror] *= _MIRROR
+        tau[mirror] *= _SCREW_MIRROR
+        chars = axle_characteristics(_wheel_rows(self.wheels, rows, mirror), core, axis, t, tau, k * n)
         values, slopes = _split(chars, k, n)
         ok, at = [True] * k, [ROLL_ANGLES_DEG.index(x) for x in (-ROLL_GAIN_DEG, 0.0, ROLL_GAIN_DEG)]
         return ({key: float(v) for key, v in roll_coefficients(values, ok, *at).items()},
@@ -355,13 +360,15 @@ def steering_derivatives(design, names, mode="ground", moved=None):
         steer = degrees(ch.heading(side, axis) - ch.heading(side, spin0))
         at = dict(zip(racks[1:], steer.reshape(2, n)))            # the design wheel at -T, +T
         track, base = 2 * design.side * wheels.contact0[:, 1], wheels.wheelbase
-        for turn, end in lock_ends(s.rack_travel_mm, gain[0].real).items():
-            own, mirror = at[end], -at[-end]                          # the other wheel: the mirror at -rack
-            inner, outer = ch.inner_outer(*((own, mirror) if design.side > 0 else (mirror, own)))
-            radius = turning_radius_mm(inner, outer, base)
-            out.update({f"{turn}_lock_inner_deg": inner, f"{turn}_lock_outer_deg": outer,
-                        f"{turn}_lock_radius_mm": radius,
-                        f"{turn}_lock_kerb_diameter_mm": kerb_diameter_mm(radius, base, track, wheels.tyre_width)})
+        turns = lock_ends(s.rack_travel_mm, gain[0].real)          # both turns at once: rows (turn, parameter)
+        own = np.array([at[end] for end in turns.values()])
+        mirror = -np.array([at[-end] for end in turns.values()])  # the other wheel: the mirror at -rack
+        inner, outer = ch.inner_outer(*((own, mirror) if design.side > 0 else (mirror, own)))
+        radius = turning_radius_mm(inner, outer, base)
+        kerb = kerb_diameter_mm(radius, base, track, wheels.tyre_width)
+        for i, turn in enumerate(turns):
+            out.update({f"{turn}_lock_inner_deg": inner[i], f"{turn}_lock_outer_deg": outer[i],
+                        f"{turn}_lock_radius_mm": radius[i], f"{turn}_lock_kerb_diameter_mm": kerb[i]})
     return {k: float(v[0].real) for k, v in out.items()}, {k: v.imag / STEP for k, v in out.items()}
 
 

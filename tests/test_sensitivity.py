@@ -369,3 +369,39 @@ def test_parameter_jacobian_by_complex_step_is_exact():
         sens.STEP = 1e-30
     for key, col in res.items():
         assert np.abs(again[key] - col).max() <= 1e-12 * max(np.abs(col).max(), 1e-300), key
+
+
+@pytest.mark.parametrize("name", ["asymmetric_iso_right", "front_double_wishbone"])
+def test_complex_motion_keeps_the_constraints_and_is_the_screw_there(name):
+    """complex_motion's first-order motion (one evaluation of the equations per motion):
+    the complex poses satisfy the constraints to first order (Im F / h = J_q dq + J_p
+    + dF/ds ds/dp = 0, against the size of J_p) for travels and roll travels whose value
+    moves with the track, and the screw it gives (its derivative from rows stepped along
+    the pose unknowns) is the instant screw solved afresh at those complex poses; the same
+    for the rack, whose design pose (rack 0) does not move."""
+    design = DESIGNS[name]
+    names = coordinates(design)
+    moved = sens.complex_step_designs(design, names)
+    own = -design.side * sens.roll_travel(design, 1.0)
+    travels = np.array([-10.0, 0.0, 10.0, own])
+    hold = travel_hold([design])
+    sol = solve_poses([design], hold, "travel", [travels])
+    s = np.array([np.full(len(names), x, complex) for x in travels])
+    s[3] = [-design.side * sens.roll_travel(d, 1.0) for d in moved]       # complex: the track moves
+    cases = [("travel", hold, s, sol.R, sol.t, True)]
+    if design.steered:
+        racks = np.array([0.0, 30.0])
+        rack = solve_poses([design], "ground", "rack", [racks])
+        cases.append(("rack", "ground", np.repeat(racks[:, None], len(names), 1), rack.R, rack.t, False))
+    for swept, held, s, R, t, screws in cases:
+        Rc, tc, tau = sens.complex_motion(design, moved, held, swept, s, R, t, screws)
+        k, n = s.shape
+        mech = design.mechanism.Mechanism(moved, held, swept)
+        lanes = np.tile(np.arange(n), k)
+        F, _, _ = mech.evaluate(np.repeat(R, n, 0), np.repeat(t, n, 0), s.ravel(), lanes)
+        scale = np.abs(F.imag).max()
+        Fc, Jc, dFc = mech.evaluate(Rc.reshape(-1, 3, 3), tc.reshape(-1, 3), s.ravel(), lanes)
+        assert scale > 0 and np.abs(Fc.imag).max() <= 1e-9 * scale
+        fresh = np.linalg.solve(Jc, -dFc[..., None])[..., 0].reshape(k, n, 6)[:len(tau)]
+        assert np.abs(tau.real - fresh.real).max() <= 1e-12 * np.abs(fresh.real).max()
+        assert np.abs(tau.imag - fresh.imag).max() <= 1e-9 * np.abs(fresh.imag).max(), swept
