@@ -73,11 +73,14 @@ class RollResult(Outcome):
         return out
 
 
-def roll_travel(design, roll_deg):
+def roll_travel(design, roll_deg, contact_y=None):
     """The right wheel's travel relative to the body (mm, + bump) at roll angles ``roll_deg``
     (deg): (T/2) tan(phi), T/2 the design contact centre's distance from the centre
-    plane; the left wheel travels minus that. Complex-step safe (T moves with the design)."""
-    return design.side * design.points_iso["hp21"][1] * np.tan(np.radians(roll_deg))
+    plane; the left wheel travels minus that. Complex-step safe (T moves with the design).
+    contact_y: the contact centre's y (ISO, mm) instead of the design's, e.g. an array of
+    those of designs on the same side (broadcast against roll_deg)."""
+    y = design.points_iso["hp21"][1] if contact_y is None else contact_y
+    return design.side * y * np.tan(np.radians(roll_deg))
 
 
 def axle(design):

@@ -53,7 +53,7 @@ from .results import (ANTI_KEYS, CHARACTERISTICS, GAIN_KEYS, GAIN_UNITS, REAR_AX
                       ROLL_GAIN_DEG, ROLL_GAINS, SPRING_KEYS, STEERING_SUMMARY, VERTICAL_KEYS, _json_all,
                       json_scalars, vertical_keys)
 from .roll import axle_characteristics, roll_coefficients, roll_travel
-from .rotation import degrees
+from .rotation import cross, degrees
 from .steering_package import kerb_diameter_mm, lock_ends, steering_ratio, turning_radius_mm
 from .sweeps import STEER_MODES, check_steered, mechanism_points, solve_poses, travel_hold
 
@@ -203,7 +203,7 @@ def complex_motion(design, moved, hold, swept, s, R, t, screws=True):
     if screws:   # + rows of the design at each pose stepped along w_x, w_y, w_z, t_x, t_y, t_z
         steps = 1j * STEP * np.tile(np.eye(6), (k, 1))
         R6 = np.repeat(R, 6, 0)
-        Rr = np.concatenate((Rr, R6 + np.cross(steps[:, None, :3], R6.transpose(0, 2, 1)).transpose(0, 2, 1)))
+        Rr = np.concatenate((Rr, R6 + cross(steps[:, None, :3], R6.transpose(0, 2, 1)).transpose(0, 2, 1)))
         tr = np.concatenate((tr, np.repeat(t, 6, 0) + steps[:, 3:]))
         s = np.concatenate((s, np.repeat(s.real[::n], 6)))
         lane, designs = np.concatenate((lane, np.full(6 * k, n))), moved + [design]
@@ -222,7 +222,7 @@ def complex_motion(design, moved, hold, swept, s, R, t, screws=True):
         g, tau0, Jq = g[:1], tau0[:1], Jq[:1]
     dtau = np.linalg.solve(Jq, -g.transpose(0, 2, 1)).transpose(0, 2, 1)
     dq, Rr, tr = dq.reshape(-1, 6), Rr[:m], tr[:m]
-    Rc = Rr + 1j * STEP * np.cross(dq[:, None, :3], Rr.transpose(0, 2, 1)).transpose(0, 2, 1)
+    Rc = Rr + 1j * STEP * cross(dq[:, None, :3], Rr.transpose(0, 2, 1)).transpose(0, 2, 1)
     tc = tr + 1j * STEP * dq[:, 3:]
     return Rc.reshape(k, n, 3, 3), tc.reshape(k, n, 3), tau0[:, None] + 1j * STEP * dtau
 
@@ -278,7 +278,8 @@ class TravelMotion:
         # (it is the left wheel, travelling -(T/2) tan(phi), when it is a left wheel)
         own = -design.side
         x, s = list(self.travels), [np.full(n, v, complex) for v in self.travels]
-        moved_z = np.array([roll_travel(d, angles) for d in moved]).T if roll else ()   # (angles, P), complex: T/2 moves
+        contact_y = np.array([d.points_iso["hp21"][1] for d in moved])
+        moved_z = roll_travel(design, angles[:, None], contact_y)          # (angles, P), complex: T/2 moves
         self.roll_poses = []
         for phi, zi, zj in zip(angles, z, moved_z):
             if phi == 0 and 0.0 in x:
