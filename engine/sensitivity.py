@@ -197,11 +197,11 @@ def complex_motion(design, moved, hold, swept, s, R, t, screws=True):
     """
     k, n = s.shape
     m = k * n
-    lane, s = np.tile(np.arange(n), k), s.ravel()
+    lane, s = np.arange(m) % n, s.ravel()
     Rr, tr = np.repeat(R, n, 0), np.repeat(t, n, 0)
     designs = moved
     if screws:   # + rows of the design at each pose stepped along w_x, w_y, w_z, t_x, t_y, t_z
-        steps = 1j * STEP * np.tile(np.eye(6), (k, 1))
+        steps = 1j * STEP * np.eye(6)[np.arange(6 * k) % 6]
         R6 = np.repeat(R, 6, 0)
         Rr = np.concatenate((Rr, R6 + cross(steps[:, None, :3], R6.transpose(0, 2, 1)).transpose(0, 2, 1)))
         tr = np.concatenate((tr, np.repeat(t, 6, 0) + steps[:, 3:]))
@@ -227,9 +227,11 @@ def complex_motion(design, moved, hold, swept, s, R, t, screws=True):
     return Rc.reshape(k, n, 3, 3), tc.reshape(k, n, 3), tau0[:, None] + 1j * STEP * dtau
 
 
-def _split(chars, k, n):
-    """(values (k,), slopes (k, n)) of complex rows ordered lane = i * n + j."""
-    rows = np.array(list(chars.values()), complex).reshape(len(chars), k, n)
+def _split(chars, k, n, poses=None):
+    """(values (k,), slopes (k, n)) of complex rows ordered lane = i * n + j (pose i,
+    parameter j); poses: the k poses wanted of rows ordered j * K + i instead."""
+    rows = np.array(list(chars.values()), complex)
+    rows = rows.reshape(len(chars), k, n) if poses is None else rows.reshape(len(chars), n, -1)[:, :, poses].transpose(0, 2, 1)
     values, slopes = rows[:, :, 0].real, rows.imag / STEP
     return dict(zip(chars, values)), dict(zip(chars, slopes))
 
@@ -301,12 +303,9 @@ class TravelMotion:
 
     def vertical(self):
         """(values {key: (k,)}, slopes {key: (k, P)}) of the vertical characteristics."""
-        k, n = len(self.travels), self.n
-        rows = self._rows(np.arange(k))
-        points = {c: v[rows] for c, v in self.points.items()}
-        chars = ch.vertical_characteristics(_wheel_rows(self.wheels, rows), points, self.axis[rows],
-                                            self.tc[rows], self.tau[rows])
-        return _split(chars, k, n)
+        k = len(self.travels)   # every row (the roll poses' too, cheaper than picking the travels')
+        chars = ch.vertical_characteristics(self.wheels, self.points, self.axis, self.tc, self.tau)
+        return _split(chars, k, self.n, np.arange(k))
 
     def roll(self):
         """(values {key: float}, slopes {key: (P,)}) of the roll coefficients (ROLL_GAINS)."""
@@ -356,7 +355,7 @@ def steering_derivatives(design, names, mode="ground", moved=None):
     if s.rack_travel_per_rev_mm is not None:
         out["steering_ratio"] = steering_ratio(gain, s.rack_travel_per_rev_mm)
     if len(racks) > 1 and gain[0].real != 0:
-        spin0, side = np.tile(wheels.spin0, (2, 1)), np.tile(wheels.side, 2)
+        spin0, side = np.concatenate((wheels.spin0,) * 2), np.concatenate((wheels.side,) * 2)
         axis = np.einsum("nij,nj->ni", Rc[1:].reshape(-1, 3, 3), spin0)
         steer = degrees(ch.heading(side, axis) - ch.heading(side, spin0))
         at = dict(zip(racks[1:], steer.reshape(2, n)))            # the design wheel at -T, +T
