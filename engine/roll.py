@@ -93,17 +93,18 @@ def axle_characteristics(wheels, core, axis, t, tau, m):
     c = core["hp21"]
     v = ch.point_velocity(t, tau, c)
     out = ch.axle_roll_centre(c[:m], v[:m], c[m:], v[m:])
-    pose = ch.pose_characteristics(wheels, core, axis)
+    camber, toe = ch.wheel_angles(wheels.side, axis)      # (the kingpin is not needed here)
     normal = ch.ground_normal(c[:m], c[m:])
     to_ground = ch.camber_to_ground(axis, np.concatenate([normal, normal]))
     steer = degrees(ch.heading(wheels.side, axis) - ch.heading(wheels.side, wheels.spin0))
     wc = core["hp9"]
+    wc_x = wc[:, 0] - wheels.wc0[:, 0]
     for i, side in enumerate(SIDES):
         rows = slice(i * m, (i + 1) * m)
-        out[f"camber_{side}_deg"] = pose["camber_deg"][rows]
+        out[f"camber_{side}_deg"] = camber[rows]
         out[f"camber_ground_{side}_deg"] = to_ground[rows]
-        out[f"toe_{side}_deg"] = pose["toe_deg"][rows]
-        out[f"wc_x_{side}_mm"] = pose["wc_x_mm"][rows]
+        out[f"toe_{side}_deg"] = toe[rows]
+        out[f"wc_x_{side}_mm"] = wc_x[rows]
     out["steer_mean_deg"] = (steer[:m] + steer[m:]) / 2
     out["track_mm"] = wc[:m, 1] - wc[m:, 1]
     out["track_ground_mm"] = c[:m, 1] - c[m:, 1]
