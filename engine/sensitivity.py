@@ -297,6 +297,10 @@ class TravelMotion:
         self.Rc, self.tc, self.tau = (m.swapaxes(0, 1).reshape(n * K, *m.shape[2:]) for m in motion)
         self.points, self.axis, self.wheels = mechanism_points(moved, [K] * n, self.Rc, self.tc, np.zeros(n * K))
 
+    def parameter_wheels(self):
+        """characteristics.Wheels of the complex-step designs, row j: parameter j's."""
+        return _wheel_rows(self.wheels, np.arange(self.n) * self.K)
+
     def _rows(self, poses):
         """Row indices of the given poses, pose after pose (row i * P + j of pose i, parameter j)."""
         return (np.asarray(poses, int)[:, None] + self.K * np.arange(self.n)).ravel()
@@ -335,13 +339,13 @@ def derivatives(design, names, travels):
     return TravelMotion(design, names, travels).vertical()
 
 
-def steering_derivatives(design, names, mode="ground", moved=None):
+def steering_derivatives(design, names, mode="ground", moved=None, wheels=None):
     """The steering package at design and its derivatives: (values {key: float}, slopes
     {key: (P,)}) of the rack gain at centre, the steering ratio (with the setting
     rack_travel_per_rev_mm) and, when rack_travel_mm > 0, each lock's inner and outer
     steer angle, turning-circle radius and kerb-to-kerb diameter (STEERING_SUMMARY keys),
     as engine.steering(design, mode) gives them. moved: the complex-step designs of names,
-    if already built."""
+    and wheels their characteristics.Wheels (TravelMotion.parameter_wheels), if already built."""
     check_steered(design)  # a toe link has no steering table
     s = design.settings
     hold, n = STEER_MODES[mode], len(names)
@@ -349,7 +353,8 @@ def steering_derivatives(design, names, mode="ground", moved=None):
     R, t = _poses([design], hold, "rack", [racks], "rack travel")
     moved = moved or complex_step_designs(design, names)
     Rc, _, tau = complex_motion(design, moved, hold, "rack", np.repeat(racks[:, None], n, 1), R, t, screws=False)
-    wheels = ch.Wheels.of(moved, [1] * n)                        # row j: parameter j
+    if wheels is None:
+        wheels = ch.Wheels.of(moved, [1] * n)                    # row j: parameter j
     gain = degrees(ch.heading_rate(wheels.spin0, tau[0, :, :3]))
     out = {"rack_gain_deg_per_mm": gain}
     if s.rack_travel_per_rev_mm is not None:
@@ -571,7 +576,7 @@ def sensitivity(design, steer_mode="ground"):
         raise DesignError(f"steering mode {steer_mode!r} is not one of {', '.join(STEER_MODES)}")
     names = coordinates(design)
     moved = complex_step_designs(design, names)
-    missing = []
+    missing, wheels = [], None
     try:
         try:
             motion = TravelMotion(design, names, GAIN_TRAVELS_MM, roll=True, moved=moved)
@@ -579,6 +584,7 @@ def sensitivity(design, steer_mode="ground"):
             motion = TravelMotion(design, names, GAIN_TRAVELS_MM, moved=moved)
             missing.append(f"no roll table: {exc}")
         values, tables = design_and_gains(design, motion)
+        wheels = motion.parameter_wheels()
         if not missing:
             values["roll"], tables["roll"] = motion.roll()
     except DesignError as exc:              # +-10 mm out of reach: the design values alone
@@ -588,7 +594,7 @@ def sensitivity(design, steer_mode="ground"):
         missing = [f"no gains and no roll table: {exc}"]
     try:
         if design.steered:  # a toe-link axle has no steering table, and that is no failure
-            values["steering"], tables["steering"] = steering_derivatives(design, names, steer_mode, moved)
+            values["steering"], tables["steering"] = steering_derivatives(design, names, steer_mode, moved, wheels)
     except DesignError as exc:
         missing.append(f"no steering table: {exc}")
     values = {of: json_scalars(values.get(of, {})) for of in TABLES}
