@@ -138,6 +138,32 @@ def test_figure_stays_whole_when_the_run_sheet_is_deleted(tool):
     assert kept.summaries[run]["camber_deg@gain"] == pytest.approx(-14.5, abs=1.5)   # from the copy
 
 
+def changes_line(path, sheet):
+    return next(v for row in openpyxl.load_workbook(path)[sheet].iter_rows(values_only=True) for v in row
+                if isinstance(v, str) and v.startswith("Changes since "))
+
+
+def test_changes_are_counted_from_the_figures_last_run(tool):
+    """A run's "Changes since" compares with the last run in its figure's run list; a run
+    sheet taken out of that list is not "the previous run"."""
+    clock = iter(datetime(2026, 12, 14, 13, 5, s) for s in range(3))
+    first = commands.vertical_command(tool, "A", clock=lambda: next(clock)).name
+    wb = openpyxl.load_workbook(tool)
+    wb[INPUT]["B10"].value = 30    # steps
+    wb.save(tool)
+    second = commands.vertical_command(tool, "B", clock=lambda: next(clock)).name
+    assert changes_line(tool, second).startswith(f"Changes since {first}: steps 50 -> 30")
+    wb = openpyxl.load_workbook(tool)
+    figure = wb["Vertical figure"]
+    row = next(r for r in range(1, 30) if figure.cell(row=r, column=1).value == second)
+    for col in range(1, 5):
+        figure.cell(row=row, column=col).value = None     # the engineer took B off the list
+    wb.save(tool)
+    third = commands.vertical_command(tool, "C", clock=lambda: next(clock)).name
+    # C has B's Input (steps 30): against A, not against B (which would say nothing changed)
+    assert changes_line(tool, third).startswith(f"Changes since {first}: steps 50 -> 30")
+
+
 def test_runs_finishing_in_the_same_second_get_unique_names(tool):
     clock = lambda: datetime(2026, 12, 14, 13, 5, 1)  # noqa: E731
     names = [commands.vertical_command(tool, clock=clock).name for _ in range(2)]
