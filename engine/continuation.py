@@ -5,9 +5,9 @@ position, s = 0 - and has targets (values of s, monotone away from the start). O
 ``mech.n``, ``mech.evaluate`` and ``mech.residual_mm`` of the mechanism are used, so any
 suspension type is solved the same way, vectorised over all lanes of all designs.
 
-1. Direct: every target of every lane gets the second-order predictor from the start's
-   exact tangent (J tau = -dF/ds) and curvature (a central difference of F along the
-   tangent) and Newton with the analytic Jacobian, all targets in one vectorised pass
+1. Direct: every target of every lane gets the third-order predictor from the start's
+   exact tangent (J tau = -dF/ds) and its second and third derivatives (central
+   differences of F and J along the tangent, one evaluation) and Newton with the analytic Jacobian, all targets in one vectorised pass
    of a few iterations (then the tangents at the solved poses, one more pass). A lane
    is accepted only if every target
    converged within DIRECT_ITERATIONS (and max_iterations), its corrector stayed small
@@ -38,7 +38,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .rotation import expmap, log_left_jacobian_inv, logmap
+from .rotation import cross, expmap, log_left_jacobian_inv, logmap
 
 NODE_EVERY = 10             # targets per walked node
 DIRECT_ITERATIONS = 8       # Newton iterations the direct stage allows a target
@@ -46,7 +46,7 @@ DIRECT_BRANCH = 1.0         # direct stage: corrector at most this times the pre
 DIRECT_GROWTH = 4.0         # direct stage: tangent at most this many times the start's
 DIRECT_CONTINUITY = 0.25    # direct stage: trapezoid-rule error / predicted motion
 CURVATURE_DS = 1.0          # central-difference step (mm of s) for the start's curvature
-CURVATURE_FROM_DS = 5.0     # targets this far from their start get the second-order term
+CURVATURE_FROM_DS = 5.0     # targets this far from their start get the higher-order terms
 _ROT_SCALE_MM = 1000.0      # mm per rad when comparing rotation and translation sizes
 _MIN_STEP_FRACTION = 2.0 ** -14
 WALK_ATTEMPTS, WALK_ATTEMPTS_PER_TARGET = 200, 40   # a walk's step budget (then it stops)
@@ -283,20 +283,32 @@ def _stack(targets):
 
 
 def _start_curvature(mech, R0, t0, s0, tau0, J0):
-    """d2(w, t)/ds2 (n, 6) at the start poses, for the predictor xi = ds tau + ds^2 kappa / 2.
+    """The second and third derivatives kappa, lam (n, 6) of (w, t) along s at the start
+    poses, for the predictor xi = ds tau + ds^2 kappa / 2 + ds^3 lam / 6 (exponential
+    coordinates about the start).
 
-    Along the first-order curve c(s) = (exp(ds w') R0, t0 + ds t'), F(c(s), s) is zero to
-    first order; its second derivative g, by a central difference over +-CURVATURE_DS
-    (one evaluation of 2n rows), gives J kappa = -g with J at the start.
+    One evaluation at s0 +- h (h = CURVATURE_DS, 2n rows) on the first-order curve
+    c(ds) = (exp(ds w') R0, t0 + ds t'), where F is zero to first order, gives F+-, J+-.
+    Even part: F+ + F- = g h^2, and J kappa = -g (J at the start). Odd part: the third
+    derivative g3 of F along the second-order curve exp(X) c(ds), X = (h^2 kappa_w / 2 -
+    h^3 (kappa_w x w') / 4, h^2 kappa_t / 2) (the Baker-Campbell-Hausdorff term of putting
+    the added rotation left of c): g3 h^3 / 3 = F+ - F- + (J+ - J-) X2 + (J+ + J-) X3 to
+    O(h^5), X2 / X3 the h^2 / h^3 parts of X; then J lam = -g3.
     """
     n = len(s0)
-    ds = np.repeat([CURVATURE_DS, -CURVATURE_DS], n)
+    h = CURVATURE_DS
+    ds = np.repeat([h, -h], n)
     xi = ds[:, None] * np.concatenate((tau0, tau0))
     lanes = np.tile(np.arange(n), 2)
-    F, _, _ = mech.evaluate(expmap(xi[:, :3]) @ np.concatenate((R0, R0)), np.concatenate((t0, t0)) + xi[:, 3:],
+    F, J, _ = mech.evaluate(expmap(xi[:, :3]) @ np.concatenate((R0, R0)), np.concatenate((t0, t0)) + xi[:, 3:],
                             np.concatenate((s0, s0)) + ds, lanes)
-    g = (F[:n] + F[n:]) / CURVATURE_DS ** 2
-    return np.linalg.solve(J0, -g[..., None])[..., 0]
+    kappa = np.linalg.solve(J0, (F[:n] + F[n:])[..., None] * (-1.0 / h ** 2))[..., 0]
+    x3 = np.zeros_like(kappa)
+    x3[:, :3] = (-0.25 * h ** 3) * cross(kappa[:, :3], tau0[:, :3])
+    odd = (F[:n] - F[n:]) + np.einsum("nij,nj->ni", J[:n] - J[n:], (0.5 * h * h) * kappa) \
+        + np.einsum("nij,nj->ni", J[:n] + J[n:], x3)
+    lam = np.linalg.solve(J0, odd[..., None] * (-3.0 / h ** 3))[..., 0]
+    return kappa, lam
 
 
 def _direct(mech, targets, tol, max_it, R0, t0, s0, tau0, J0, exact_tangents=True):
@@ -312,8 +324,8 @@ def _direct(mech, targets, tol, max_it, R0, t0, s0, tau0, J0, exact_tangents=Tru
     if s.size and np.abs(ds).max() > CURVATURE_FROM_DS:
         if J0 is None:
             _, J0, _ = mech.evaluate(R0, t0, s0)
-        kappa = _start_curvature(mech, R0, t0, s0, tau0, J0)
-        xi += (0.5 * ds * ds)[:, None] * kappa[lane_of]
+        kappa, lam = _start_curvature(mech, R0, t0, s0, tau0, J0)
+        xi += (0.5 * ds * ds)[:, None] * kappa[lane_of] + (ds ** 3 / 6.0)[:, None] * lam[lane_of]
     R = expmap(xi[:, :3]) @ R0[lane_of]
     t = t0[lane_of] + xi[:, 3:]
     # the accepting pass's tangent is at the pre-polish pose: exact ones come from a pass
