@@ -45,6 +45,7 @@ DIRECT_ITERATIONS = 8       # Newton iterations the direct stage allows a target
 DIRECT_BRANCH = 1.0         # direct stage: corrector at most this times the predicted motion
 DIRECT_GROWTH = 4.0         # direct stage: tangent at most this many times the start's
 DIRECT_CONTINUITY = 0.25    # direct stage: trapezoid-rule error / predicted motion
+SETTLE = 1e-3               # direct stage: a settled row's residual, estimated and checked, / tolerance
 CURVATURE_DS = 1.0          # central-difference step (mm of s) for the start's curvature
 CURVATURE_FROM_DS = 5.0     # targets this far from their start get the higher-order terms
 _ROT_SCALE_MM = 1000.0      # mm per rad when comparing rotation and translation sizes
@@ -111,17 +112,23 @@ def correct(mech, R, t, s, lanes, tol, max_it, with_tangent=True):
     return _newton(mech, R, t, s, lanes, tol, max_it, with_tangent)[:3]
 
 
-def _newton(mech, R, t, s, lanes, tol, max_it, with_tangent=True):
-    """correct(), also returning the residual (Newton form, mm) at the accepting pose."""
+def _newton(mech, R, t, s, lanes, tol, max_it, with_tangent=True, settle=None):
+    """correct(), also returning which rows were settled (all False without ``settle``).
+
+    settle (per row, mm; only with with_tangent=False): a row whose residual r fell
+    from r' at the previous iteration so that the quadratic-convergence estimate of the
+    next one, r^3 / r'^2, is <= settle, is counted as converged after this step without
+    evaluating the new pose; the caller must check that pose's residual (_polished).
+    """
     m = R.shape[0]
     ok = np.zeros(m, bool)
+    settled = np.zeros(m, bool)
     tau = np.zeros((m, 6))
     corr = np.zeros(m)
-    accepted = np.full(m, np.inf)
     # the rows still iterating: all of them (the caller's arrays, no gathers), then compact
     # copies of those left (index: their rows)
     index, Rw, tw, sw, lw, tw_tol, left = np.arange(m), R, t, s, lanes, tol, max_it
-    limit = None
+    limit = prev = None
     for it in range(int(max_it.max(initial=0))):
         F, J, dFds = mech.evaluate(Rw, tw, sw, lw)
         res = np.abs(F).max(1)
@@ -139,6 +146,12 @@ def _newton(mech, R, t, s, lanes, tol, max_it, with_tangent=True):
         step = sol[..., 0]
         good = np.isfinite(step).all(1) & (res <= limit)
         done = good & (res <= tw_tol)
+        more = it + 1 < left
+        if prev is not None:   # settled: the next residual, estimated, within the bound
+            settling = good & ~done & more & (res < prev) & (res ** 3 <= sw_settle * prev ** 2)
+            if settling.any():
+                settled[index[settling]] = True
+                done |= settling
         rows = index
         if not good.all():
             rows, Rw, tw, step = index[good], Rw[good], tw[good], step[good]
@@ -149,17 +162,18 @@ def _newton(mech, R, t, s, lanes, tol, max_it, with_tangent=True):
         if done.any():
             finished = index[done]
             ok[finished] = True
-            accepted[finished] = res[done]
             if with_tangent:
                 tau[finished] = -sol[done, :, 1]
-        go = ~done[good] & (it + 1 < left[good])
+        go = ~done[good] & more[good]
         if not go.any():
             break
         keep = good.copy()
         keep[good] = go
         index, Rw, tw = index[keep], Rw[go], tw[go]
         sw, lw, tw_tol, left, limit = sw[keep], lw[keep], tw_tol[keep], left[keep], limit[keep]
-    return ok, tau, corr, accepted
+        if settle is not None:
+            prev, sw_settle = res[keep], (settle[index] if prev is None else sw_settle[keep])
+    return ok, tau, corr, settled
 
 
 def _walk(mech, lanes, targets, tol, max_it, deadline, R, t, s, tau):
@@ -282,14 +296,14 @@ def _stack(targets):
     return np.repeat(np.arange(len(targets)), count), s
 
 
-def _start_curvature(mech, R0, t0, s0, tau0, J0):
+def _start_curvature(mech, R0, t0, s0, tau0, J0_inv):
     """The second and third derivatives kappa, lam (n, 6) of (w, t) along s at the start
     poses, for the predictor xi = ds tau + ds^2 kappa / 2 + ds^3 lam / 6 (exponential
     coordinates about the start).
 
     One evaluation at s0 +- h (h = CURVATURE_DS, 2n rows) on the first-order curve
     c(ds) = (exp(ds w') R0, t0 + ds t'), where F is zero to first order, gives F+-, J+-.
-    Even part: F+ + F- = g h^2, and J kappa = -g (J at the start). Odd part: the third
+    Even part: F+ + F- = g h^2, and J kappa = -g (J at the start; J0_inv its inverse). Odd part: the third
     derivative g3 of F along the second-order curve exp(X) c(ds), X = (h^2 kappa_w / 2 -
     h^3 (kappa_w x w') / 4, h^2 kappa_t / 2) (the Baker-Campbell-Hausdorff term of putting
     the added rotation left of c): g3 h^3 / 3 = F+ - F- + (J+ - J-) X2 + (J+ + J-) X3 to
@@ -302,16 +316,16 @@ def _start_curvature(mech, R0, t0, s0, tau0, J0):
     lanes = np.tile(np.arange(n), 2)
     F, J, _ = mech.evaluate(expmap(xi[:, :3]) @ np.concatenate((R0, R0)), np.concatenate((t0, t0)) + xi[:, 3:],
                             np.concatenate((s0, s0)) + ds, lanes)
-    kappa = np.linalg.solve(J0, (F[:n] + F[n:])[..., None] * (-1.0 / h ** 2))[..., 0]
+    kappa = (J0_inv @ (F[:n] + F[n:])[..., None])[..., 0] * (-1.0 / h ** 2)
     x3 = np.zeros_like(kappa)
     x3[:, :3] = (-0.25 * h ** 3) * cross(kappa[:, :3], tau0[:, :3])
     odd = (F[:n] - F[n:]) + np.einsum("nij,nj->ni", J[:n] - J[n:], (0.5 * h * h) * kappa) \
         + np.einsum("nij,nj->ni", J[:n] + J[n:], x3)
-    lam = np.linalg.solve(J0, odd[..., None] * (-3.0 / h ** 3))[..., 0]
+    lam = (J0_inv @ odd[..., None])[..., 0] * (-3.0 / h ** 3)
     return kappa, lam
 
 
-def _direct(mech, targets, tol, max_it, R0, t0, s0, tau0, J0, exact_tangents=True):
+def _direct(mech, targets, tol, max_it, R0, t0, s0, tau0, J0_inv, exact_tangents=True):
     """Stage 1 (module doc): every target from the start's tangent in one Newton pass.
 
     Returns (accepted lanes (n,) bool, lane per row, s, R, t, tau per row); the rows of
@@ -322,20 +336,19 @@ def _direct(mech, targets, tol, max_it, R0, t0, s0, tau0, J0, exact_tangents=Tru
     ds = s - s0[lane_of]
     xi = ds[:, None] * tau0[lane_of]
     if s.size and np.abs(ds).max() > CURVATURE_FROM_DS:
-        if J0 is None:
-            _, J0, _ = mech.evaluate(R0, t0, s0)
-        kappa, lam = _start_curvature(mech, R0, t0, s0, tau0, J0)
+        if J0_inv is None:
+            J0_inv = np.linalg.inv(mech.evaluate(R0, t0, s0)[1])
+        kappa, lam = _start_curvature(mech, R0, t0, s0, tau0, J0_inv)
         xi += (0.5 * ds * ds)[:, None] * kappa[lane_of] + (ds ** 3 / 6.0)[:, None] * lam[lane_of]
     R = expmap(xi[:, :3]) @ R0[lane_of]
     t = t0[lane_of] + xi[:, 3:]
     # the accepting pass's tangent is at the pre-polish pose: exact ones come from a pass
     # at the final poses instead (and the Newton passes then solve for the step alone)
-    ok, tau, corr, _ = _newton(mech, R, t, s, lane_of, tol[lane_of],
-                               np.minimum(max_it[lane_of], DIRECT_ITERATIONS), with_tangent=not exact_tangents)
-    if exact_tangents and ok.all():
-        tau = tangent(mech, R, t, s, lane_of)
-    elif exact_tangents and ok.any():
-        tau[ok] = tangent(mech, R[ok], t[ok], s[ok], lane_of[ok])
+    row_tol, row_it = tol[lane_of], np.minimum(max_it[lane_of], DIRECT_ITERATIONS)
+    ok, tau, corr, settled = _newton(mech, R, t, s, lane_of, row_tol, row_it, with_tangent=not exact_tangents,
+                                     settle=SETTLE * row_tol if exact_tangents else None)
+    if exact_tangents and ok.any():
+        _polished(mech, R, t, s, lane_of, row_tol, row_it, ok, settled, tau, corr)
     ok &= corr <= DIRECT_BRANCH * _norm6(xi) + 0.01                        # branch guard
     ok &= _norm6(tau) <= DIRECT_GROWTH * _norm6(tau0)[lane_of]            # no toggle near
     # continuity: each pose from its inner neighbour (the start for a lane's first target)
@@ -349,6 +362,40 @@ def _direct(mech, targets, tol, max_it, R0, t0, s0, tau0, J0, exact_tangents=Tru
     accepted = np.ones(n, bool)
     accepted[lane_of[~ok]] = False
     return accepted, lane_of, s, R, t, tau
+
+
+def _polished(mech, R, t, s, lanes, tol, max_it, ok, settled, tau, corr):
+    """Exact tangents tau at the converged rows ``ok``, in place (with R, t, corr).
+
+    One pass at their poses: a settled row (_newton's settle) must have its residual
+    within SETTLE times its tolerance there; every row gets its tangent at that pose and
+    the Newton step (the settled rows' polish, as _newton gives its converged rows; the
+    others move by round-off). A settled row that fails the check is corrected by Newton
+    anew and gets its tangent at the pose reached.
+    """
+    every = ok.all()
+    rows = slice(None) if every else np.flatnonzero(ok)
+    Rk, tk, sk, lk = R[rows], t[rows], s[rows], lanes[rows]
+    F, J, dFds = mech.evaluate(Rk, tk, sk, lk)
+    rhs = np.empty(F.shape + (2,), F.dtype)
+    rhs[..., 0], rhs[..., 1] = F, dFds
+    sol = np.linalg.solve(J, rhs)
+    step = sol[..., 0]
+    R[rows] = expmap(-step[:, :3]) @ Rk
+    t[rows] = tk - step[:, 3:]
+    corr[rows] += _norm6(step)
+    tau[rows] = -sol[..., 1]
+    missed = settled[rows] & (np.abs(F).max(1) > SETTLE * tol[rows])
+    if missed.any():
+        again = np.flatnonzero(ok)[missed] if not every else np.flatnonzero(missed)
+        R[again], t[again] = Rk[missed], tk[missed]
+        corr[again] -= _norm6(step[missed])
+        Ra, ta = R[again], t[again]
+        conv, _, c = correct(mech, Ra, ta, s[again], lanes[again], tol[again], max_it[again], with_tangent=False)
+        R[again], t[again] = Ra, ta
+        corr[again] += c
+        ok[again] = conv
+        tau[again] = tangent(mech, Ra, ta, s[again], lanes[again])
 
 
 def _continue(mech, lanes, targets, tol, max_it, deadline, R0, t0, s0, tau0):
@@ -439,11 +486,12 @@ def solve_targets(mech, targets, limits, start=None, exact_tangents=True):
     tol = np.array([lim.tolerance for lim in limits])
     max_it = np.array([lim.max_iterations for lim in limits])
     deadline = time.perf_counter() + np.array([lim.max_time_s for lim in limits])
-    J0 = None
-    if tau0 is None:
+    J0_inv = None
+    if tau0 is None:   # the start's inverse Jacobian serves the tangent and _start_curvature
         _, J0, dF0 = mech.evaluate(R0, t0, s0)
-        tau0 = np.linalg.solve(J0, -dF0[..., None])[..., 0]
-    accepted, lane_of, s, R, t, tau = _direct(mech, targets, tol, max_it, R0, t0, s0, tau0, J0,
+        J0_inv = np.linalg.inv(J0)
+        tau0 = -(J0_inv @ dF0[..., None])[..., 0]
+    accepted, lane_of, s, R, t, tau = _direct(mech, targets, tol, max_it, R0, t0, s0, tau0, J0_inv,
                                               exact_tangents)
     accepted &= time.perf_counter() <= deadline   # past max_time_s: the walk stops it, as it says
     stops = [None] * n
