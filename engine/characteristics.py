@@ -230,11 +230,13 @@ def vertical_characteristics(wheels, points, axis, t, tau):
 def arm_angle(lower, upper, outer, inner):
     """Track rod (inner -> outer tie-rod point, hp14 -> hp12) to steering arm (foot of
     the outer point on the kingpin axis lower -> upper -> outer point), deg."""
-    u = (upper - lower) / np.linalg.norm(upper - lower, axis=1, keepdims=True)
-    foot = lower + ((outer - lower) * u).sum(1)[:, None] * u
-    v1, v2 = outer - inner, outer - foot
-    cos = (v1 * v2).sum(1) / (np.linalg.norm(v1, axis=1) * np.linalg.norm(v2, axis=1))
-    return np.degrees(np.arccos(np.clip(cos, -1, 1)))
+    u = upper - lower
+    u = u / norm(u, keepdims=True)
+    foot = lower + np.einsum("nj,nj->n", outer - lower, u)[:, None] * u
+    v = np.array([outer - inner, outer - foot])      # (2, n, 3)
+    dots = np.einsum("knj,lnj->kln", v, v)           # the Gram matrix of v1, v2 per row
+    cos = dots[0, 1] / np.sqrt(dots[0, 0] * dots[1, 1])
+    return degrees(np.arccos(_unit_clip(cos)))
 
 
 def inner_outer(left, right):
@@ -261,7 +263,9 @@ def steering_characteristics(wheels, points, axis):
     raw = heading(side, axis) - heading(side, wheels.spin0)
     solved = np.isfinite(raw)   # unwrap the solved steps only: a NaN would spread to all
     delta = np.full_like(raw, np.nan)
-    delta[solved] = np.degrees(np.unwrap(raw[solved]))
+    steps = np.abs(np.diff(raw[solved]))
+    # np.unwrap changes nothing where no step jumps by more than pi (always, short of lock)
+    delta[solved] = degrees(raw[solved] if np.all(steps <= np.pi) else np.unwrap(raw[solved]))
     other = -delta[::-1]
     left, right = (delta, other) if side[0] > 0 else (other, delta)
     inner, outer = inner_outer(left, right)

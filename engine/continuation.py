@@ -152,8 +152,8 @@ def _newton(mech, R, t, s, lanes, tol, max_it, with_tangent=True, settle=None):
             if settling.any():
                 settled[index[settling]] = True
                 done |= settling
-        rows = index
-        if not good.all():
+        rows, every = index, good.all()
+        if not every:
             rows, Rw, tw, step = index[good], Rw[good], tw[good], step[good]
         Rw = expmap(-step[:, :3]) @ Rw
         tw = tw - step[:, 3:]
@@ -164,11 +164,14 @@ def _newton(mech, R, t, s, lanes, tol, max_it, with_tangent=True, settle=None):
             ok[finished] = True
             if with_tangent:
                 tau[finished] = -sol[done, :, 1]
-        go = ~done[good] & more[good]
+        go = ~done & more if every else ~done[good] & more[good]
         if not go.any():
             break
-        keep = good.copy()
-        keep[good] = go
+        if every:
+            keep = go
+        else:
+            keep = good.copy()
+            keep[good] = go
         index, Rw, tw = index[keep], Rw[go], tw[go]
         sw, lw, tw_tol, left, limit = sw[keep], lw[keep], tw_tol[keep], left[keep], limit[keep]
         if settle is not None:

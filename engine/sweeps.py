@@ -437,8 +437,11 @@ def steering(design, mode="ground", rack_travel_mm=None, steps=None):
     # unsolved rows stay NaN so the mirrored wheel's missing steps show as NaN too
     codes, block, axis, wheels = _mechanism_block([design], [len(rack)], sol.R, sol.t, rack)
     chars = ch.steering_characteristics(wheels, {c: block[:, j] for j, c in enumerate(codes)}, axis)
-    keep = np.flatnonzero(ok)
-    chars = {k: v[keep] for k, v in chars.items()}
+    if ok.all():
+        keep = slice(None)
+    else:
+        keep = np.flatnonzero(ok)
+        chars = {k: v[keep] for k, v in chars.items()}
     summary = sp.summary(rack[keep], chars, travel,
                          rack_gain_deg_per_mm(sol.mech, wheels, sol.start_tau[:1]), s.rack_travel_per_rev_mm)
     return SweepResult("steering", rack[keep], chars, {},
