@@ -7,9 +7,13 @@ suspension type is solved the same way, vectorised over all lanes of all designs
 
 1. Direct: every target of every lane gets the third-order predictor from the start's
    exact tangent (J tau = -dF/ds) and its second and third derivatives (central
-   differences of F and J along the tangent, one evaluation) and Newton with the analytic Jacobian, all targets in one vectorised pass
-   of a few iterations (then the tangents at the solved poses, one more pass). A lane
-   is accepted only if every target
+   differences of F and J along the tangent, one evaluation), then Newton with the
+   analytic Jacobian, all targets in one vectorised pass of a few iterations; with exact
+   tangents, one more pass at the solved poses gives them, and a target whose
+   quadratic-convergence estimate of its next residual (r^3 / r_prev^2) was within
+   SETTLE x tolerance leaves Newton after its step without an evaluation of its own:
+   that pass checks its residual (<= SETTLE x tolerance, else Newton again) and applies
+   its polish. A lane is accepted only if every target
    converged within DIRECT_ITERATIONS (and max_iterations), its corrector stayed small
    against the predicted motion (branch guard), its tangent did not grow beyond
    DIRECT_GROWTH times the start's (no toggle near), and each solved pose follows from its
@@ -31,7 +35,7 @@ Newton step computed at that point is applied as well (a free polish to round-of
 Every solved pose's exact residual (mech.residual_mm) is checked against the tolerance
 last; a lane keeps its solved prefix. Each solved target carries its tangent.
 The direct stage gives the same poses as stage 2 (both converge to round-off on the
-branch connected to the start); it needs 6-7 vectorised passes where the walk needs 13-15.
+branch connected to the start); it needs 5-6 vectorised passes where the walk needs 13-15.
 """
 import time
 from dataclasses import dataclass
