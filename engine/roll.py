@@ -73,11 +73,14 @@ class RollResult(Outcome):
         return out
 
 
-def roll_travel(design, roll_deg):
+def roll_travel(design, roll_deg, contact_y=None):
     """The right wheel's travel relative to the body (mm, + bump) at roll angles ``roll_deg``
     (deg): (T/2) tan(phi), T/2 the design contact centre's distance from the centre
-    plane; the left wheel travels minus that. Complex-step safe (T moves with the design)."""
-    return design.side * design.points_iso["hp21"][1] * np.tan(np.radians(roll_deg))
+    plane; the left wheel travels minus that. Complex-step safe (T moves with the design).
+    contact_y: the contact centre's y (ISO, mm) instead of the design's, e.g. an array of
+    those of designs on the same side (broadcast against roll_deg)."""
+    y = design.points_iso["hp21"][1] if contact_y is None else contact_y
+    return design.side * y * np.tan(np.radians(roll_deg))
 
 
 def axle(design):
@@ -90,17 +93,18 @@ def axle_characteristics(wheels, core, axis, t, tau, m):
     c = core["hp21"]
     v = ch.point_velocity(t, tau, c)
     out = ch.axle_roll_centre(c[:m], v[:m], c[m:], v[m:])
-    pose = ch.pose_characteristics(wheels, core, axis)
+    camber, toe = ch.wheel_angles(wheels.side, axis)      # (the kingpin is not needed here)
     normal = ch.ground_normal(c[:m], c[m:])
     to_ground = ch.camber_to_ground(axis, np.concatenate([normal, normal]))
     steer = degrees(ch.heading(wheels.side, axis) - ch.heading(wheels.side, wheels.spin0))
     wc = core["hp9"]
+    wc_x = wc[:, 0] - wheels.wc0[:, 0]
     for i, side in enumerate(SIDES):
         rows = slice(i * m, (i + 1) * m)
-        out[f"camber_{side}_deg"] = pose["camber_deg"][rows]
+        out[f"camber_{side}_deg"] = camber[rows]
         out[f"camber_ground_{side}_deg"] = to_ground[rows]
-        out[f"toe_{side}_deg"] = pose["toe_deg"][rows]
-        out[f"wc_x_{side}_mm"] = pose["wc_x_mm"][rows]
+        out[f"toe_{side}_deg"] = toe[rows]
+        out[f"wc_x_{side}_mm"] = wc_x[rows]
     out["steer_mean_deg"] = (steer[:m] + steer[m:]) / 2
     out["track_mm"] = wc[:m, 1] - wc[m:, 1]
     out["track_ground_mm"] = c[:m, 1] - c[m:, 1]
