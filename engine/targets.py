@@ -39,7 +39,7 @@ from .errors import DesignError, finite_number
 from .inputs import travels
 from .gains import ANTI_PCT, GAIN_TRAVELS_MM, anti_pct_factor
 from .sensitivity import (STEERING_TABLE_KEYS, TABLE_OF, UNITS_AND_LABELS, TravelMotion, check_coordinate,
-                          complex_step_design, gains_of, moved_design, steering_derivatives, table_keys)
+                          complex_step_designs, gains_of, moved_design, steering_derivatives, table_keys)
 
 KINDS = ("design", "gain", "curve", "roll", "steering")
 #: the SensitivityResult table of each kind of target (a curve's values are design values)
@@ -197,8 +197,8 @@ def achieved(design, targets, names, travels):
     """Per target: achieved values (n,) and their derivatives (n, P) wrt ``names``
     (travels: _travels(targets)); DesignError if the design cannot be solved there."""
     kinds = {t.of for t in targets}
-    moved = [complex_step_design(design, name) for name in names]
-    tables = {}
+    moved = complex_step_designs(design, names)
+    tables, wheels = {}, None
     if len(travels) or "roll" in kinds:
         motion = TravelMotion(design, names, travels, roll="roll" in kinds, moved=moved)
         if len(travels):
@@ -208,8 +208,9 @@ def achieved(design, targets, names, travels):
             tables["gain"] = (gains_of(design, values, at), gains_of(design, slopes, at))
         if "roll" in kinds:
             tables["roll"] = motion.roll()
+        wheels = motion.parameter_wheels()
     if "steering" in kinds:
-        tables["steering"] = steering_derivatives(design, names, "ground", moved)
+        tables["steering"] = steering_derivatives(design, names, "ground", moved, wheels)
     out = []
     for t in targets:
         if t.of in tables:
