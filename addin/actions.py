@@ -174,7 +174,8 @@ def _changes(kind: str, cells: Cells, figure: Figure, frame: str, settings: dict
     """(previous run of ``kind``, what changed since it): the last run in the figure's
     run list (else in workbook order) whose sheet still exists."""
     plotted = [r.name for r in figure.runs]
-    names = [n for n in cells.names if n not in set(plotted)] + plotted   # searched from the end
+    listed = set(plotted)
+    names = [n for n in cells.names if n not in listed] + plotted   # searched from the end
     previous = previous_run(cells.grids, names, kind)
     if previous is None:
         return None, []

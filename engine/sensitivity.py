@@ -127,16 +127,12 @@ def moved_design(design, changes):
     return load_design(raw)
 
 
-def complex_step_design(design, name):
-    """The design with parameter ``name`` moved by i * STEP (complex points), derived
-    points re-derived: evaluating anything of it gives f + i * STEP * df/d(name)."""
-    return complex_step_designs(design, [name])[0]
-
-
 def complex_step_designs(design, names):
-    """complex_step_design of each parameter in ``names``, all built in one pass: the
-    given points stacked (P, codes, 3), each row moved by i * STEP along its own
-    coordinate, and the derived points re-derived for all rows at once as
+    """Per parameter in ``names``, the design with that parameter moved by i * STEP
+    (complex points), derived points re-derived: evaluating anything of design j gives
+    f + i * STEP * df/d(names[j]). All built in one pass: the given points stacked
+    (P, codes, 3), each row moved by i * STEP along its own coordinate, and the derived
+    points re-derived for all rows at once as
     engine.design.derive_points does (hp20, hp21 from hp9 and the static camber/toe, then
     the type's own)."""
     mech, s = design.mechanism, design.settings

@@ -208,7 +208,8 @@ def achieved(design, targets, names, travels):
             tables["gain"] = (gains_of(design, values, at), gains_of(design, slopes, at))
         if "roll" in kinds:
             tables["roll"] = motion.roll()
-        wheels = motion.parameter_wheels()
+        if "steering" in kinds:
+            wheels = motion.parameter_wheels()   # the steering table's wheels, from this motion
     if "steering" in kinds:
         tables["steering"] = steering_derivatives(design, names, "ground", moved, wheels)
     out = []

@@ -346,7 +346,7 @@ def test_parameter_jacobian_by_complex_step_is_exact():
     def complex_step(h):
         sens.STEP, saved = h, sens.STEP
         try:
-            return residuals([sens.complex_step_design(design, n) for n in names]).imag / h
+            return residuals(sens.complex_step_designs(design, names)).imag / h
         finally:
             sens.STEP = saved
 
