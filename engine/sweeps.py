@@ -15,7 +15,7 @@ import numpy as np
 
 from . import characteristics as ch
 from . import steering_package as sp
-from .continuation import LaneLimits, distinct, solve_targets, tangent
+from .continuation import LaneLimits, distinct, solve_targets
 from .errors import DesignError, quoted
 from .inputs import travels, within
 from .mechanisms.base import HOLDS, arm_point
@@ -73,14 +73,12 @@ def _plan(values):
 class Solved:
     """Poses of designs at their values of the swept parameter, stacked design after design.
 
-    R (m, 3, 3), t (m, 3), s (m,), ok (m,) solved mask, lane (m,) mechanism lane,
-    tau (m, 6) tangents d(w, t)/ds, residual (m,) mm (NaN where not solved), start_tau
+    R (m, 3, 3), t (m, 3), s (m,), ok (m,) solved mask, tau (m, 6) tangents d(w, t)/ds, residual (m,) mm (NaN where not solved), start_tau
     (designs, 6) the tangents at the start poses, counts (per design), stops: per design
     (upper lane stop, lower lane stop).
     """
 
-    def __init__(self, mech, values, paths, starts, plan=None):
-        self.mech = mech
+    def __init__(self, values, paths, starts, plan=None):
         plan = plan or _plan(values)
         n = len(values)
         self.counts = [len(v) for v in values]
@@ -108,7 +106,6 @@ class Solved:
         if unsolved.any():
             for x in (self.R, self.t, self.tau, self.residual):
                 x[unsolved] = np.nan
-        self.lane = 2 * design
         self._design = design
         self.stops = [(paths[2 * i].stopped, paths[2 * i + 1].stopped) for i in range(n)]
 
@@ -154,7 +151,7 @@ def solve_poses(designs, hold, swept, values, fixed=None, starts=None, exact_tan
     limits = [_limits(d) for d in designs]
     paths = solve_targets(mech, targets, [lim for lim in limits for _ in (0, 1)], start,
                           exact_tangents=exact_tangents)
-    return Solved(mech, values, paths, starts, plan)
+    return Solved(values, paths, starts, plan)
 
 
 def mechanism_type(designs):
@@ -384,7 +381,7 @@ def vertical_near(design, sweep, travel_mm):
                                               poses["rack_mm"])
     paths = solve_targets(mech, [x[i:i + 1] for i in range(len(x))], [_limits(design)] * len(x),
                           (poses["R"][near], poses["t"][near], solved[near], poses["tau"][near]))
-    out = _vertical_results([design], [x], _OneTargetLanes(mech, x, paths), poses["rack_mm"], gains=False)[0]
+    out = _vertical_results([design], [x], _OneTargetLanes(x, paths), poses["rack_mm"], gains=False)[0]
     stop = next((p.stopped for p in paths if p.stopped), None)
     if stop is not None:
         out.stopped = {"reason": f"{stop['reason']} (from the step at {stop['s']:g} mm)",
@@ -395,8 +392,7 @@ def vertical_near(design, sweep, travel_mm):
 class _OneTargetLanes(Solved):
     """Solved for one design whose every lane holds one target (vertical_near)."""
 
-    def __init__(self, mech, x, paths):
-        self.mech = mech
+    def __init__(self, x, paths):
         self.counts = [len(x)]
         self.offsets = np.array([0, len(x)])
         self.s = x
@@ -408,7 +404,6 @@ class _OneTargetLanes(Solved):
         self.t = pick("t", nan[:, :3])
         self.tau = pick("tau", nan)
         self.residual = pick("residual", nan[:, 0])
-        self.lane = np.arange(len(x))
         self._design = np.zeros(len(x), int)
         self.start_tau = np.array([p.start_tau for p in paths[:1]])
         self.stops = [(None, None)]
@@ -443,21 +438,19 @@ def steering(design, mode="ground", rack_travel_mm=None, steps=None):
         keep = np.flatnonzero(ok)
         chars = {k: v[keep] for k, v in chars.items()}
     summary = sp.summary(rack[keep], chars, travel,
-                         rack_gain_deg_per_mm(sol.mech, wheels, sol.start_tau[:1]), s.rack_travel_per_rev_mm)
+                         rack_gain_deg_per_mm(wheels, sol.start_tau[:1]), s.rack_travel_per_rev_mm)
     return SweepResult("steering", rack[keep], chars, {},
                        _block_in_input_frame(design, codes, block, sol.R, sol.t, rack, keep),
                        sol.residual[keep], stop_info("rack_mm", *sol.stops[0]), design.frame, mode, summary)
 
 
-def rack_gain_deg_per_mm(mech, wheels, tau=None):
+def rack_gain_deg_per_mm(wheels, tau):
     """Mean steer per mm of rack at straight ahead (deg/mm, + steers left), exact.
 
-    mech: a rack-swept mechanism whose lane 0 is the design; the right wheel at rack r is
-    the left one mirrored at -r, so both wheels' steer rates at centre equal lane 0's.
-    tau: lane 0's tangent (1, 6) at the design position, if already known.
+    tau: the design's tangent d(w, t)/d rack (1, 6) at the design position (the rack
+    sweep's start tangent); the right wheel at rack r is the left one mirrored at -r, so
+    both wheels' steer rates at centre equal the design wheel's.
     """
-    if tau is None:
-        tau = tangent(mech, np.eye(3)[None], np.zeros((1, 3)), np.zeros(1), np.zeros(1, int))
     return float(np.degrees(ch.heading_rate(wheels.spin0[:1], tau[:, :3]))[0])
 
 
