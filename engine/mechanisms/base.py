@@ -46,9 +46,8 @@ def link_length(p, a, b, what):
 def check_lever(p, front, rear, ball, name):
     """Refuse an arm ``name`` whose ball joint lies on its pivot axis front -> rear (no
     lever to turn it); the axis itself must have a length (link_length)."""
-    axis = (p[rear] - p[front]) / np.linalg.norm(p[rear] - p[front])
-    off = p[ball] - p[front]
-    if np.linalg.norm(off - (off @ axis) * axis) < MIN_LENGTH_MM:
+    _, lever = _pivot_frame(p[front], p[rear], p[ball])
+    if norm(lever) < MIN_LENGTH_MM:
         raise DesignError(f"{ball} lies on the {name} pivot axis {front}-{rear}: the {name} has no lever")
 
 
@@ -99,15 +98,13 @@ class RigidKnuckle:
         """Outboard unit spin axis (m, 3) at poses R."""
         return np.einsum("nij,nj->ni", R, self.spin_axis[lanes])
 
-    def drivers(self, s, lanes):
-        """(driver offset, rack) per lane for sweep parameter values s."""
-        if self.swept == "travel":
-            return s, self.rack_mm[lanes]
-        return self.hold_mm[lanes], s
-
     def hold_offset(self, s, lanes):
         """The driver offset per lane for sweep parameter values s."""
         return s if self.swept == "travel" else self.hold_mm[lanes]
+
+    def rack(self, s, lanes):
+        """The rack travel per lane for sweep parameter values s."""
+        return self.rack_mm[lanes] if self.swept == "travel" else s
 
     def drive(self, R, t, held, hold_off, lanes, F, J):
         """Fill row 5 (the driver) of F (m, 6) and J (m, 6, 6) in place.
@@ -145,15 +142,14 @@ class RigidKnuckle:
 
     def driver_error(self, R, t, s, lanes=slice(None)):
         """Error of the driver equation per lane, mm."""
-        hold_off, _ = self.drivers(s, lanes)
-        return self.hold_z(R, t, lanes) - self.hold_ref[lanes] - hold_off
+        return self.hold_z(R, t, lanes) - self.hold_ref[lanes] - self.hold_offset(s, lanes)
 
 
 def _pivot_frame(front, rear, ball):
     """Unit pivot axes a (m, 3) and the ball joints' lever r (m, 3) perpendicular to a
-    (complex-step safe: the length is sqrt(a.a), not np.linalg.norm)."""
+    (complex-step safe: rotation.norm, not np.linalg.norm)."""
     a = rear - front
-    a = a / np.sqrt((a * a).sum(-1, keepdims=True))
+    a = a / norm(a, keepdims=True)
     d = ball - front
     return a, d - (d * a).sum(-1, keepdims=True) * a
 

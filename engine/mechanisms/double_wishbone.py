@@ -30,7 +30,7 @@ base.arm_velocity).
 import numpy as np
 
 from ..errors import DesignError, quoted
-from ..rotation import cross
+from ..rotation import cross, norm
 from .base import MIN_LENGTH_MM, RigidKnuckle, arm_point, check_lever, link_length
 
 NAME = "double_wishbone"
@@ -145,7 +145,7 @@ class Mechanism(RigidKnuckle):
         self.body = np.array([g(c) for c in BODY_CODES]).transpose(1, 0, 2)  # (n, 4, 3)
         self.anchor = np.array([g(c) for c in _ANCHORS]).transpose(1, 0, 2)  # (n, 5, 3)
         gap = self.body[:, _LINK_END] - self.anchor
-        self.length = np.sqrt((gap * gap).sum(2))  # complex-step safe (np.linalg.norm is not)
+        self.length = norm(gap)  # complex-step safe (np.linalg.norm is not)
         self._held = _HP6 if self.hold == "ball_joint" else _HP9
 
     def world(self, R, t, lanes=slice(None)):
@@ -154,10 +154,9 @@ class Mechanism(RigidKnuckle):
 
     def _gaps(self, R, t, s, lanes):
         """World body points and the five link vectors (knuckle end - chassis/rack end)."""
-        _, rack = self.drivers(s, lanes)
         P = self.world(R, t, lanes)
         Q = self.anchor[lanes].copy()
-        Q[:, 4, 1] += rack
+        Q[:, 4, 1] += self.rack(s, lanes)
         return P, P[:, _LINK_END] - Q
 
     def evaluate(self, R, t, s, lanes=slice(None)):
@@ -169,7 +168,7 @@ class Mechanism(RigidKnuckle):
         complex design points (or poses) every array keeps their dtype.
         """
         m = R.shape[0]
-        hold_off, _ = self.drivers(s, lanes)
+        hold_off = self.hold_offset(s, lanes)
         P, D = self._gaps(R, t, s, lanes)
         L = self.length[lanes]
         grad = D / L[:, :, None]
