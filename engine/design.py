@@ -123,8 +123,9 @@ def _point(code, value):
 def derive_points(p, s, side, mech):
     """Add the derived points to p (code -> ISO point, in place), as load_design does:
     hp20 and hp21 from hp9 and settings s (static camber/toe, loaded radius), then the
-    mechanism module mech's own (MacPherson hp46). Complex-step safe."""
-    a = spin_axis_outboard(s.static_camber_deg, s.static_toe_deg, side)
+    mechanism module mech's own (MacPherson hp46). Complex-step safe; stacked designs
+    alike (points (P, 3), static camber and toe (P,))."""
+    a = np.moveaxis(spin_axis_outboard(s.static_camber_deg, s.static_toe_deg, side), 0, -1)
     p["hp20"] = p["hp9"] - SPINDLE_OFFSET_MM * a
     p["hp21"] = p["hp9"] + s.tyre_loaded_radius_mm * lowest_direction(a)
     mech.derive(p)

@@ -131,6 +131,8 @@ STEERING_SUMMARY = {
                                 ("outer_deg", "outer steer angle", "deg"), ("radius_mm", "turning-circle radius", "mm"),
                                 ("kerb_diameter_mm", "kerb-to-kerb diameter", "mm"))},
 }
+
+
 def _json(x):
     """An array (any shape) or a number as JSON values: nested lists of floats (or a
     float), NaN/inf as None. Whole arrays at once (tolist), not value by value."""

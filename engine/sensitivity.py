@@ -45,7 +45,7 @@ from dataclasses import dataclass, fields, replace
 import numpy as np
 
 from . import characteristics as ch
-from .design import SPINDLE_OFFSET_MM, load_design, lowest_direction, spin_axis_outboard
+from .design import derive_points, load_design
 from .errors import DesignError, finite_number
 from .frames import to_iso
 from .gains import GAIN_TRAVELS_MM, anti_pct_keys, vertical_gains
@@ -70,9 +70,7 @@ TABLES = ("design", "gains", "roll", "steering")
 TABLE_OF = {"design": "design", "gain": "gains", "gains": "gains", "roll": "roll", "steering": "steering"}
 #: the steering package's values that move with the design (the lock rack positions are
 #: the setting rack_travel_mm)
-STEERING_TABLE_KEYS = ("rack_gain_deg_per_mm", "steering_ratio",
-                       *(f"{turn}_lock_{key}" for turn in ("left", "right")
-                         for key in ("inner_deg", "outer_deg", "radius_mm", "kerb_diameter_mm")))
+STEERING_TABLE_KEYS = tuple(k for k in STEERING_SUMMARY if not k.endswith("_lock_rack_mm"))
 STEP = 1e-30                  # complex step
 _NO_LEVER = 1e-12             # |derivative| at or below this: round-off, not a lever
 
@@ -132,9 +130,8 @@ def complex_step_designs(design, names):
     (complex points), derived points re-derived: evaluating anything of design j gives
     f + i * STEP * df/d(names[j]). All built in one pass: the given points stacked
     (P, codes, 3), each row moved by i * STEP along its own coordinate, and the derived
-    points re-derived for all rows at once as
-    engine.design.derive_points does (hp20, hp21 from hp9 and the static camber/toe, then
-    the type's own)."""
+    points re-derived for all rows at once by engine.design.derive_points (hp20, hp21
+    from hp9 and the static camber/toe, then the type's own)."""
     mech, s = design.mechanism, design.settings
     codes = [c for c in design.points_iso if c not in mech.DERIVED_CODES]
     n = len(names)
@@ -150,10 +147,7 @@ def complex_step_designs(design, names):
     for j, k in settings:
         angles[j, k] += 1j * STEP
     p = {c: block[:, i] for i, c in enumerate(codes)}
-    a = spin_axis_outboard(angles[:, 0], angles[:, 1], design.side).T   # (P, 3)
-    p["hp20"] = p["hp9"] - SPINDLE_OFFSET_MM * a
-    p["hp21"] = p["hp9"] + s.tyre_loaded_radius_mm * lowest_direction(a)
-    mech.derive(p)
+    derive_points(p, replace(s, static_camber_deg=angles[:, 0], static_toe_deg=angles[:, 1]), design.side, mech)
     keys, full = list(p), np.stack(list(p.values()), axis=1)          # (P, codes, 3)
     out = [replace(design, points_iso=dict(zip(keys, row))) for row in full]
     for j, k in settings:
