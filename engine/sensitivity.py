@@ -55,7 +55,7 @@ from .results import (ANTI_KEYS, CHARACTERISTICS, GAIN_KEYS, GAIN_UNITS, REAR_AX
 from .roll import axle_characteristics, roll_coefficients, roll_travel
 from .rotation import cross, degrees
 from .steering_package import kerb_diameter_mm, lock_ends, steering_ratio, turning_radius_mm
-from .sweeps import STEER_MODES, check_steered, mechanism_points, solve_poses, travel_hold
+from .sweeps import STEER_MODES, check_steer_mode, check_steered, mechanism_points, solve_poses, travel_hold
 
 #: the static settings that are parameters too (deg)
 SETTING_PARAMETERS = ("static_camber_deg", "static_toe_deg")
@@ -562,8 +562,7 @@ def sensitivity(design, steer_mode="ground"):
     steering package (steering mode ``steer_mode``, as engine.steering); see the module doc.
     A table the design cannot make (a travel or the rack end out of reach) is left empty
     and success is False, the message says why."""
-    if steer_mode not in STEER_MODES:
-        raise DesignError(f"steering mode {steer_mode!r} is not one of {', '.join(STEER_MODES)}")
+    check_steer_mode(steer_mode)
     names = coordinates(design)
     moved = complex_step_designs(design, names)
     missing, wheels = [], None

@@ -420,8 +420,7 @@ def steering(design, mode="ground", rack_travel_mm=None, steps=None):
     The summary holds the steering package (engine.results.STEERING_SUMMARY): the rack
     gain at centre (exact, from the mechanism's tangent at the design position), the
     overall steering ratio (with rack_travel_per_rev_mm) and the lock values."""
-    if not isinstance(mode, str) or mode not in STEER_MODES:
-        raise DesignError(f"steering mode {quoted(mode)} is not one of {', '.join(STEER_MODES)}")
+    check_steer_mode(mode)
     check_steered(design)
     s = design.settings
     travel, n = check_steering(s.rack_travel_mm if rack_travel_mm is None else rack_travel_mm,
@@ -442,6 +441,12 @@ def steering(design, mode="ground", rack_travel_mm=None, steps=None):
     return SweepResult("steering", rack[keep], chars, {},
                        _block_in_input_frame(design, codes, block, sol.R, sol.t, rack, keep),
                        sol.residual[keep], stop_info("rack_mm", *sol.stops[0]), design.frame, mode, summary)
+
+
+def check_steer_mode(mode):
+    """DesignError unless ``mode`` is one of STEER_MODES (the steering run's constraint)."""
+    if not isinstance(mode, str) or mode not in STEER_MODES:
+        raise DesignError(f"steering mode {quoted(mode)} is not one of {', '.join(STEER_MODES)}")
 
 
 def rack_gain_deg_per_mm(wheels, tau):

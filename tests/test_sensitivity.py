@@ -270,6 +270,12 @@ def test_tolerance_stack_worst_coordinates_and_defaults():
         res.tolerance_stack({"hp3.x": -1.0})
 
 
+@pytest.mark.parametrize("mode", ["sideways", ["ground"], None])
+def test_a_bad_steering_mode_is_refused_as_the_steering_run_refuses_it(standin_raw, mode):
+    with pytest.raises(engine.DesignError, match="steering mode .* is not one of ground, thesis"):
+        engine.sensitivity(engine.load_design(standin_raw), steer_mode=mode)
+
+
 def test_bump_steer_lever_is_the_tie_rod_height():
     """The tie rod's inner point height is the classic bump-steer lever: it tops the toe-gain
     column, and raising hp14 at this geometry moves the toe gain towards toe-in."""
