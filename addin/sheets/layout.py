@@ -124,7 +124,7 @@ def block_cells(block: Block):
                 yield row0 + dr, col0 + dc, value
 
 
-def _format_ranges(spec: SheetSpec) -> dict[int, list[tuple[int, int, str]]]:
+def format_ranges(spec: SheetSpec) -> dict[int, list[tuple[int, int, str]]]:
     """column -> (first row, last row, number format) of the spec's formatted ranges, the
     later of two overlapping ranges first (it wins: it was written last)."""
     out: dict[int, list[tuple[int, int, str]]] = {}
@@ -137,7 +137,8 @@ def _format_ranges(spec: SheetSpec) -> dict[int, list[tuple[int, int, str]]]:
     return out
 
 
-def _format_at(ranges: list[tuple[int, int, str]] | None, row: int) -> str | None:
+def format_at(ranges: list[tuple[int, int, str]] | None, row: int) -> str | None:
+    """The number format at ``row`` of one column's format_ranges (None: unformatted)."""
     for r0, r1, fmt in ranges or ():
         if r0 <= row <= r1:
             return fmt
@@ -162,7 +163,7 @@ def fit(spec: SheetSpec, minimum: float = 4.0) -> SheetSpec:
     format: the shown text of the largest positive and of the most negative value is the
     widest of the column (it has the most integer digits, and the sign where there is one).
     """
-    ranges = _format_ranges(spec)
+    ranges = format_ranges(spec)
     fixed = {fmt: _fixed_decimals(fmt) for fmt in [None, *spec.number_formats.values()]}
     need: dict[int, float] = {}
     headers: list[tuple[int, int, str, bool]] = []
@@ -179,7 +180,7 @@ def fit(spec: SheetSpec, minimum: float = 4.0) -> SheetSpec:
                 if value is None or value == "":
                     continue
                 c = col0 + dc
-                fmt = _format_at(ranges.get(c), r)
+                fmt = format_at(ranges.get(c), r)
                 if plain and type(value) in (float, int) and fixed[fmt] and math.isfinite(value):
                     known = extremes.get((c, fmt))
                     if known is None:

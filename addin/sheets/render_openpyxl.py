@@ -31,12 +31,12 @@ from openpyxl.drawing.text import CharacterProperties, Paragraph, ParagraphPrope
 from openpyxl.formatting.rule import ColorScaleRule
 from openpyxl.styles import Alignment, Border, Font, PatternFill, Side
 from openpyxl.styles.cell_style import StyleArray
-from openpyxl.utils.cell import range_boundaries
 from openpyxl.workbook import Workbook
 from openpyxl.worksheet.datavalidation import DataValidation
 from openpyxl.worksheet.worksheet import Worksheet
 
 from addin.sheets.charts import charts_for_grid
+from addin.sheets.layout import format_at, format_ranges
 from addin.sheets.spec import (WRAPPED, AxisSpec, Block, ChartSpec, ColourScale, SheetSpec, Validation,
                                parse_cell)
 from addin.sheets.tables import CHARTS_MARKER, find_marker
@@ -78,7 +78,7 @@ def render_sheet(wb: Workbook, spec: SheetSpec) -> Worksheet:
     ws.sheet_format.customHeight = True
     # only the cells written get a number format: formatting a range's blank cells would
     # create (and save) thousands of empty cells on a run sheet
-    write_blocks(ws, spec.blocks, _number_formats(spec))
+    write_blocks(ws, spec.blocks, format_ranges(spec))
     for ref, text in spec.notes.items():
         note = Comment(text, "suskin")
         note.width, note.height = 320, 110
@@ -96,17 +96,6 @@ def render_sheet(wb: Workbook, spec: SheetSpec) -> Worksheet:
     _page_setup(ws, spec)
     render_charts(ws, spec.charts)
     return ws
-
-
-def _number_formats(spec: SheetSpec) -> dict[int, list[tuple[int, int, str]]]:
-    """column -> (first row, last row, format) of the spec's number formats, the later of
-    two overlapping ranges first (it wins)."""
-    out: dict[int, list[tuple[int, int, str]]] = {}
-    for ref, fmt in reversed(spec.number_formats.items()):
-        first_col, first_row, last_col, last_row = range_boundaries(ref)
-        for col in range(first_col, last_col + 1):
-            out.setdefault(col, []).append((first_row, last_row, fmt))
-    return out
 
 
 def _style(c, style: str, fmt: str | None) -> None:
@@ -128,7 +117,7 @@ def _style(c, style: str, fmt: str | None) -> None:
 def write_blocks(ws: Worksheet, blocks: list[Block], formats: dict | None = None) -> dict:
     """Write cell values and styles of ``blocks``; strings are always text, never formulas.
 
-    ``formats``: column -> (first row, last row, number format) ranges (``_number_formats``)
+    ``formats``: column -> (first row, last row, number format) ranges (``layout.format_ranges``)
     for the cells written. A blank of an unstyled block writes no cell (nothing to show; an
     existing cell there is cleared). Returns (row, column) -> cell of the cells written.
 
@@ -152,11 +141,7 @@ def write_blocks(ws: Worksheet, blocks: list[Block], formats: dict | None = None
                     if ws.max_row >= at[0] and ws.max_column >= at[1]:
                         ws.cell(*at).value = None
                     continue
-                fmt = None
-                for first, last, f in formats.get(at[1], ()):
-                    if first <= r <= last:
-                        fmt = f
-                        break
+                fmt = format_at(formats.get(at[1]), r)
                 look = looks.get((style, fmt))
                 first = fresh and at not in written
                 if look is not None and first:
