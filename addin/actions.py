@@ -30,6 +30,7 @@ from addin.errors import WorkbookError
 from addin.sheets import suspension as types
 from addin.sheets.figures import (FIGURE_SHEETS, PLOT_COL, RUNS_ROW, Figure, RunEntry, figure_spec,
                                   plotted_copy, read_figure, run_summary)
+from addin.sheets.kinds import SOLVERS
 from addin.sheets.runsheet import (DERIVED_NAMES, Run, describe_changes, previous_run, read_run_inputs,
                                    run_sheet_name, run_sheet_spec)
 from addin.sheets.spec import SheetSpec, cell, parse_cell
@@ -37,13 +38,6 @@ from addin.sheets.tables import Grid, find_marker, read_data_tables
 from addin.templateio.template import HardpointTable, cell_text, hardpoints_from_grid
 from addin.sheets.toolbook import (INPUT, SETTINGS, InputData, cover_design, cover_spec, input_spec, raw_settings,
                                    read_input, template_settings)
-
-
-#: How each run kind is solved: kind -> f(design, steering mode) -> engine result.
-SOLVERS = {"vertical": lambda design, mode: engine.vertical(design),
-           "steering": lambda design, mode: engine.steering(design, mode=mode),
-           "roll": lambda design, mode: engine.roll(design),
-           "map": lambda design, mode: engine.bump_steer_map(design)}
 
 
 @dataclass

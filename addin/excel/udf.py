@@ -51,7 +51,7 @@ from engine.errors import finite_number, quoted
 from engine.mechanisms import types_with
 from engine.sensitivity import TABLE_OF
 from addin.errors import WorkbookError
-from addin.sheets.kinds import X_KEYS, quantity
+from addin.sheets.kinds import SOLVERS, X_KEYS, quantity
 from addin.sheets.toolbook import (ADDED_LATER, SETTINGS, SETTINGS_ROW, design_keys,
                                    rack_positions_iso)
 from addin.templateio.template import DESIGN_KEYS, axis_columns, is_code
@@ -257,13 +257,6 @@ def _characteristics(analysis: str, res) -> dict[str, np.ndarray]:
     return chars
 
 
-#: How each analysis is solved: f(design, steering mode) -> the engine's result.
-_SOLVERS = {"vertical": lambda design, mode: engine.vertical(design),
-            "steering": lambda design, mode: engine.steering(design, mode=mode),
-            "roll": lambda design, mode: engine.roll(design),
-            "map": lambda design, mode: engine.bump_steer_map(design)}
-
-
 class _Recent(OrderedDict):
     """The results of the last CACHE_SIZE distinct inputs, by key (the least recently used
     one is forgotten first)."""
@@ -312,7 +305,7 @@ def solved(hardpoints, settings, analysis: str = "vertical") -> Solved:
 
     def solve() -> Solved:
         design, mode = design_of(hardpoints, settings)
-        return Solved(analysis, design, _SOLVERS[analysis](design, mode), mode)
+        return Solved(analysis, design, SOLVERS[analysis](design, mode), mode)
     return _cache.get_or_make((analysis, _frozen(hardpoints), _frozen(settings)), solve)
 
 

@@ -493,9 +493,15 @@ MAP = RunKind(
     figure_summary_keys=("toe_deg@*", "camber_deg@*", "residual_mm"),
 )
 
-#: Every run kind, by name. Add a kind here (and its engine call in ``addin.actions``).
+#: Every run kind, by name. Add a kind here (and its engine call in ``SOLVERS``).
 RUN_KINDS: dict[str, RunKind] = {k.name: k for k in (VERTICAL, STEERING, ROLL, MAP)}
 KINDS = tuple(RUN_KINDS)
 FIGURE_SHEETS = {k.name: k.figure_sheet for k in RUN_KINDS.values()}
 X_KEYS = {k.name: k.x_key for k in RUN_KINDS.values()}
+#: How each run kind is solved (the buttons, the headless commands and the worksheet
+#: functions alike): kind -> f(design, steering mode) -> the engine's result.
+SOLVERS = {"vertical": lambda design, mode: engine.vertical(design),
+           "steering": lambda design, mode: engine.steering(design, mode=mode),
+           "roll": lambda design, mode: engine.roll(design),
+           "map": lambda design, mode: engine.bump_steer_map(design)}
 
