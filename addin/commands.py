@@ -45,7 +45,7 @@ from addin.errors import WorkbookError
 from addin.sheets.figures import FIGURE_SHEETS, read_figure
 from addin.sheets.render_openpyxl import render_sheet, restore_charts
 from addin.templateio.template import HardpointTable, not_readable, read_template, sheet_grid
-from addin.sheets.toolbook import INPUT, cover_design, cover_spec, input_spec, read_input
+from addin.sheets.toolbook import INPUT, cover_spec, input_spec, read_input
 
 if TYPE_CHECKING:   # export_command imports it: no other command needs the export module
     from addin.templateio.export import ExportResult
@@ -135,21 +135,14 @@ def save_workbook(wb: Workbook, path: Path) -> None:
 
 # --- in-memory operations ---------------------------------------------------------------
 
-def _input_cells(wb: Workbook) -> actions.Cells:
-    return actions.Cells({INPUT: sheet_grid(wb[INPUT])})
-
-
-def apply_template(wb: Workbook, table: HardpointTable, source: str) -> None:
+def apply_template(wb: Workbook, table: HardpointTable, source: str, cells: actions.Cells | None = None) -> None:
     """Put a template's hardpoints into Input (redrawn), keeping the settings typed there
     except those the template gives (its suspension type and options, ...); the Cover
     says what was read; a tool sheet the workbook lacks (one added in a later version) is
-    added."""
-    settings = actions.read_settings(table, _input_cells(wb))
-    render_sheet(wb, cover_spec(cover_design(table, settings, source)))
-    render_sheet(wb, input_spec(settings, table.rows, source=source))
-    for spec in actions.blank_sheets():
-        if spec.name not in wb.sheetnames:
-            render_sheet(wb, spec)
+    added (``actions.read_specs``, as the Read button). ``cells``: ``snapshot(wb)``, if
+    already taken."""
+    for spec in actions.read_specs(table, cells or snapshot(wb), source):
+        render_sheet(wb, spec)
 
 
 class SheetGrids(MutableMapping):
@@ -245,8 +238,9 @@ def read_command(template: Path, tool: Path, sheet: str | None = None) -> Hardpo
     tool_suffix(tool)
     with safe_write.locked(tool):
         wb = load_tool_workbook(tool) if Path(tool).exists() else new_tool_file(tool)
-        table = read_template(template, sheet, prefer=actions.template_preference(_input_cells(wb)))
-        apply_template(wb, table, Path(template).name)
+        cells = snapshot(wb)
+        table = read_template(template, sheet, prefer=actions.template_preference(cells))
+        apply_template(wb, table, Path(template).name, cells)
         save_workbook(wb, tool)
     return table
 
