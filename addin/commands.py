@@ -213,7 +213,8 @@ def plot_runs(wb: Workbook, names: list[str] | None = None,
     """
     kinds = [kind for kind, sheet in FIGURE_SHEETS.items()
              if sheet in wb.sheetnames and (kinds is None or kind in kinds)]
-    listed = {kind: {r.name for r in read_figure(kind, sheet_grid(wb[FIGURE_SHEETS[kind]])).runs}
+    cells = snapshot(wb)   # each figure sheet read once, here and for its plot
+    listed = {kind: {r.name for r in read_figure(kind, cells.grid(FIGURE_SHEETS[kind])).runs}
               for kind in kinds}
     if names:
         unknown = [n for n in names if not any(n in runs for runs in listed.values())]
@@ -221,7 +222,6 @@ def plot_runs(wb: Workbook, names: list[str] | None = None,
             raise WorkbookError(f"run '{unknown[0]}' is not in the run list of "
                                 f"{' or '.join(FIGURE_SHEETS[k] for k in kinds)}")
         kinds = [kind for kind in kinds if listed[kind] & set(names)]
-    cells = snapshot(wb)
     plotted = {}
     for kind in kinds:
         ws = render_sheet(wb, actions.plot_spec(kind, cells, names))
