@@ -106,6 +106,12 @@ def heading(side, axis):
     return atan2(-side * axis[:, 0], side * axis[:, 1])
 
 
+def steer_rad(side, axis, spin0):
+    """Steer angle, rad, ISO yaw (+ to the left): heading() of outboard spin axes ``axis``
+    (n, 3) less that of their design axes ``spin0``."""
+    return heading(side, axis) - heading(side, spin0)
+
+
 def heading_rate(axis, w):
     """Rate of heading() (rad per unit of the sweep parameter) of outboard spin axes (n, 3)
     turning at angular velocity w (n, 3): d(axis) = w x axis; either side."""
@@ -260,7 +266,7 @@ def steering_characteristics(wheels, points, axis):
     kerb-to-kerb diameter on the design contact-centre track). One design per call.
     """
     side = wheels.side
-    raw = heading(side, axis) - heading(side, wheels.spin0)
+    raw = steer_rad(side, axis, wheels.spin0)
     solved = np.isfinite(raw)   # unwrap the solved steps only: a NaN would spread to all
     delta = np.full_like(raw, np.nan)
     steps = np.abs(np.diff(raw[solved]))

@@ -96,7 +96,7 @@ def axle_characteristics(wheels, core, axis, t, tau, m):
     camber, toe = ch.wheel_angles(wheels.side, axis)      # (the kingpin is not needed here)
     normal = ch.ground_normal(c[:m], c[m:])
     to_ground = ch.camber_to_ground(axis, np.concatenate([normal, normal]))
-    steer = degrees(ch.heading(wheels.side, axis) - ch.heading(wheels.side, wheels.spin0))
+    steer = degrees(ch.steer_rad(wheels.side, axis, wheels.spin0))
     wc = core["hp9"]
     wc_x = wc[:, 0] - wheels.wc0[:, 0]
     for i, side in enumerate(SIDES):

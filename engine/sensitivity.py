@@ -352,7 +352,7 @@ def steering_derivatives(design, names, mode="ground", moved=None, wheels=None):
     if len(racks) > 1 and gain[0].real != 0:
         spin0, side = np.concatenate((wheels.spin0,) * 2), np.concatenate((wheels.side,) * 2)
         axis = np.einsum("nij,nj->ni", Rc[1:].reshape(-1, 3, 3), spin0)
-        steer = degrees(ch.heading(side, axis) - ch.heading(side, spin0))
+        steer = degrees(ch.steer_rad(side, axis, spin0))
         at = dict(zip(racks[1:], steer.reshape(2, n)))            # the design wheel at -T, +T
         track, base = 2 * design.side * wheels.contact0[:, 1], wheels.wheelbase
         turns = lock_ends(s.rack_travel_mm, gain[0].real)          # both turns at once: rows (turn, parameter)
