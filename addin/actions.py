@@ -20,11 +20,11 @@ from __future__ import annotations
 
 import re
 import time
-from dataclasses import dataclass
 from datetime import datetime
 
 import engine
 from engine.frames import from_iso, to_iso
+from engine.records import record
 from engine.sensitivity import SETTING_PARAMETERS, default_tolerance
 from addin.errors import WorkbookError
 from addin.sheets import suspension as types
@@ -40,7 +40,7 @@ from addin.sheets.toolbook import (INPUT, SETTINGS, InputData, cover_design, cov
                                    read_input, template_settings)
 
 
-@dataclass
+@record
 class Cells:
     """The values of a workbook's sheets at one moment: sheet name -> grid."""
 
@@ -57,7 +57,7 @@ class Cells:
         return self.grids[sheet]
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class RunOutcome:
     """A solved run: the sheets to draw (run sheet, then its figure sheet), a summary, the
     engine's solve time (s), the number of solved steps and why it stopped early (or None)."""
@@ -335,7 +335,7 @@ def sensitivity_outcome(cells: Cells, finished: datetime) -> tuple[SheetSpec, st
     return sensitivity_spec(sens), summary + ("" if res.success else f"; INCOMPLETE: {res.message}")
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ProposalOutcome:
     """Solve targets: the proposal sheet, a summary and the engine's result."""
 

@@ -29,7 +29,6 @@ written.
 from __future__ import annotations
 
 from collections.abc import Callable, MutableMapping
-from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -43,9 +42,11 @@ from addin import actions, safe_write
 from addin.sheets import suspension as types
 from addin.errors import WorkbookError
 from addin.sheets.figures import FIGURE_SHEETS, read_figure
+from addin.sheets.cell_writer import fast_cells
 from addin.sheets.render_openpyxl import render_sheet, restore_charts
 from addin.templateio.template import HardpointTable, not_readable, read_template, sheet_grid
 from addin.sheets.toolbook import INPUT, cover_spec, input_spec, read_input
+from engine.records import record
 
 if TYPE_CHECKING:   # export_command imports it: no other command needs the export module
     from addin.templateio.export import ExportResult
@@ -64,7 +65,7 @@ def _quiet(_: str) -> None:
     """Progress sink that shows nothing."""
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class RunResult:
     """A finished run: its sheet name, kind, solve time and how it ended."""
 
@@ -129,8 +130,10 @@ def new_tool_file(path: Path) -> Workbook:
 def save_workbook(wb: Workbook, path: Path) -> None:
     """Save ``wb`` to ``path`` through ``addin.safe_write`` (lock, temporary file, replace;
     refused for a read-only file, a folder, a file open in Excel, ...). An .xlsm keeps the
-    VBA project loaded with ``keep_vba``."""
-    safe_write.replace(path, lambda tmp: wb.save(tmp))
+    VBA project loaded with ``keep_vba``. Plain cells are written by
+    ``sheets.cell_writer.fast_cells`` (the same bytes as openpyxl's writer, faster)."""
+    with fast_cells():
+        safe_write.replace(path, lambda tmp: wb.save(tmp))
 
 
 # --- in-memory operations ---------------------------------------------------------------

@@ -13,19 +13,19 @@ null) where a point did not solve. Per rack position the gains of those keys: th
 secant between -10 and +10 mm of wheel travel per m (engine.gains, as the vertical
 run's), from two more targets of the same solve.
 """
-from dataclasses import dataclass
 
 import numpy as np
 
 from . import characteristics as ch
 from .inputs import travels
 from .gains import secant_per_m
+from .records import record
 from .results import GAIN_TRAVEL_MM, MAP_KEYS, Outcome, _json_all
 from .settings import check_racks, rack_positions
 from .sweeps import mechanism_points, points_in_input_frame, solve_poses, stop_info, travel_grid, travel_hold
 
 
-@dataclass
+@record
 class MapResult(Outcome):
     """A solved bump-steer map.
 

@@ -15,17 +15,17 @@ Where this is computed:
                                            steering_characteristics() (engine.steering_package)
   the axle in roll (both wheels): axle_roll_centre(), ground_normal(), camber_to_ground()
 """
-from dataclasses import dataclass
 
 import numpy as np
 
 from . import steering_package as sp
 from .design import lowest_direction
 from .mechanisms.base import arm_velocity
+from .records import record
 from .rotation import atan2, cross, degrees, norm
 
 
-@dataclass
+@record
 class Wheels:
     """Per-row constants of the wheels being evaluated (rows may mix designs).
 

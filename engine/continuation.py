@@ -38,10 +38,10 @@ The direct stage gives the same poses as stage 2 (both converge to round-off on 
 branch connected to the start); it needs 5-6 vectorised passes where the walk needs 13-15.
 """
 import time
-from dataclasses import dataclass
 
 import numpy as np
 
+from .records import record
 from .rotation import cross, expmap, log_left_jacobian_inv, logmap
 
 NODE_EVERY = 10             # targets per walked node
@@ -58,7 +58,7 @@ WALK_ATTEMPTS, WALK_ATTEMPTS_PER_TARGET = 200, 40   # a walk's step budget (then
 _TOGGLE_GROWTH = 25.0       # tangent this many times its design size: treated as a toggle
 
 
-@dataclass
+@record
 class LaneLimits:
     """Solver limits of one lane: acceptance tolerance (mm), Newton iterations, seconds."""
     tolerance: float
@@ -66,7 +66,7 @@ class LaneLimits:
     max_time_s: float
 
 
-@dataclass
+@record
 class LanePath:
     """What one lane solved, in target order: s (k,), R (k,3,3), t (k,3); stopped or None;
     tau (k, 6) the tangents d(w, t)/ds there; residual (k,) mech.residual_mm, mm;

@@ -17,7 +17,7 @@ Derived points (thesis appendix C, done exactly for either side), for every type
 * hp21 tyre contact point: hp9 + loaded radius along the wheel plane's lowest direction.
 and the type's own (MacPherson: hp46, 10 % of the way from hp44 towards hp7).
 """
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, field
 from pathlib import Path
 
 import numpy as np
@@ -27,6 +27,7 @@ from .frames import FRAMES, from_iso, to_iso
 from .inputs import MAX_COORDINATE_MM, check_design, read_json_file, within
 from .mechanisms import DEFAULT as DEFAULT_SUSPENSION
 from .mechanisms import MECHANISMS
+from .records import record
 from .rotation import norm
 from .settings import Settings, settings_from_dict
 
@@ -35,7 +36,7 @@ AXLES = ("front", "rear")
 _MIN_LENGTH_MM = 0.1
 
 
-@dataclass
+@record
 class Design:
     """One wheel's suspension design, solved in ISO 8855 (mm, deg).
 

@@ -4,12 +4,14 @@ STEERING_SUMMARY). The charts each kind of run draws are the sheets' (addin.shee
 import gc
 import math
 from contextlib import contextmanager
-from dataclasses import dataclass, field
+from dataclasses import field
 
 import numpy as np
 
+from .records import record
 
-@dataclass
+
+@record
 class Characteristic:
     """How a characteristic is labelled: label, unit, and what its sign means."""
     label: str
@@ -203,7 +205,7 @@ class Outcome:
         return {"stopped": self.stopped, "success": self.success, "message": self.message}
 
 
-@dataclass
+@record
 class SweepResult(Outcome):
     """A solved sweep.
 

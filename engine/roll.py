@@ -23,11 +23,11 @@ towards -1 deg). roll_steer_pct = mean steer change / roll angle x 100 (ADAMS/Ca
 steer; negative = the axle steers against the direction of the turn that rolls the body
 that way, i.e. roll understeer on a front axle).
 """
-from dataclasses import dataclass
 
 import numpy as np
 
 from . import characteristics as ch
+from .records import record
 from .results import ROLL_EVEN_KEYS, ROLL_GAIN_DEG, ROLL_KEYS, Outcome, _json_all, json_scalars
 from .rotation import degrees
 from .settings import check_roll
@@ -36,7 +36,7 @@ from .sweeps import mechanism_points, points_in_input_frame, solve_poses, sweep_
 SIDES = ("left", "right")
 
 
-@dataclass
+@record
 class RollResult(Outcome):
     """A solved roll run (both wheels).
 

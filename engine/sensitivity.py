@@ -40,7 +40,7 @@ the design wheel's rows - in roll the other wheel is the design wheel's mirror i
 the opposite roll angle, and the design wheel at roll 0 its pose at travel 0. No
 perturbed runs.
 """
-from dataclasses import dataclass, fields, replace
+from dataclasses import fields, replace
 
 import numpy as np
 
@@ -49,6 +49,7 @@ from .design import derive_points, load_design
 from .errors import DesignError, finite_number
 from .frames import to_iso
 from .gains import GAIN_TRAVELS_MM, anti_pct_keys, vertical_gains
+from .records import record
 from .results import (ANTI_KEYS, CHARACTERISTICS, GAIN_KEYS, GAIN_UNITS, REAR_AXLE_KEYS,
                       ROLL_GAIN_DEG, ROLL_GAINS, SPRING_KEYS, STEERING_SUMMARY, VERTICAL_KEYS, _json_all,
                       json_scalars, vertical_keys)
@@ -414,7 +415,7 @@ def _units_and_labels():
 UNITS_AND_LABELS = _units_and_labels()
 
 
-@dataclass
+@record
 class ToleranceStack:
     """Root-sum-square spread of every characteristic and gain for given tolerances.
 
@@ -442,7 +443,7 @@ class ToleranceStack:
                                for k, rows in table.items()} for of, table in self.worst.items()}}
 
 
-@dataclass
+@record
 class SensitivityResult:
     """Derivatives of the characteristics at design, the gains, the roll coefficients and
     the steering package, with respect to every parameter of the design.

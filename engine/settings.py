@@ -5,14 +5,15 @@ Lengths in mm, angles in degrees, time in s. Sign conventions: static toe positi
 toe-in, static camber positive = top of the wheel leaning outward (ISO 8855).
 """
 import re
-from dataclasses import MISSING, dataclass, fields
+from dataclasses import MISSING, fields
 
 import numpy as np
 
 from .errors import DesignError, finite_number, quoted
+from .records import record
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Settings:
     """Validated settings of one design.
 
@@ -88,7 +89,7 @@ _OPTIONAL_NONE = ("cog_height_mm", "brake_front_fraction", "drive_front_fraction
                   "tyre_width_mm", "rack_travel_per_rev_mm")
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Range:
     """The values a number setting may take: from ``lo`` to ``hi`` (None: no bound that
     side), an end excluded where ``lo_open`` / ``hi_open``; ``whole``: a whole number;

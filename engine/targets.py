@@ -29,7 +29,6 @@ target's travel is refused (its residual is made huge, so the step is rejected).
 whole solve stops after the design's max_time_s (setting) with the best design so far.
 """
 import time
-from dataclasses import dataclass
 from types import SimpleNamespace
 
 import numpy as np
@@ -38,6 +37,7 @@ from .design import read_json
 from .errors import DesignError, finite_number
 from .inputs import travels
 from .gains import ANTI_PCT, GAIN_TRAVELS_MM, anti_pct_factor
+from .records import record
 from .sensitivity import (STEERING_TABLE_KEYS, TABLE_OF, UNITS_AND_LABELS, TravelMotion, check_coordinate,
                           complex_step_designs, gains_of, moved_design, steering_derivatives, table_keys)
 
@@ -53,7 +53,7 @@ MAX_CURVE_TRAVEL_MM = 500.0      # |travel| of a curve target's point
 _NO_LEVER = 1e-10           # |d value / d coordinate| below this: no lever at all
 
 
-@dataclass
+@record
 class Target:
     """One parsed target: values (n,) wanted at travels (n,) (curve) or n = 1."""
     index: int
@@ -223,7 +223,7 @@ def achieved(design, targets, names, travels):
     return out
 
 
-@dataclass
+@record
 class TargetResult:
     """Result of solve_targets.
 

@@ -40,7 +40,7 @@ point between a run's steps is solved exactly, once.
 from __future__ import annotations
 
 from collections import OrderedDict
-from dataclasses import dataclass, field
+from dataclasses import field
 from functools import cached_property
 
 import numpy as np
@@ -49,6 +49,7 @@ import xlwings as xw
 import engine
 from engine.errors import finite_number, quoted
 from engine.mechanisms import types_with
+from engine.records import record
 from engine.sensitivity import TABLE_OF
 from addin.errors import WorkbookError
 from addin.sheets.kinds import SOLVERS, X_KEYS, quantity
@@ -179,7 +180,7 @@ def _check_type(points: dict, design: dict) -> None:
 _X_OF = {"vertical": "travel", "steering": "travel", "roll": "roll_deg", "map": "travel_mm"}
 
 
-@dataclass
+@record
 class Solved:
     """One solved run: the engine's ``result`` of ``analysis`` for ``design`` (ISO signs,
     as the engine gives them), what the functions read from it, and the points between

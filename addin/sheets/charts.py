@@ -15,16 +15,17 @@ across; each chart covers ``span_cols`` columns of width ``column_width`` and
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 from addin.sheets.kinds import RUN_KINDS, Graph, RunKind, quantity, gain_format
 from addin.sheets.layout import Axis, exact_axis, fitted_axis, format_number, merge_axes
 from addin.sheets.spec import AxisSpec, ChartSpec, SeriesSpec, cell, column_letter, column_range
 from addin.sheets.tables import (CHARTS_MARKER, DESIGN_MARKER, RUNS_MARKER, DataTable, Grid,
                                  find_marker, read_data_tables, read_keyed_table)
+from engine.records import record
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ChartGrid:
     """Charts ``per_row`` across, each ``span_cols`` columns of ``column_width`` by
     ``span_rows`` rows."""

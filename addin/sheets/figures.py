@@ -25,7 +25,7 @@ The print area (run list, charts, comparison) prints on one landscape page.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 
 from addin.errors import WorkbookError
 from addin.sheets import suspension as types
@@ -37,6 +37,7 @@ from addin.sheets.spec import Block, ButtonSpec, SheetSpec, Value, cell, column_
 from addin.sheets.tables import (CHARTS_MARKER, COMPARISON_MARKER, DESIGN_MARKER, RUNS_MARKER,
                                  DataTable, Grid, KeyedTable, find_marker, read_data_tables,
                                  read_keyed_table, side_by_side)
+from engine.records import record
 
 HEAD_ROWS = 6
 RUNS_ROW = 5            # "Runs" heading; header below, entries from RUNS_ROW + 2
@@ -49,7 +50,7 @@ BUTTON_GAP_PX = 126
 DIFF = "diff:"          # key prefix of a difference column
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class RunEntry:
     """One line of a figure sheet's run list."""
 
@@ -59,7 +60,7 @@ class RunEntry:
     date: str = ""
 
 
-@dataclass
+@record
 class Figure:
     """What a figure sheet holds: its run list, the data copies of the plotted runs and
     their design values (``summaries[run][row key]``, row keys as ``comparison_rows``

@@ -19,12 +19,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import field
 
 import engine
 from engine.frames import FRAMES
 
 from addin.sheets.steps import CHANGES, at_rack, map_steps, rack_of, roll_steps, steering_steps
+from engine.records import record
 
 FRAME_NAMES = {"cevt": "CEVT design axes: X rearward, Y right, Z up",
                "iso": "ISO 8855: X forward, Y left, Z up"}
@@ -33,7 +34,7 @@ UNIT_FORMATS = {"deg": "0.00", "mm": "0.0", "-": "0.000", "%": "0.0", "s": "0.0"
 RESIDUAL_FORMAT = "0.0E+00"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Quantity:
     """How a sheet shows one quantity.
 
@@ -250,7 +251,7 @@ def gain_format(value: float | None) -> str:
 
 # --- run kinds ----------------------------------------------------------------------
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Graph:
     """One chart: lines of ``keys`` over ``x`` (default: the kind's x, on its range).
 
@@ -272,7 +273,7 @@ class Graph:
     split: bool = False
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class SummaryColumn:
     """A value column of a run sheet's design-value table.
 
@@ -290,7 +291,7 @@ class SummaryColumn:
     short: str = ""
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class RunKind:
     """Everything the sheets need to know about one kind of run.
 

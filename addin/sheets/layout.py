@@ -11,9 +11,9 @@ in Excel's Calibri. A column of width ``w`` shows a text of estimated width ``t`
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 from addin.sheets.spec import Block, SheetSpec, Value, cell, column_letter, parse_cell
+from engine.records import record
 
 PADDING = 2.2
 BOLD = 1.12          # bold text is this much wider
@@ -236,7 +236,7 @@ def column_pixels(width: float | None, digit_px: int = 7) -> int:
 
 # --- chart axes ------------------------------------------------------------------------
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Axis:
     """Limits and major unit of a value axis, and the number format of its labels."""
 

@@ -26,10 +26,10 @@ writing one.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from datetime import datetime
 
 import engine
+from engine.records import record
 from engine.sensitivity import UNITS_AND_LABELS
 
 from addin.errors import WorkbookError
@@ -55,7 +55,7 @@ XYZ = ("x", "y", "z")
 BEFORE = tuple(f"input_{a}" for a in XYZ)
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Proposal:
     """A solved target problem and what the sheet shows of it.
 
@@ -280,7 +280,7 @@ def proposal_spec(p: Proposal) -> SheetSpec:
 
 # --- reading a proposal sheet back ----------------------------------------------------------
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ProposalData:
     """What Apply proposal copies: the frame, code -> (x, y, z), and the static settings
     the proposal changed (key -> value)."""

@@ -17,6 +17,8 @@ of the tool's run and figure sheets with charts rebuilt from the sheets' own tab
 
 from __future__ import annotations
 
+from functools import cache
+
 from openpyxl.chart import ScatterChart, Series
 from openpyxl.chart.axis import ChartLines
 from openpyxl.chart.data_source import NumFmt
@@ -114,6 +116,19 @@ def _style(c, style: str, fmt: str | None) -> None:
         c.number_format = fmt
 
 
+_NUMBERS = (float, int)   # exactly these types: a bool is an int but not a number cell
+_new_cell = Cell.__new__
+
+
+def _number_cell(ws: Worksheet, row: int, column: int, value: float, look: StyleArray) -> Cell:
+    """``Cell(ws, row, column, value, style_array=look)`` for a float or int ``value``,
+    without openpyxl's per-value type dispatch (a number cell is data type "n")."""
+    c = _new_cell(Cell)
+    c.parent, c._style, c.row, c.column = ws, StyleArray(look), row, column
+    c._value, c.data_type, c._hyperlink, c._comment = value, "n", None, None
+    return c
+
+
 def write_blocks(ws: Worksheet, blocks: list[Block], formats: dict | None = None) -> dict:
     """Write cell values and styles of ``blocks``; strings are always text, never formulas.
 
@@ -145,7 +160,8 @@ def write_blocks(ws: Worksheet, blocks: list[Block], formats: dict | None = None
                 look = looks.get((style, fmt))
                 first = fresh and at not in written
                 if look is not None and first:
-                    c = Cell(ws, row=r, column=at[1], value=value, style_array=look)
+                    c = _number_cell(ws, r, at[1], value, look) if type(value) in _NUMBERS else \
+                        Cell(ws, row=r, column=at[1], value=value, style_array=look)
                     ws._add_cell(c)
                 else:
                     c = ws.cell(*at, value=value)
@@ -207,23 +223,49 @@ def _title(text: str, size: int = 11) -> Title:
     """A chart or axis title: the first line bold at ``size`` pt, further lines 9 pt."""
     paragraphs = []
     for i, line in enumerate(text.split("\n")):
-        props = CharacterProperties(sz=(size if i == 0 else 9) * 100, b=(i == 0))
-        paragraphs.append(Paragraph(pPr=ParagraphProperties(defRPr=props),
-                                    r=[RegularTextRun(rPr=props, t=line)]))
+        props, paragraph = _title_style(size if i == 0 else 9, i == 0)
+        paragraphs.append(Paragraph(pPr=paragraph, r=[RegularTextRun(rPr=props, t=line)]))
     return Title(tx=Text(rich=RichText(p=paragraphs)), overlay=False)
+
+
+# The style parts every chart has alike are made once and shared by all of them (openpyxl
+# only reads them when it writes a chart): building ~50 such objects for each of a run
+# sheet's ten charts was a fifth of a click's chart time.
+@cache
+def _title_style(size: int, bold: bool) -> tuple[CharacterProperties, ParagraphProperties]:
+    """A title line's text properties (``size`` pt) and its paragraph's."""
+    props = CharacterProperties(sz=size * 100, b=bold)
+    return props, ParagraphProperties(defRPr=props)
+
+
+@cache
+def _label_text() -> RichText:
+    """The axis labels' text: 8 pt."""
+    text = CharacterProperties(sz=800)
+    return RichText(p=[Paragraph(pPr=ParagraphProperties(defRPr=text), endParaRPr=text)])
+
+
+@cache
+def _gridlines() -> ChartLines:
+    return ChartLines(spPr=GraphicalProperties(ln=LineProperties(solidFill=_GRID_LINE)))
+
+
+@cache
+def _design_line() -> GraphicalProperties:
+    """The y axis drawn at the design position: a dark 1.25 pt line."""
+    return GraphicalProperties(ln=LineProperties(solidFill=_AXIS_LINE, w=15875))
 
 
 def _axis(axis, spec: AxisSpec, title_size: int = 9) -> None:
     axis.title = _title(spec.title, title_size)
     axis.delete = False
     axis.numFmt = NumFmt(formatCode=spec.number_format, sourceLinked=False)
-    axis.majorGridlines = ChartLines(spPr=GraphicalProperties(ln=LineProperties(solidFill=_GRID_LINE)))
+    axis.majorGridlines = _gridlines()
     axis.tickLblPos = "low"
     if spec.lo is not None:
         axis.scaling.min, axis.scaling.max = spec.lo, spec.hi
         axis.majorUnit = spec.major
-    text = CharacterProperties(sz=800)
-    axis.txPr = RichText(p=[Paragraph(pPr=ParagraphProperties(defRPr=text), endParaRPr=text)])
+    axis.txPr = _label_text()
 
 
 def render_charts(ws: Worksheet, charts: list[ChartSpec]) -> None:
@@ -238,7 +280,7 @@ def render_charts(ws: Worksheet, charts: list[ChartSpec]) -> None:
         chart.x_axis.crosses = "min"           # the x axis at the bottom of the plot
         if spec.design_x is not None:          # the y axis at the design position
             chart.y_axis.crossesAt = spec.design_x
-            chart.y_axis.spPr = GraphicalProperties(ln=LineProperties(solidFill=_AXIS_LINE, w=15875))
+            chart.y_axis.spPr = _design_line()
         else:
             chart.y_axis.crosses = "min"
         if not spec.show_legend:

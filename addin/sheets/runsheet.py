@@ -33,7 +33,7 @@ table's charted characteristics and residual on a second.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 from functools import cached_property
 from datetime import datetime
 
@@ -48,6 +48,7 @@ from addin.sheets.spec import Block, SheetSpec, Value, cell, column_letter
 from addin.sheets.steps import rack_of
 from addin.sheets.tables import (CHARTS_MARKER, DESIGN_MARKER, DataTable, Grid, KeyedTable,
                                  read_data_tables)
+from engine.records import record
 
 #: The names of the points the engine derives (every suspension type's DERIVED_CODES).
 DERIVED_NAMES = {code: f"{m.HARDPOINT_NAMES[code].capitalize()} (derived)"
@@ -63,7 +64,7 @@ STACK_COL = 5              # column E: design values, settings, hardpoints, chan
 OTHER_WHEEL_NOTE = "other wheel's steer angles blank where its mirrored rack travel was not solved"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Run:
     """Everything a run sheet shows, as plain values.
 

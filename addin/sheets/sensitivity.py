@@ -32,12 +32,12 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass
 from datetime import datetime
 
 import numpy as np
 
 import engine
+from engine.records import record
 from engine.sensitivity import SETTING_PARAMETERS, UNITS_AND_LABELS, coordinate_unit, default_tolerance
 
 from addin.errors import WorkbookError
@@ -73,7 +73,7 @@ _AT_DESIGN_GAINS = frozenset(engine.results.ANTI_KEYS)
 _COORDINATE = re.compile(r"^hp\d+\.[xyz]$")
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Column:
     """One column: ``of`` (engine table) and ``key``; label, unit and sign text in the
     sheet's frame; ``value`` the design's value, ``entries`` the derivatives by
@@ -101,7 +101,7 @@ class Column:
         return sorted(found, key=lambda item: -abs(item[1]))[:TOP]
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Sensitivity:
     """What the sheet shows: the engine's result for Input's design, the coordinates in
     Input's order with their names and values (frame of Input), the tolerances used

@@ -49,7 +49,9 @@ Conventions a renderer must follow:
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import field
+
+from engine.records import record
 
 Value = str | int | float | bool | None
 
@@ -67,7 +69,7 @@ STYLES = ("title", "heading", "header", "body", "key", "warning", "input", "wrap
 WRAPPED = ("header", "wrap")
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Block:
     """A rectangle of cell values whose top-left cell is ``anchor``.
 
@@ -91,7 +93,7 @@ class Block:
         return self.style in WRAPPED
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class SeriesSpec:
     """One line of a chart: y over x, both ranges on ``sheet`` (A1 ranges, one column)."""
 
@@ -112,7 +114,7 @@ class SeriesSpec:
         return absolute_ref(self.sheet, self.y_ref)
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class AxisSpec:
     """A chart axis: title (with unit); limits, major unit and label format, or None
     for the application's own scaling."""
@@ -124,7 +126,7 @@ class AxisSpec:
     number_format: str = "General"
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ChartSpec:
     """A native XY scatter chart over the cells ``anchor`` .. (top-left of) ``end``."""
 
@@ -138,7 +140,7 @@ class ChartSpec:
     design_x: float | None = None
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ButtonSpec:
     """A form button of the Excel tool workbook running the headless command ``command``;
     its left edge is ``dx_px`` pixels right of the left edge of the cell ``anchor``."""
@@ -149,7 +151,7 @@ class ButtonSpec:
     dx_px: int = 0
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Validation:
     """Data validation of the cells ``ref``: ``kind`` "list" (one of ``choices``, or of
     the values in the cells ``source``, an A1 range on the same sheet), "decimal" or
@@ -195,7 +197,7 @@ class Validation:
         return ":".join(f"${column_letter(c)}${r}" for r, c in map(parse_cell, self.source.split(":")))
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ColourScale:
     """Conditional formatting of the cells ``ref`` by a three-colour scale: a cell
     holding ``low`` is filled ``low_colour``, ``mid`` ``mid_colour``, ``high``
@@ -215,7 +217,7 @@ class ColourScale:
             raise ValueError(f"a colour scale needs low < mid < high, got {self.low}, {self.mid}, {self.high}")
 
 
-@dataclass
+@record
 class SheetSpec:
     """Everything one sheet shows, in drawing order: blocks, formats, notes, charts.
 

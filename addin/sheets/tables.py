@@ -30,11 +30,12 @@ The marker ``"Charts"`` is the heading above a sheet's chart grid (``addin.sheet
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 
 from addin.sheets import suspension as types
 from addin.sheets.kinds import RUN_KINDS, key_in_frame, quantity
 from addin.sheets.spec import Block, Value, cell, column_letter
+from engine.records import record
 
 RESULTS_MARKER = "Per-step results"
 RUNS_MARKER = "Runs"
@@ -46,7 +47,7 @@ META_OFFSET = 3     # metadata cells of a data table start 3 columns right of it
 Grid = list[list[Value]]
 
 
-@dataclass
+@record
 class DataTable:
     """One run's per-step table: ``keys[0]`` is the x key, rows hold one step each.
 
@@ -160,7 +161,7 @@ def side_by_side(tables: list[DataTable], row: int, col: int
     return blocks, placed, formats
 
 
-@dataclass
+@record
 class KeyedTable:
     """A table of values by row key and column key, with label columns and a sign column.
 

@@ -27,13 +27,14 @@ The sheet prints on one landscape page.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import field
 
 from engine.design import AXLES
 from engine.frames import FRAMES
 from engine.errors import DesignError, quoted
 from engine.mechanisms import DEFAULT, MECHANISMS
 from engine.mechanisms.double_wishbone import ON
+from engine.records import record
 from engine.settings import RANGES, TRAVEL_AT, Range, check_racks, rack_positions
 from engine.sweeps import STEER_MODES
 
@@ -58,7 +59,7 @@ BUTTON_ROW = 3
 BUTTON_GAP_PX = 126       # buttons 120 px wide, 6 px apart, from the left edge
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Setting:
     """One row of the settings table: engine key, label, unit, default and explanation.
 
@@ -382,7 +383,7 @@ def body_choices(suspension: Value) -> tuple[str, ...]:
     return MECHANISMS.get(str(suspension or "").strip().lower(), MECHANISMS[DEFAULT]).BODIES
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class InputData:
     """What Input holds: the engine's settings (key -> value, blanks of optional ones
     left out), the frame, the hardpoint table, the bodies of extra points, the steering

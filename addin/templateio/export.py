@@ -26,7 +26,6 @@ import html
 import os
 import re
 import zipfile
-from dataclasses import dataclass
 from datetime import datetime
 from pathlib import Path
 
@@ -34,11 +33,12 @@ from addin import safe_write
 from addin.errors import WorkbookError
 from addin.sheets.spec import cell, column_index, column_letter
 from addin.templateio.template import HardpointTable, cell_text, find_sheet_name, not_readable, read_template
+from engine.records import record
 
 MAX_COLUMN = 16384   # XFD, Excel's last column
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class ExportResult:
     """Where the export went: the sheet, its first new column and the rows written."""
 

@@ -31,13 +31,14 @@ from __future__ import annotations
 import re
 import zipfile
 from collections import Counter
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import field, fields, replace
 from pathlib import Path
 from xml.etree.ElementTree import ParseError
 
 from engine.design import AXLES
 from engine.errors import DesignError, finite_number, quoted
 from engine.mechanisms import DEFAULT, MECHANISMS, types_with
+from engine.records import record
 from engine.settings import Settings
 
 from addin.errors import WorkbookError
@@ -74,7 +75,7 @@ def axis_columns(values: list[Value], start: int = 1) -> dict[str, int]:
     return found
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class HardpointRow:
     """One row of a hardpoint table: coordinates in mm in the table's frame."""
 
@@ -85,7 +86,7 @@ class HardpointRow:
     row: int
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class HardpointTable:
     """A hardpoint table found on ``sheet``: its header row, columns and rows in order."""
 
