@@ -163,20 +163,21 @@ def collector_paused():
 
 
 def _json_all(arrays):
-    """_json of each array, with one finiteness check for all of them together."""
-    arrays = [np.asarray(a, dtype=float) for a in arrays]
-    if not arrays:
-        return []
-    finite = np.isfinite(np.concatenate([a.ravel() for a in arrays]))
-    if finite.all():
-        with collector_paused():
-            return [a.tolist() for a in arrays]
-    sizes = np.array([a.size for a in arrays])
-    filled = np.flatnonzero(sizes)
-    bad = np.zeros(len(arrays), int)
-    bad[filled] = np.add.reduceat(~finite, (np.cumsum(sizes) - sizes)[filled])
+    """_json of each array: the arrays of one shape stacked into one block, each block
+    checked for finiteness and turned into lists at once (a few numpy calls per result,
+    not a few per array)."""
+    arrays = [a if isinstance(a, np.ndarray) else np.asarray(a, dtype=float) for a in arrays]
+    groups = {}
+    for i, a in enumerate(arrays):
+        groups.setdefault(a.shape, []).append(i)
+    out = [None] * len(arrays)
     with collector_paused():
-        return [_json(a) if n else a.tolist() for a, n in zip(arrays, bad)]
+        for rows in groups.values():
+            block = np.array([arrays[i] for i in rows], dtype=float)
+            values = block.tolist() if np.isfinite(block).all() else [_json(b) for b in block]
+            for i, v in zip(rows, values):
+                out[i] = v
+    return out
 
 
 def json_scalars(values):

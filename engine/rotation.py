@@ -60,15 +60,27 @@ _EYE = np.eye(3)
 def expmap(w):
     """Rotation matrices exp([w]x) for rotation vectors w (..., 3), rad (Rodrigues).
 
-    exp([w]x) = (1 - b|w|^2) I + a [w]x + b w w^T, a = sin|w|/|w|, b = (1 - cos|w|)/|w|^2.
+    exp([w]x) = cos|w| I + a [w]x + b w w^T, a = sin|w|/|w|, b = (1 - cos|w|)/|w|^2
+    (cos|w| = 1 - b|w|^2), written as b w w^T with cos|w| added on the diagonal and a w
+    through _HAT: few numpy calls on the small stacks the solver turns.
     """
-    t2 = (w * w).sum(axis=-1)[..., None, None]
+    t2 = (w * w).sum(axis=-1)
     small = t2 < 1e-16
-    th = np.sqrt(np.where(small, 1.0, t2))
-    a = np.where(small, 1.0 - t2 / 6.0, np.sin(th) / th)
-    b = np.where(small, 0.5 - t2 / 24.0, (1.0 - np.cos(th)) / (th * th))
-    hat = (w @ _HAT).reshape(w.shape[:-1] + (3, 3))
-    return (1.0 - b * t2) * _EYE + a * hat + b * (w[..., :, None] * w[..., None, :])
+    if small.any():
+        th = np.sqrt(np.where(small, 1.0, t2))
+        a = np.where(small, 1.0 - t2 / 6.0, np.sin(th) / th)
+        b = np.where(small, 0.5 - t2 / 24.0, (1.0 - np.cos(th)) / (th * th))
+        c = 1.0 - b * t2
+    else:
+        th = np.sqrt(t2)
+        a, c = np.sin(th) / th, np.cos(th)
+        b = (1.0 - c) / t2
+    bw = w * b[..., None]
+    R = bw[..., :, None] * w[..., None, :]
+    flat = R.reshape(w.shape[:-1] + (9,))
+    flat[..., ::4] += c[..., None]
+    flat += (w * a[..., None]) @ _HAT
+    return R
 
 
 def log_left_jacobian_inv(phi):
