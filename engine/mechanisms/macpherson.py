@@ -146,13 +146,28 @@ class Mechanism(RigidKnuckle):
         self.const = np.concatenate([body.reshape(-1, 15), normals.reshape(-1, 6), self.spin_axis,
                                      anchor.reshape(-1, 9), length, hp7], axis=1)
         self._held = _HP6 if self.hold == "ball_joint" else _HP9
+        # every lane the same constants (one design's sweep): its one row, and its turned
+        # vectors as one matrix, for one 2-D product instead of a stack of small ones
+        self._one = self.const[0] if (self.const == self.const[0]).all() else None
+        if self._one is not None:
+            self._vectors = self._one[_TURNED].reshape(8, 3)
 
     def _turned(self, R, s, lanes):
         """Per lane: the knuckle-fixed vectors turned by R (m, 8, 3: body points' lever
         arms, strut normals, spin axis), anchors with hp14 moved by the rack (m, 3, 3),
-        lengths (m, 3), hp7 (m, 3)."""
+        lengths (m, 3), hp7 (m, 3); with one set of constants for every lane, anchors,
+        lengths and hp7 are that set's (3, 3), (3,), (3,) unless the rack moves hp14."""
+        m = R.shape[0]
+        if self._one is not None:
+            c = self._one
+            # (R p_k)_i for all rows at once: vectors (8, 3) @ (3, 3m), row-stacked R transposed
+            turned = (self._vectors @ R.reshape(3 * m, 3).T).reshape(8, m, 3).transpose(1, 0, 2)
+            anchor = c[_ANCHOR].reshape(3, 3)
+            if self.swept == "rack":
+                anchor = np.repeat(anchor[None], m, 0)
+                anchor[:, 2, 1] += s
+            return turned, anchor, c[_LENGTH], c[_TOP]
         c = self.const[lanes]
-        m = c.shape[0]
         turned = c[:, _TURNED].reshape(m, 8, 3) @ np.ascontiguousarray(R.transpose(0, 2, 1))
         anchor = c[:, _ANCHOR].reshape(m, 3, 3)
         if self.swept == "rack":
@@ -175,7 +190,7 @@ class Mechanism(RigidKnuckle):
         D = (arms[:, :3] + t[:, None, :]) - anchor
         real = np.result_type(turned, t)  # complex under a complex step
         B = np.empty((m, 5, 3), real)          # the gradients b_k
-        grad = np.divide(D, L[:, :, None], out=B[:, :3])
+        grad = np.divide(D, L[..., None], out=B[:, :3])
         np.negative(E, out=B[:, 3:])
         F = np.empty((m, 6), real)
         F[:, :3] = 0.5 * (np.einsum("nkj,nkj->nk", D, grad) - L)
