@@ -111,12 +111,13 @@ def move_body_point(design, body, p, R, t):
 # constraints' moving points (hp6 twice: to hp3 and to hp4; hp12 to hp14), then hp44, hp9
 BODY_CODES = ("hp6", "hp6", "hp12", "hp44", "hp9")
 _HP6, _HP12, _HP44, _HP9 = 0, 2, 3, 4
-# per-lane constants, one row per lane: the knuckle-fixed vectors turned by R - body
-# points (5 x 3), the strut normals (2 x 3) and the outboard spin axis (3) -, anchors
-# hp3, hp4, hp14 (3 x 3; hp14 moved by the lane's rack when the rack is fixed), link
-# lengths (3), hp7 (3)
+# per-lane constants, one column per lane (39, n): the knuckle-fixed vectors turned by
+# R - body points (5 x 3), the strut normals (2 x 3) and the outboard spin axis (3) -,
+# anchors hp3, hp4, hp14 (3 x 3; hp14 moved by the lane's rack when the rack is fixed),
+# link lengths (3), hp7 (3)
 _TURNED, _ANCHOR, _LENGTH, _TOP = slice(0, 24), slice(24, 33), slice(33, 36), slice(36, 39)
 _NORMALS, _AXIS = slice(5, 7), 7
+_NEXT, _AFTER = [1, 2, 0], [2, 0, 1]   # a x b = a[next] b[after] - a[after] b[next]
 
 
 def _perpendiculars(u):
@@ -144,37 +145,34 @@ class Mechanism(RigidKnuckle):
         if self.swept == "travel":   # the rack is fixed per lane: move hp14 once, here
             anchor[:, 2, 1] += self.rack_mm
         self.const = np.concatenate([body.reshape(-1, 15), normals.reshape(-1, 6), self.spin_axis,
-                                     anchor.reshape(-1, 9), length, hp7], axis=1)
+                                     anchor.reshape(-1, 9), length, hp7], axis=1).T.copy()   # (39, n)
         self._held = _HP6 if self.hold == "ball_joint" else _HP9
-        # every lane the same constants (one design's sweep): its one row, and its turned
-        # vectors as one matrix, for one 2-D product instead of a stack of small ones
-        self._one = self.const[0] if (self.const == self.const[0]).all() else None
+        # every lane the same constants (one design's sweep): that one column, and its
+        # turned vectors as one matrix for one 2-D product instead of per-row products
+        self._one = self.const[:, :1] if (self.const == self.const[:, :1]).all() else None
         if self._one is not None:
-            self._vectors = self._one[_TURNED].reshape(8, 3)
+            self._vectors = self._one[_TURNED, 0].reshape(8, 3)
 
-    def _turned(self, R, s, lanes):
-        """Per lane: the knuckle-fixed vectors turned by R (m, 8, 3: body points' lever
-        arms, strut normals, spin axis), anchors with hp14 moved by the rack (m, 3, 3),
-        lengths (m, 3), hp7 (m, 3); with one set of constants for every lane, anchors,
-        lengths and hp7 are that set's (3, 3), (3,), (3,) unless the rack moves hp14."""
+    def _frame(self, R, t, s, lanes):
+        """The equations' ingredients, components first (m rows last, one long inner loop
+        per numpy call): knuckle-fixed vectors turned by R (8, 3, m: body points' lever
+        arms, strut normals, spin axis), the three links' vectors D (3, 3, m: knuckle end
+        - anchor, hp14 moved by the rack), lengths (3, m or 1), hp7 (3, m or 1), t (3, m)."""
         m = R.shape[0]
         if self._one is not None:
             c = self._one
-            # (R p_k)_i for all rows at once: vectors (8, 3) @ (3, 3m), row-stacked R transposed
-            turned = (self._vectors @ R.reshape(3 * m, 3).T).reshape(8, m, 3).transpose(1, 0, 2)
-            anchor = c[_ANCHOR].reshape(3, 3)
-            if self.swept == "rack":
-                anchor = np.repeat(anchor[None], m, 0)
-                anchor[:, 2, 1] += s
-            return turned, anchor, c[_LENGTH], c[_TOP]
-        c = self.const[lanes]
-        turned = c[:, _TURNED].reshape(m, 8, 3) @ np.ascontiguousarray(R.transpose(0, 2, 1))
-        anchor = c[:, _ANCHOR].reshape(m, 3, 3)
+            # (R p_k)_i = sum_j p_kj R_ij: vectors (8, 3) @ (3, 3m), R's rows stacked by component
+            turned = (self._vectors @ R.transpose(1, 0, 2).reshape(3 * m, 3).T).reshape(8, 3, m)
+        else:
+            c = self.const[:, lanes]
+            P = c[_TURNED].reshape(8, 3, m)
+            RT = R.transpose(2, 1, 0)    # [j, i, n] = R[n, i, j]
+            turned = P[:, 0, None] * RT[0] + P[:, 1, None] * RT[1] + P[:, 2, None] * RT[2]
+        tT = t.T
+        D = turned[:3] + (tT - c[_ANCHOR].reshape(3, 3, -1))
         if self.swept == "rack":
-            if c.base is self.const:  # a view of the constants (all lanes): do not move them
-                anchor = anchor.copy()
-            anchor[:, 2, 1] += s
-        return turned, anchor, c[:, _LENGTH], c[:, _TOP]
+            D[2, 1] -= s
+        return turned, D, c[_LENGTH], c[_TOP], tT
 
     def evaluate(self, R, t, s, lanes=slice(None)):
         """Residuals F (m, 6), Jacobian J (m, 6, 6) wrt (dw, dt), and dF/ds (m, 6).
@@ -182,43 +180,44 @@ class Mechanism(RigidKnuckle):
         s: sweep parameter per lane (mm): driver offset for swept="travel", rack for "rack".
         Row k of J is [a_k x b_k, b_k]: b_k is the constraint's gradient with respect to
         the moving point and a_k that point's lever arm from the pose origin t.
+        (Computed components first, F and J returned as transposed views.)
         """
         m = R.shape[0]
-        turned, anchor, L, hp7 = self._turned(R, s, lanes)
-        arms = turned[:, :5]
-        E = turned[:, _NORMALS]
-        D = (arms[:, :3] + t[:, None, :]) - anchor
+        turned, D, L, hp7, tT = self._frame(R, t, s, lanes)
         real = np.result_type(turned, t)  # complex under a complex step
-        B = np.empty((m, 5, 3), real)          # the gradients b_k
-        grad = np.divide(D, L[..., None], out=B[:, :3])
-        np.negative(E, out=B[:, 3:])
-        F = np.empty((m, 6), real)
-        F[:, :3] = 0.5 * (np.einsum("nkj,nkj->nk", D, grad) - L)
-        lever = hp7 - t
-        F[:, 3:5] = np.einsum("nkj,nj->nk", E, lever - arms[:, _HP44])
-        A = np.empty((m, 5, 3), real)          # the lever arms a_k
-        A[:, :3] = arms[:, :3]
-        A[:, 3:] = lever[:, None, :]
-        J = np.empty((m, 6, 6), real)
-        J[:, :5, :3] = cross(A, B)
-        J[:, :5, 3:] = B
-        held = arms[:, self._held]
-        self.drive_lever(held, held[:, 2] + t[:, 2], self.hold_offset(s, lanes), lanes, F, J, turned[:, _AXIS])
+        FT = np.empty((6, m), real)
+        JT = np.empty((6, 6, m), real)
+        B = JT[:5, 3:]                         # the gradients b_k (5, 3, m)
+        grad = np.divide(D, L[:, None], out=B[:3])
+        E = turned[_NORMALS]
+        np.negative(E, out=B[3:])
+        FT[:3] = 0.5 * ((D * grad).sum(1) - L)
+        lever = hp7 - tT
+        FT[3:5] = (E * (lever - turned[_HP44])).sum(1)
+        A = np.empty((5, 3, m), real)          # the lever arms a_k
+        A[:3] = turned[:3]
+        A[3:] = lever
+        np.subtract(A[:, _NEXT] * B[:, _AFTER], A[:, _AFTER] * B[:, _NEXT], out=JT[:5, :3])   # a x b
+        F, J = FT.T, JT.transpose(2, 0, 1)
+        held = turned[self._held]
+        self.drive_lever(held.T, held[2] + tT[2], self.hold_offset(s, lanes), lanes, F, J, turned[_AXIS].T)
         dFds = np.zeros((m, 6), real)
         if self.swept == "rack":
-            dFds[:, 2] = -grad[:, 2, 1]
+            dFds[:, 2] = -grad[2, 1]
         else:
             dFds[:, 5] = -1.0
         return F, J, dFds
 
     def residual_mm(self, R, t, s, lanes=slice(None)):
         """Largest constraint error per lane, mm, from exact distances (not the Newton form)."""
-        turned, anchor, L, hp7 = self._turned(R, s, lanes)
-        arms = turned[:, :5]
-        D = (arms[:, :3] + t[:, None, :]) - anchor
-        errs = np.sqrt(np.einsum("nkj,nkj->nk", D, D)) - L
+        turned, D, L, hp7, tT = self._frame(R, t, s, lanes)
+        errs = np.sqrt((D * D).sum(1)) - L
         # distance of hp7 from the strut axis: its components along the two unit normals
-        off = np.einsum("nkj,nj->nk", turned[:, _NORMALS], hp7 - t - arms[:, _HP44])
-        off_strut = np.sqrt((off * off).sum(1))
-        held = self.driver_error(R, t, s, lanes)
-        return np.maximum(np.abs(errs).max(1), np.maximum(off_strut, np.abs(held)))
+        off = (turned[_NORMALS] * (hp7 - tT - turned[_HP44])).sum(1)
+        off_strut = np.sqrt((off * off).sum(0))
+        # the driver: the held point's height (less the wheel's tilt for the ground hold)
+        z = turned[self._held, 2] + tT[2]
+        if self.hold == "ground":
+            z = z - self.radius[lanes] * np.sqrt(1.0 - turned[_AXIS, 2] ** 2)
+        held = z - self.hold_ref[lanes] - self.hold_offset(s, lanes)
+        return np.maximum(np.abs(errs).max(0), np.maximum(off_strut, np.abs(held)))
