@@ -130,7 +130,8 @@ def _newton(mech, R, t, s, lanes, tol, max_it, with_tangent=True, settle=None):
     tau = np.zeros((m, 6))
     corr = np.zeros(m)
     # the rows still iterating: all of them (the caller's arrays, no gathers), then compact
-    # copies of those left (index: their rows)
+    # copies of those left (index: their rows); gathers by compress / take, which cost a
+    # fraction of boolean or integer indexing on these small arrays
     index, Rw, tw, sw, lw, tw_tol, left = np.arange(m), R, t, s, lanes, tol, max_it
     limit = prev = None
     for it in range(int(max_it.max(initial=0))):
@@ -154,21 +155,25 @@ def _newton(mech, R, t, s, lanes, tol, max_it, with_tangent=True, settle=None):
         if prev is not None:   # settled: the next residual, estimated, within the bound
             settling = good & ~done & more & (res < prev) & (res ** 3 <= sw_settle * prev ** 2)
             if settling.any():
-                settled[index[settling]] = True
+                settled[index.compress(settling)] = True
                 done |= settling
         rows, every = index, good.all()
         if not every:
-            rows, Rw, tw, step = index[good], Rw[good], tw[good], step[good]
+            rows, Rw, tw, step = (x.compress(good, 0) for x in (index, Rw, tw, step))
         Rw = expmap(-step[:, :3]) @ Rw
         tw = tw - step[:, 3:]
-        R[rows], t[rows] = Rw, tw
-        corr[rows] += _norm6(step)
+        if rows.size == m:   # every row: the caller's arrays whole
+            R[...], t[...] = Rw, tw
+            corr += _norm6(step)
+        else:
+            R[rows], t[rows] = Rw, tw
+            corr[rows] += _norm6(step)
         if done.any():
-            finished = index[done]
+            finished = index.compress(done)
             ok[finished] = True
             if with_tangent:
-                tau[finished] = -sol[done, :, 1]
-        go = ~done & more if every else ~done[good] & more[good]
+                tau[finished] = -sol.compress(done, 0)[:, :, 1]
+        go = ~done & more if every else (~done & more).compress(good)
         if not go.any():
             break
         if every:
@@ -176,10 +181,10 @@ def _newton(mech, R, t, s, lanes, tol, max_it, with_tangent=True, settle=None):
         else:
             keep = good.copy()
             keep[good] = go
-        index, Rw, tw = index[keep], Rw[go], tw[go]
-        sw, lw, tw_tol, left, limit = sw[keep], lw[keep], tw_tol[keep], left[keep], limit[keep]
+        Rw, tw = Rw.compress(go, 0), tw.compress(go, 0)
+        index, sw, lw, tw_tol, left, limit = (x.compress(keep, 0) for x in (index, sw, lw, tw_tol, left, limit))
         if settle is not None:
-            prev, sw_settle = res[keep], (settle[index] if prev is None else sw_settle[keep])
+            prev, sw_settle = res.compress(keep), (settle.take(index) if prev is None else sw_settle.compress(keep))
     return ok, tau, corr, settled
 
 

@@ -57,30 +57,30 @@ _HAT = np.array([[0, 0, 0, 0, 0, -1, 0, 1, 0],
 _EYE = np.eye(3)
 
 
-def expmap(w):
-    """Rotation matrices exp([w]x) for rotation vectors w (..., 3), rad (Rodrigues).
+# exp([w]x) flattened = [cos|w|, a w] @ _COS_HAT (the identity's and [w]x's entries) + b w w^T
+_COS_HAT = np.concatenate((_EYE.reshape(1, 9), _HAT))
+_OUTER_I, _OUTER_J = np.repeat(np.arange(3), 3), np.tile(np.arange(3), 3)   # (w w^T).ravel() = w[I] w[J]
+_ONES = np.ones(3)
 
-    exp([w]x) = cos|w| I + a [w]x + b w w^T, a = sin|w|/|w|, b = (1 - cos|w|)/|w|^2
-    (cos|w| = 1 - b|w|^2), written as b w w^T with cos|w| added on the diagonal and a w
-    through _HAT: few numpy calls on the small stacks the solver turns.
+
+def expmap(w):
+    """Rotation matrices exp([w]x) for rotation vectors w (m, 3), rad (Rodrigues).
+
+    exp([w]x) = cos|w| I + a [w]x + b w w^T, a = sin|w|/|w|, b = (1 - cos|w|)/|w|^2, with
+    a tiny constant added to |w| and |w|^2 under the divisions: w = 0 gives I exactly
+    (a and b then multiply zeros), and below |w| ~ 1e-8, where b loses its digits, b w w^T
+    is far below round-off. Complex-step safe (the added constants are real).
     """
-    t2 = (w * w).sum(axis=-1)
-    small = t2 < 1e-16
-    if small.any():
-        th = np.sqrt(np.where(small, 1.0, t2))
-        a = np.where(small, 1.0 - t2 / 6.0, np.sin(th) / th)
-        b = np.where(small, 0.5 - t2 / 24.0, (1.0 - np.cos(th)) / (th * th))
-        c = 1.0 - b * t2
-    else:
-        th = np.sqrt(t2)
-        a, c = np.sin(th) / th, np.cos(th)
-        b = (1.0 - c) / t2
-    bw = w * b[..., None]
-    R = bw[..., :, None] * w[..., None, :]
-    flat = R.reshape(w.shape[:-1] + (9,))
-    flat[..., ::4] += c[..., None]
-    flat += (w * a[..., None]) @ _HAT
-    return R
+    t2 = (w * w) @ _ONES
+    th = np.sqrt(t2)
+    c = np.cos(th)
+    ab = np.empty((len(w), 4), np.promote_types(w.dtype, float))
+    ab[:, 0] = c
+    np.multiply(w, (np.sin(th) / (th + 1e-300))[:, None], out=ab[:, 1:])
+    bw = w * ((1.0 - c) / (t2 + 1e-300))[:, None]
+    R = ab @ _COS_HAT
+    R += bw.take(_OUTER_I, 1) * w.take(_OUTER_J, 1)
+    return R.reshape(-1, 3, 3)
 
 
 def log_left_jacobian_inv(phi):
