@@ -345,29 +345,30 @@ def _direct(mech, targets, tol, max_it, R0, t0, s0, tau0, J0_inv, exact_tangents
     """
     n = len(targets)
     lane_of, s = _stack(targets)
-    ds = s - s0[lane_of]
-    xi = ds[:, None] * tau0[lane_of]
+    # per-row copies of the lanes' values by take (a fraction of integer indexing's cost)
+    ds = s - s0.take(lane_of)
+    xi = ds[:, None] * tau0.take(lane_of, 0)
     if s.size and np.abs(ds).max() > CURVATURE_FROM_DS:
         if J0_inv is None:
             J0_inv = np.linalg.inv(mech.evaluate(R0, t0, s0)[1])
         kappa, lam = _start_curvature(mech, R0, t0, s0, tau0, J0_inv)
-        xi += (0.5 * ds * ds)[:, None] * kappa[lane_of] + (ds ** 3 / 6.0)[:, None] * lam[lane_of]
-    R = expmap(xi[:, :3]) @ R0[lane_of]
-    t = t0[lane_of] + xi[:, 3:]
+        xi += (0.5 * ds * ds)[:, None] * kappa.take(lane_of, 0) + (ds ** 3 / 6.0)[:, None] * lam.take(lane_of, 0)
+    R = expmap(xi[:, :3]) @ R0.take(lane_of, 0)
+    t = t0.take(lane_of, 0) + xi[:, 3:]
     # the accepting pass's tangent is at the pre-polish pose: exact ones come from a pass
     # at the final poses instead (and the Newton passes then solve for the step alone)
-    row_tol, row_it = tol[lane_of], np.minimum(max_it[lane_of], DIRECT_ITERATIONS)
+    row_tol, row_it = tol.take(lane_of), np.minimum(max_it.take(lane_of), DIRECT_ITERATIONS)
     ok, tau, corr, settled = _newton(mech, R, t, s, lane_of, row_tol, row_it, with_tangent=not exact_tangents,
                                      settle=SETTLE * row_tol if exact_tangents else None)
     if exact_tangents and ok.any():
         _polished(mech, R, t, s, lane_of, row_tol, row_it, ok, settled, tau, corr)
     ok &= corr <= DIRECT_BRANCH * _norm6(xi) + 0.01                        # branch guard
-    ok &= _norm6(tau) <= DIRECT_GROWTH * _norm6(tau0)[lane_of]            # no toggle near
+    ok &= _norm6(tau) <= DIRECT_GROWTH * _norm6(tau0).take(lane_of)        # no toggle near
     # continuity: each pose from its inner neighbour (the start for a lane's first target)
     first = np.ones(s.size, bool)
     first[1:] = lane_of[1:] != lane_of[:-1]
     prev = np.where(first, s.size + lane_of, np.arange(-1, s.size - 1))   # rows of (targets, starts)
-    Rp, tp, taup, sp = (np.concatenate((x, x0))[prev] for x, x0 in ((R, R0), (t, t0), (tau, tau0), (s, s0)))
+    Rp, tp, taup, sp = (np.concatenate((x, x0)).take(prev, 0) for x, x0 in ((R, R0), (t, t0), (tau, tau0), (s, s0)))
     moved = np.concatenate((logmap(R @ Rp.transpose(0, 2, 1)), t - tp), axis=1)
     predicted = 0.5 * (tau + taup) * (s - sp)[:, None]
     ok &= _norm6(moved - predicted) <= DIRECT_CONTINUITY * _norm6(predicted) + 1e-9

@@ -197,7 +197,8 @@ class Mechanism(RigidKnuckle):
         A = np.empty((5, 3, m), real)          # the lever arms a_k
         A[:3] = turned[:3]
         A[3:] = lever
-        np.subtract(A[:, _NEXT] * B[:, _AFTER], A[:, _AFTER] * B[:, _NEXT], out=JT[:5, :3])   # a x b
+        np.subtract(A.take(_NEXT, 1) * B.take(_AFTER, 1), A.take(_AFTER, 1) * B.take(_NEXT, 1),
+                    out=JT[:5, :3])   # a x b
         F, J = FT.T, JT.transpose(2, 0, 1)
         held = turned[self._held]
         self.drive_lever(held.T, held[2] + tT[2], self.hold_offset(s, lanes), lanes, F, J, turned[_AXIS].T)
