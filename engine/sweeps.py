@@ -102,7 +102,7 @@ class Solved:
         R, t, tau, residual = (np.concatenate(rows + [first]) for rows, first in parts)
         take = np.where(self.ok, row, 0)
         unsolved = ~self.ok
-        self.R, self.t, self.tau, self.residual = R[take], t[take], tau[take], residual[take]
+        self.R, self.t, self.tau, self.residual = (x.take(take, 0) for x in (R, t, tau, residual))
         if unsolved.any():
             for x in (self.R, self.t, self.tau, self.residual):
                 x[unsolved] = np.nan
@@ -197,7 +197,10 @@ def _mechanism_block(designs, counts, R, t, rack):
     rows = design if len(designs) == 1 else np.repeat(design, counts, axis=0)
     m, nk = len(t), len(turned)
     block = np.empty((m, len(codes) + 1, 3), np.result_type(rows, R, t))  # complex under a complex step
-    block[:, :nk] = rows[:, :nk] @ R.transpose(0, 2, 1) + t[:, None, :]
+    if len(designs) == 1:   # one design: its knuckle points turned by one 2-D product
+        block[:, :nk] = (design[0, :nk] @ R.reshape(3 * m, 3).T).reshape(nk, m, 3).transpose(1, 0, 2) + t[:, None, :]
+    else:
+        block[:, :nk] = rows[:, :nk] @ R.transpose(0, 2, 1) + t[:, None, :]
     block[:, nk:-1] = rows[:, nk:]
     block[:, -2, 1] += rack
     if mech.CARRIED_CODES:   # those on an arm turn with it instead
@@ -330,7 +333,7 @@ def _vertical_results(designs, grids, sol, rack_mm, gains):
         keep = slice(0, m) if ok[:m].all() else np.flatnonzero(ok[:m])
         keys = vertical_keys(d)  # a front design batched with rear ones has no anti-squat
         picked = [j for j, k in enumerate(names) if k in keys]
-        c = c[picked]
+        c = c.take(picked, 0)
         values = _vertical_gains(d, [names[j] for j in picked], c, ok, m) if gains else {}
         points = _block_in_input_frame(d, codes, block[rows], R[rows], t[rows], rack[rows], keep)
         poses = {"R": R[rows][keep], "t": t[rows][keep], "tau": sol.tau[rows][keep], "rack_mm": float(rack_mm)}
