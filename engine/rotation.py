@@ -94,7 +94,7 @@ def log_left_jacobian_inv(phi):
     return _EYE - 0.5 * hat + c * (hat @ hat)
 
 
-_VEE_I, _VEE_J = np.array([2, 0, 1]), np.array([1, 2, 0])
+_VEE_UPPER, _VEE_LOWER = np.array([7, 2, 3]), np.array([5, 6, 1])   # R[2,1], R[0,2], R[1,0] and R[1,2], R[2,0], R[0,1] flattened
 
 
 def logmap(R):
@@ -106,7 +106,8 @@ def logmap(R):
     the unit quaternion from R's largest diagonal pivot (Shepperd's method).
     """
     R = np.asarray(R, float)
-    v = R[..., _VEE_I, _VEE_J] - R[..., _VEE_J, _VEE_I]           # 2 sin|w| u
+    flat = R.reshape(R.shape[:-2] + (9,))
+    v = flat.take(_VEE_UPPER, -1) - flat.take(_VEE_LOWER, -1)     # 2 sin|w| u
     cos = 0.5 * (R[..., 0, 0] + R[..., 1, 1] + R[..., 2, 2] - 1.0)
     sin2 = np.sqrt((v * v).sum(-1))                                 # 2 sin|w|
     angle = np.arctan2(0.5 * sin2, cos)
