@@ -29,25 +29,15 @@ def atan2(y, x):
     return np.arctan2(yr, xr) + 1j * (xr * np.imag(y) - yr * np.imag(x)) / (xr * xr + yr * yr)
 
 
-# (a (x) b).ravel() @ _LEVI_CIVITA = a x b
-_LEVI_CIVITA = np.zeros((9, 3))
-for _i, _j, _k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
-    _LEVI_CIVITA[3 * _i + _j, _k] = 1.0
-    _LEVI_CIVITA[3 * _j + _i, _k] = -1.0
-
-
 _NEXT, _AFTER = np.array([1, 2, 0]), np.array([2, 0, 1])
 
 
 def cross(a, b):
     """Cross product over the last axis, with less overhead than np.cross on small arrays:
-    one matmul for a stack of vectors, index shifts for stacks of stacks."""
+    a x b = a[next] b[after] - a[after] b[next], the shifted components gathered by take."""
     if a.size > 3000:
         return np.cross(a, b)
-    if a.ndim > 2:
-        return a[..., _NEXT] * b[..., _AFTER] - a[..., _AFTER] * b[..., _NEXT]
-    outer = (a[..., :, None] * b[..., None, :]).reshape(a.shape[:-1] + (9,))
-    return outer @ _LEVI_CIVITA
+    return a.take(_NEXT, -1) * b.take(_AFTER, -1) - a.take(_AFTER, -1) * b.take(_NEXT, -1)
 
 
 # [w]x = w @ _HAT, reshaped to (3, 3)
