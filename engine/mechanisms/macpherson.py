@@ -144,8 +144,9 @@ class Mechanism(RigidKnuckle):
         normals = _perpendiculars(self.strut_dir)  # (n, 2, 3), knuckle-fixed
         if self.swept == "travel":   # the rack is fixed per lane: move hp14 once, here
             anchor[:, 2, 1] += self.rack_mm
-        self.const = np.concatenate([body.reshape(-1, 15), normals.reshape(-1, 6), self.spin_axis,
-                                     anchor.reshape(-1, 9), length, hp7], axis=1).T.copy()   # (39, n)
+        self._rows = np.concatenate([body.reshape(-1, 15), normals.reshape(-1, 6), self.spin_axis,
+                                     anchor.reshape(-1, 9), length, hp7], axis=1)   # (n, 39)
+        self.const = self._rows.T   # (39, n)
         self._held = _HP6 if self.hold == "ball_joint" else _HP9
         # every lane the same constants (one design's sweep): that one column, and its
         # turned vectors as one matrix for one 2-D product instead of per-row products
@@ -163,11 +164,10 @@ class Mechanism(RigidKnuckle):
             c = self._one
             # (R p_k)_i = sum_j p_kj R_ij: vectors (8, 3) @ (3, 3m), R's rows stacked by component
             turned = (self._vectors @ R.transpose(1, 0, 2).reshape(3 * m, 3).T).reshape(8, 3, m)
-        else:
-            c = self.const[:, lanes]
-            P = c[_TURNED].reshape(8, 3, m)
-            RT = R.transpose(2, 1, 0)    # [j, i, n] = R[n, i, j]
-            turned = P[:, 0, None] * RT[0] + P[:, 1, None] * RT[1] + P[:, 2, None] * RT[2]
+        else:   # per-row constants (lanes of many designs): a stack of small products
+            rows = self._rows[lanes]
+            turned = (rows[:, _TURNED].reshape(m, 8, 3) @ R.transpose(0, 2, 1)).transpose(1, 2, 0)
+            c = rows.T
         tT = t.T
         D = turned[:3] + (tT - c[_ANCHOR].reshape(3, 3, -1))
         if self.swept == "rack":
