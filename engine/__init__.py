@@ -20,8 +20,9 @@ solver, for any type), characteristics.py
 (camber, toe, KPI, caster, scrub, trail, roll centre, anti-dive, Ackermann ...),
 sweeps.py (vertical, steering, batch), roll.py (the axle in roll), bump_steer.py (the
 bump-steer map), steering_package.py (turning circle, Ackermann, steering ratio),
-results.py (keys, units, JSON), sensitivity.py (exact derivatives, tolerance stack),
-targets.py (inverse design; scipy imported there only).
+results.py (keys, units, JSON), records.py (the record classes' shared repr/eq/hash),
+sensitivity.py (exact derivatives, tolerance stack), targets.py (inverse design; scipy
+imported there only).
 """
 from .design import Design, load_design
 from .errors import DesignError
