@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import re
 import time
+from collections.abc import Callable, MutableMapping
 from datetime import datetime
 
 import engine
@@ -40,11 +41,49 @@ from addin.sheets.toolbook import (INPUT, SETTINGS, InputData, cover_design, cov
                                    read_input, template_settings)
 
 
+class LazyGrids(MutableMapping):
+    """Sheet name -> grid of the sheets a workbook has now, in sheet order, each sheet's
+    values read (``readers[name]()``) on first use: a run reads Input, its figure sheet and
+    its previous run, not every run sheet of a long-used tool workbook. Used by the
+    headless commands (openpyxl) and by the Excel buttons (xlwings, where each sheet read
+    is a round trip to Excel). The sheets are those of this moment: a sheet drawn anew
+    later does not change what this mapping gives; a grid put in (``grids[name] = grid``)
+    is kept. A sheet whose cells are changed in place (Apply writes Input's) is read
+    before that."""
+
+    def __init__(self, readers: dict[str, Callable[[], Grid]]):
+        self._readers = dict(readers)
+        self._grids: dict = {}
+
+    def __getitem__(self, name: str):
+        if name not in self._grids:
+            self._grids[name] = self._readers[name]()
+        return self._grids[name]
+
+    def __contains__(self, name) -> bool:     # without reading the sheet
+        return name in self._readers
+
+    def __setitem__(self, name: str, grid) -> None:
+        self._readers.setdefault(name, None)
+        self._grids[name] = grid
+
+    def __delitem__(self, name: str) -> None:
+        del self._readers[name]
+        self._grids.pop(name, None)
+
+    def __iter__(self):
+        return iter(self._readers)
+
+    def __len__(self) -> int:
+        return len(self._readers)
+
+
 @record
 class Cells:
-    """The values of a workbook's sheets at one moment: sheet name -> grid."""
+    """The values of a workbook's sheets at one moment: sheet name -> grid (a dict, or
+    ``LazyGrids`` reading each sheet when first asked for)."""
 
-    grids: dict[str, Grid]
+    grids: MutableMapping[str, Grid]
 
     @property
     def names(self) -> list[str]:

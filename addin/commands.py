@@ -28,8 +28,9 @@ written.
 
 from __future__ import annotations
 
-from collections.abc import Callable, MutableMapping
+from collections.abc import Callable
 from datetime import datetime
+from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -148,45 +149,10 @@ def apply_template(wb: Workbook, table: HardpointTable, source: str, cells: acti
         render_sheet(wb, spec)
 
 
-class SheetGrids(MutableMapping):
-    """Sheet name -> grid of the sheets a workbook has now, in sheet order; each sheet's
-    values are read on first use. A run reads Input, its figure sheet and its previous
-    run, not every run sheet of a long-used tool workbook. The sheets are those of this
-    moment: a sheet drawn anew later (``render_sheet`` makes a new worksheet) does not
-    change what this mapping gives; a grid put in (``grids[name] = grid``) is kept. A
-    sheet whose cells are changed in place (Apply writes Input's) is read before that."""
-
-    def __init__(self, wb: Workbook):
-        self._sheets = {ws.title: ws for ws in wb.worksheets}
-        self._grids: dict = {}
-
-    def __getitem__(self, name: str):
-        if name not in self._grids:
-            self._grids[name] = sheet_grid(self._sheets[name])
-        return self._grids[name]
-
-    def __contains__(self, name) -> bool:     # without reading the sheet
-        return name in self._sheets
-
-    def __setitem__(self, name: str, grid) -> None:
-        self._sheets.setdefault(name, None)
-        self._grids[name] = grid
-
-    def __delitem__(self, name: str) -> None:
-        del self._sheets[name]
-        self._grids.pop(name, None)
-
-    def __iter__(self):
-        return iter(self._sheets)
-
-    def __len__(self) -> int:
-        return len(self._sheets)
-
-
 def snapshot(wb: Workbook) -> actions.Cells:
     """The values of every sheet of ``wb`` (what the button logic reads), each sheet read
-    when first asked for (``SheetGrids``)."""
-    return actions.Cells(SheetGrids(wb))
+    when first asked for (``actions.LazyGrids``)."""
+    return actions.Cells(actions.LazyGrids({ws.title: partial(sheet_grid, ws) for ws in wb.worksheets}))
 
 
 def add_run(wb: Workbook, kind: str, comment: str = "", mode: str | None = None,

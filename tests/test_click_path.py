@@ -16,6 +16,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLE = ROOT / "templates" / "example_template.xlsx"
 STANDIN = ROOT / "templates" / "thesis_standin.json"
@@ -125,3 +127,23 @@ def test_a_run_reads_only_the_sheets_it_needs(tmp_path):
     read = set(cells.grids._grids)
     assert {"Input", "Vertical figure", last} <= read and first not in read, read
     assert cells.grids[first] == sheet_grid(wb[first])           # read when asked
+
+
+def test_lazy_grids_read_each_sheet_once_and_only_when_asked():
+    """actions.LazyGrids (the snapshot of the headless commands and of the Excel buttons):
+    a sheet's reader runs on its first use only; listing, `in` and a grid put in read nothing."""
+    from addin.actions import Cells, LazyGrids
+    calls = []
+    readers = {name: (lambda name=name: calls.append(name) or [[name]]) for name in ("Cover", "Input", "Run")}
+    grids = LazyGrids(readers)
+    cells = Cells(grids)
+    assert cells.names == ["Cover", "Input", "Run"] and "Input" in grids and "Other" not in grids
+    assert calls == []
+    assert cells.grid("Input") == [["Input"]] and grids["Input"] == [["Input"]] and calls == ["Input"]
+    grids["New"] = [["drawn"]]
+    del grids["Cover"]
+    assert list(grids) == ["Input", "Run", "New"] and len(grids) == 3 and grids["New"] == [["drawn"]]
+    assert calls == ["Input"]
+    from addin.errors import WorkbookError
+    with pytest.raises(WorkbookError, match="sheet 'Cover' not found"):
+        cells.grid("Cover")

@@ -1,8 +1,8 @@
 """The Python ends of the tool's buttons: what ``RunPython`` calls from the VBA macros in
 ``addin/build/vba/SuspensionButtons.bas`` (form buttons of the .xlsm, ribbon of the .xlam).
 
-Each entry point reads the workbook's cells once, lets ``addin.actions`` decide
-everything (where every check happens), then draws the resulting sheet specs with
+Each entry point reads the workbook's cells (each sheet once, when first needed), lets
+``addin.actions`` decide everything (where every check happens), then draws the resulting sheet specs with
 ``addin.excel.render``. A user's mistake (``WorkbookError``, ``engine.DesignError``) is
 shown in a message box before anything is written; progress goes to the status bar.
 
@@ -14,6 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from datetime import datetime
+from functools import partial
 from pathlib import Path
 
 import xlwings as xw
@@ -168,7 +169,9 @@ def _grid(sheet: xw.Sheet) -> Grid:
 
 
 def _cells(book: xw.Book) -> actions.Cells:
-    return actions.Cells({sheet.name: _grid(sheet) for sheet in book.sheets})
+    """The workbook's sheets, each read over COM when the button's logic first asks for
+    it (``actions.LazyGrids``): a run reads Input, its figure and its previous run only."""
+    return actions.Cells(actions.LazyGrids({sheet.name: partial(_grid, sheet) for sheet in book.sheets}))
 
 
 def _open(app: xw.App, path: Path) -> tuple[xw.Book, bool]:
