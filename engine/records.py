@@ -44,8 +44,16 @@ def record(cls=None, /, *, frozen: bool = False):
     """``@record`` or ``@record(frozen=True)``: ``@dataclass`` / ``@dataclass(frozen=True)``
     with the shared ``__repr__``, ``__eq__`` and ``__hash__`` of this module."""
     def make(c):
-        c.__repr__, c.__eq__ = _repr, _eq
-        c.__hash__ = _hash if frozen else None
+        own = c.__dict__
+        # a hash of the class's own (not the None Python sets beside an own __eq__) is kept,
+        # as are an own __repr__ and __eq__ - as @dataclass keeps them
+        own_hash = own.get("__hash__") is not None or ("__hash__" in own and "__eq__" not in own)
+        if "__repr__" not in own:
+            c.__repr__ = _repr
+        if "__eq__" not in own:
+            c.__eq__ = _eq
+        if not own_hash:
+            c.__hash__ = _hash if frozen else None
         c = dataclass(c, repr=False, eq=False, frozen=frozen)
         c.__record_repr__ = tuple(f.name for f in fields(c) if f.repr)
         c.__record_compare__ = tuple(f.name for f in fields(c) if f.compare)

@@ -61,6 +61,37 @@ def test_a_mutable_record_is_unhashable_as_a_dataclass():
         hash(r)
 
 
+def test_a_records_own_methods_are_kept_as_by_dataclass():
+    for make in (record, dataclasses.dataclass):
+        @make(frozen=True)
+        class Tagged:
+            name: str
+
+            def __repr__(self):
+                return f"<{self.name}>"
+
+            def __eq__(self, other):
+                return isinstance(other, Tagged) and other.name.lower() == self.name.lower()
+
+            def __hash__(self):
+                return hash(self.name.lower())
+
+        assert repr(Tagged("A")) == "<A>" and Tagged("A") == Tagged("a") and len({Tagged("A"), Tagged("a")}) == 1
+
+    hashes = []
+    for make in (record, dataclasses.dataclass):
+        @make(frozen=True)
+        class OwnEq:            # an own __eq__ without __hash__: frozen, so hashed by its fields
+            x: int
+
+            def __eq__(self, other):
+                return True
+
+        assert OwnEq(1) == OwnEq(2)
+        hashes.append(hash(OwnEq(1)))
+    assert hashes[0] == hashes[1] == hash((1,))
+
+
 def test_the_engines_and_addins_classes_are_records():
     """Every value class on a click's path is made by record (none compiles its own repr/eq)."""
     import addin.commands
