@@ -163,3 +163,28 @@ def test_grid_without_xyz_header_is_refused():
     grid = [["top mount", "hp7", None, 1, 2, 3]]
     with pytest.raises(WorkbookError, match="no header row with X, Y and Z"):
         hardpoints_from_grid(grid, "S", required=("hp7",))
+
+
+def test_sheet_grid_is_iter_rows_without_making_cells(tmp_path):
+    """sheet_grid gives openpyxl's values_only rows from A1 - on a sparse sheet, an empty
+    one, merged cells and a read-only (streamed) sheet - and adds no cell to the sheet."""
+    from addin.templateio.template import sheet_grid
+    wb = openpyxl.Workbook()
+    sparse = wb.active
+    sparse["C2"], sparse["A5"], sparse["E1"] = 1.5, "text", None
+    sparse["B7"] = "=A1"
+    wb.create_sheet("empty")
+    merged = wb.create_sheet("merged")
+    merged["A1"], merged["D4"] = "head", 4
+    merged.merge_cells("A1:C2")
+    path = tmp_path / "grids.xlsx"
+    wb.save(path)
+    for book in (openpyxl.load_workbook(path), wb):
+        for ws in book.worksheets:
+            before = dict(ws._cells)
+            grid = sheet_grid(ws)
+            assert ws._cells == before, ws.title              # nothing made
+            assert grid == [list(r) for r in ws.iter_rows(min_row=1, min_col=1, values_only=True)], ws.title
+    assert sheet_grid(wb["Sheet"])[1][2] == 1.5 and sheet_grid(wb["empty"]) == [[None]]
+    streamed = openpyxl.load_workbook(path, read_only=True)       # rows as the file's dimension says
+    assert sheet_grid(streamed["Sheet"])[1][2] == 1.5 and sheet_grid(streamed["Sheet"])[4][0] == "text"

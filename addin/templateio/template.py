@@ -190,8 +190,17 @@ def _find_header(grid: Grid, first_code_row: int, sheet: str) -> tuple[int, tupl
 
 
 def sheet_grid(ws) -> Grid:
-    """All values of an openpyxl worksheet from A1, as a list of rows."""
-    return [list(r) for r in ws.iter_rows(min_row=1, min_col=1, values_only=True)]
+    """All values of an openpyxl worksheet from A1 to its last used row and column, as a
+    list of rows (what ``ws.iter_rows(min_row=1, min_col=1, values_only=True)`` gives,
+    without that making an empty cell object for every blank position it passes; a
+    read-only sheet, which streams its rows, is read that way)."""
+    if not hasattr(ws, "_cells"):
+        return [list(r) for r in ws.iter_rows(min_row=1, min_col=1, values_only=True)]
+    width = ws.max_column   # each is a pass over the cells: once
+    grid = [[None] * width for _ in range(ws.max_row)]
+    for (row, column), cell in ws._cells.items():
+        grid[row - 1][column - 1] = cell.value
+    return grid
 
 
 def not_readable(path: Path, exc: BaseException, sheet: str | None = None) -> WorkbookError:
