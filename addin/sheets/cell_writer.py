@@ -4,16 +4,19 @@ openpyxl saves each cell by building an ElementTree element and serialising it t
 et_xmlfile's pure-Python incremental writer (~10 us a cell, most of a run click's saving
 time for a run sheet's ~5,000 cells). The cells our sheets are made of are plain: a
 finite number, a string without leading/trailing blanks, or an empty styled cell. For
-those, ``fast_cells()`` writes the same XML text directly; every other cell (formula,
-date, bool, rich text, a hyperlink, a comment's cell, non-finite numbers, strings that
-need ``xml:space``) goes through openpyxl's own writer unchanged.
+those, ``fast_cells()`` writes the same XML text directly, a row's cells in one write;
+every other cell (formula, date, bool, rich text, a hyperlink, non-finite numbers,
+strings that need ``xml:space``) goes through openpyxl's own cell writer unchanged, and
+cell notes are collected as openpyxl collects them.
 
-Used as a context manager around ``Workbook.save``; it swaps the one hook openpyxl's
-worksheet writer calls per cell (``openpyxl.worksheet._writer.write_cell``) and restores
-it afterwards. Only the standard-library writer is replaced: with lxml installed openpyxl
-uses its lxml writer and this does nothing. ``tests/test_cell_writer.py`` saves the same
-workbooks both ways and compares every zip part, so an openpyxl whose XML differs fails
-there instead of writing different files.
+Used as a context manager around ``Workbook.save``; it swaps openpyxl's row writer
+(``openpyxl.worksheet._writer.WorksheetWriter.write_row``) for ``write_plain_row`` and
+restores it afterwards. Only the standard-library writer is replaced: with lxml installed
+openpyxl uses its lxml writer and this does nothing. ``tests/test_cell_writer.py`` saves
+the same workbooks both ways and compares every zip part, so an openpyxl whose XML
+differs fails there instead of writing different files. Both writers give the same
+bytes, so a save in another thread that overlaps the block is only slower or faster,
+never different.
 """
 from __future__ import annotations
 
