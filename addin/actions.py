@@ -48,8 +48,9 @@ class LazyGrids(MutableMapping):
     headless commands (openpyxl) and by the Excel buttons (xlwings, where each sheet read
     is a round trip to Excel). The sheets are those of this moment: a sheet drawn anew
     later does not change what this mapping gives; a grid put in (``grids[name] = grid``)
-    is kept. A sheet whose cells are changed in place (Apply writes Input's) is read
-    before that."""
+    is kept. The rule for callers: read every sheet you will change in place before
+    writing to it (Apply reads Input before it writes Input's cells; every button works
+    out all it writes from these cells first)."""
 
     def __init__(self, readers: dict[str, Callable[[], Grid]]):
         self._readers = dict(readers)

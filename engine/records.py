@@ -12,7 +12,13 @@ results as the generated ones:
 * ``==``: instances of the same class compare their tuples of fields
   (``field(compare=False)`` left out); another class gives ``NotImplemented``;
 * ``hash``: a frozen record hashes its tuple of fields; a mutable one is unhashable
-  (``__hash__ = None``), as a dataclass with ``eq=True``.
+  (``__hash__ = None``), as a dataclass with ``eq=True``;
+* a class's own ``__repr__``, ``__eq__`` or ``__hash__`` is kept, as ``@dataclass`` keeps it.
+
+Differences that do not matter here: only ``frozen=`` is taken (no ``order``, ``slots``,
+``kw_only``; ``field(hash=...)`` is not read - the hash uses the compared fields), the
+repr has no guard against a record that contains itself, and ``__dataclass_params__``
+says ``repr=False, eq=False``.
 """
 from __future__ import annotations
 

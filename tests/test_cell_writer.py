@@ -13,7 +13,7 @@ import pytest
 from openpyxl.cell.rich_text import CellRichText, TextBlock
 from openpyxl.cell.text import InlineFont
 from openpyxl.comments import Comment
-from openpyxl.styles import Font
+from openpyxl.styles import Border, Font, Side
 from openpyxl.worksheet import _writer as sheet_writer
 
 from addin import commands
@@ -58,11 +58,18 @@ def odd_workbook() -> openpyxl.Workbook:
     ws.cell(4, 3).value = CellRichText(["plain ", TextBlock(InlineFont(b=True), "bold")])
     ws.row_dimensions[5].height = 30
     ws.cell(6, 3, "=SUM(A1:A3)")
+    notes = wb.create_sheet("My notes")           # a user's bordered merged title
+    notes["A1"] = "Notes"
+    notes["A1"].border = Border(bottom=Side(style="thin"))
+    notes.merge_cells("A1:D1")
     return wb
 
 
-def test_fast_cells_write_every_kind_of_cell_as_openpyxl_does():
-    same_both_ways(odd_workbook())
+def test_fast_cells_write_every_kind_of_cell_as_openpyxl_does(tmp_path):
+    wb = odd_workbook()
+    same_both_ways(wb)
+    wb.save(tmp_path / "odd.xlsx")    # loaded, the merged range's cells are styled MergedCells
+    same_both_ways(openpyxl.load_workbook(tmp_path / "odd.xlsx"))
 
 
 def test_fast_cells_write_the_tool_workbook_as_openpyxl_does(tmp_path):

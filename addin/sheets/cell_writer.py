@@ -3,7 +3,8 @@
 openpyxl saves each cell by building an ElementTree element and serialising it through
 et_xmlfile's pure-Python incremental writer (~10 us a cell, most of a run click's saving
 time for a run sheet's ~5,000 cells). The cells our sheets are made of are plain: a
-finite number, a string without leading/trailing blanks, or an empty styled cell. For
+finite number, a string without leading/trailing whitespace (what ``str.strip`` removes:
+openpyxl marks those ``xml:space="preserve"``), or an empty styled cell. For
 those, ``fast_cells()`` writes the same XML text directly, a row's cells in one write;
 every other cell (formula, date, bool, rich text, a hyperlink, non-finite numbers,
 strings that need ``xml:space``) goes through openpyxl's own cell writer unchanged, and
@@ -35,7 +36,7 @@ _OWN_ROW = sheet_writer.WorksheetWriter.write_row
 def plain_cell_text(cell, style: str) -> str | None:
     """The XML openpyxl's ``etree_write_cell`` writes for a plain ``cell`` whose style
     attribute is ``style`` (``' s="3"'``, or "" unstyled); None: not a plain cell."""
-    if cell._hyperlink is not None:
+    if cell.hyperlink is not None:   # (a MergedCell has the property, not the slot)
         return None
     value, kind = cell._value, cell.data_type
     if kind == "n":
