@@ -124,25 +124,28 @@ class RigidKnuckle:
         row[:, 0] = lever[:, 1]           # (lever x ez) = (y, -x, 0)
         row[:, 1] = -lever[:, 0]
         row[:, 2:] = _DRIVE_ROW
-        F[:, 5] = z - (self.hold_ref[lanes] + hold_off)
+        F[:, 5] = self.driver_value(z, None if axis is None else axis[:, 2], hold_off, lanes)
         if self.hold == "ground":
-            sin_tilt = np.sqrt(1.0 - axis[:, 2] ** 2)
-            F[:, 5] -= self.radius[lanes] * sin_tilt
             # d(-radius * sqrt(1 - a_z^2)) = radius * a_z / sqrt(1 - a_z^2) * (a x ez) . dw
-            k = self.radius[lanes] * axis[:, 2] / sin_tilt
+            k = self.radius[lanes] * axis[:, 2] / np.sqrt(1.0 - axis[:, 2] ** 2)
             row[:, 0] += k * axis[:, 1]
             row[:, 1] -= k * axis[:, 0]
 
-    def hold_z(self, R, t, lanes=slice(None)):
-        """Height (mm) of the held point: wheel centre, tyre contact or ball joint."""
-        z = (self.held_point[lanes, None] @ R.transpose(0, 2, 1))[:, 0, 2] + t[:, 2]
+    def driver_value(self, z, axis_z, hold_off, lanes):
+        """The driver equation's value per lane, mm: the held point's height z (m,) less
+        its reference and offset; for the "ground" hold the contact centre's (the lowest
+        point of the wheel disc), z - radius sqrt(1 - a_z^2), axis_z (m,) the outboard
+        spin axis's z at the poses (None for the other holds)."""
+        value = z - (self.hold_ref[lanes] + hold_off)
         if self.hold == "ground":
-            z = z - self.radius[lanes] * np.sqrt(1.0 - self.spin(R, lanes)[:, 2] ** 2)
-        return z
+            value = value - self.radius[lanes] * np.sqrt(1.0 - axis_z ** 2)
+        return value
 
     def driver_error(self, R, t, s, lanes=slice(None)):
-        """Error of the driver equation per lane, mm."""
-        return self.hold_z(R, t, lanes) - self.hold_ref[lanes] - self.hold_offset(s, lanes)
+        """Error of the driver equation per lane, mm, at poses R, t."""
+        z = (self.held_point[lanes, None] @ R.transpose(0, 2, 1))[:, 0, 2] + t[:, 2]
+        axis_z = self.spin(R, lanes)[:, 2] if self.hold == "ground" else None
+        return self.driver_value(z, axis_z, self.hold_offset(s, lanes), lanes)
 
 
 def _pivot_frame(front, rear, ball):

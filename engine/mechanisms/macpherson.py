@@ -216,9 +216,5 @@ class Mechanism(RigidKnuckle):
         # distance of hp7 from the strut axis: its components along the two unit normals
         off = (turned[_NORMALS] * (hp7 - tT - turned[_HP44])).sum(1)
         off_strut = np.sqrt((off * off).sum(0))
-        # the driver: the held point's height (less the wheel's tilt for the ground hold)
-        z = turned[self._held, 2] + tT[2]
-        if self.hold == "ground":
-            z = z - self.radius[lanes] * np.sqrt(1.0 - turned[_AXIS, 2] ** 2)
-        held = z - self.hold_ref[lanes] - self.hold_offset(s, lanes)
+        held = self.driver_value(turned[self._held, 2] + tT[2], turned[_AXIS, 2], self.hold_offset(s, lanes), lanes)
         return np.maximum(np.abs(errs).max(0), np.maximum(off_strut, np.abs(held)))
