@@ -25,11 +25,11 @@ from contextlib import contextmanager
 from math import isfinite
 from xml.etree.ElementTree import _escape_cdata
 
-from openpyxl.cell import _writer as cell_writer
+from openpyxl.cell import _writer as openpyxl_cells
 from openpyxl.comments.comment_sheet import CommentRecord
 from openpyxl.worksheet import _writer as sheet_writer
 
-_OWN_CELL = cell_writer.etree_write_cell
+_OWN_CELL = openpyxl_cells.etree_write_cell
 _OWN_ROW = sheet_writer.WorksheetWriter.write_row
 
 
